@@ -1,0 +1,78 @@
+# Paper-scale defaults of the mcng replication (Villmann & Heinze).
+# Edit a value and `snakemake -j2` reruns exactly the stages that depend on it.
+# Every key is checked against workflow/schemas/config.schema.yaml when the workflow loads.
+
+# Independent replications: each seed has its own random walk, gases, sensorimotor learning
+# and trials. The paper's single run corresponds to the figures of the first seed.
+seeds: [0, 1, 2, 3, 4]
+
+# Arena, obstacles, start poses and goal lines (metres, radians, counterclockwise).
+scenario: data/scenarios/obstacles.yaml
+
+robot:                       # Khepera I
+  body_diameter: 0.055       # m
+  wheel_base: 0.053          # m
+  turn_deg: 12.0             # the paper's commands: turn -12 (left), 0, +12 (right) degrees ...
+  step_length: 0.021         # ... then move 2.1 cm
+
+camera:                      # omnidirectional (catadioptric) camera on top of the robot
+  image_size: 96             # side of the square omnidirectional image, pixels
+  n_azimuth: 180             # panorama columns after the polar transformation
+  n_radius: 24               # panorama rows (elevation)
+  height: 0.05               # m above the floor
+  elevation_min_deg: -35.0   # lowest elevation the mirror sees (image centre)
+  elevation_max_deg: 25.0    # highest elevation (image rim)
+  max_range: 0.6             # m; farther obstacles are not rendered (fog)
+  noise_std: 4.0             # Gaussian pixel noise, 0..255 scale
+  lighting_jitter: 0.15      # per-frame relative brightness variation (+-)
+  # 8 receptive fields on the blue-yellow map: azimuth of the centre relative to the heading
+  # (degrees, counterclockwise, 0 = ahead) and angular width. 4 small in front, 4 large at
+  # the sides and the back, together covering the full circle.
+  receptive_fields:
+    - {azimuth_deg: 22.5, width_deg: 15.0}
+    - {azimuth_deg: 7.5, width_deg: 15.0}
+    - {azimuth_deg: -7.5, width_deg: 15.0}
+    - {azimuth_deg: -22.5, width_deg: 15.0}
+    - {azimuth_deg: -67.5, width_deg: 75.0}
+    - {azimuth_deg: -142.5, width_deg: 75.0}
+    - {azimuth_deg: 142.5, width_deg: 75.0}
+    - {azimuth_deg: 67.5, width_deg: 75.0}
+
+reward:                      # the evaluation signal
+  straight: 1.0
+  turn: 0.5
+  collision: -1.0
+
+collect:
+  transitions: 19535         # random motor commands per seed (the paper's 19 535)
+
+dimension:                   # Grassberger-Procaccia correlation dimension of the sensory vectors
+  max_points: 5000           # random subsample for the pair distances
+  n_radii: 40
+  theiler_window: 10         # pairs closer than this in time are excluded (a random walk is a flow)
+
+gas:                         # shared Neural Gas settings; any of them may be overridden per net
+  lambda_initial: 15.0       # neighbourhood range, decays exponentially to lambda_final
+  lambda_final: 0.01
+  eps_initial: 0.5           # learning rate, decays exponentially to eps_final
+  eps_final: 0.005
+  eps_max: 0.9               # upper bound of the controlled local learning rate
+  entropy_checkpoints: 50    # how often the winner entropy is traced during training
+
+nets:                        # the paper's three clusterers (Table 1, Figures 2 and 3)
+  ng:    {n_units: 30, steps: 117210, magnification_control: false}
+  mcng1: {n_units: 30, steps: 117210, magnification_control: true}
+  mcng2: {n_units: 30, steps: 390700, magnification_control: true}
+
+sensorimotor:
+  online_steps: 6000         # steps in the simulator after the random transitions
+  policy: exploration        # exploration (least-tried command) or reactive
+  depth: 1                   # anticipation depth for reactive selection (1 = the paper's rule)
+  discount: 0.9              # weight of later steps in a hypothetical sequence
+
+trials:
+  max_steps: 150             # a trial ends at a collision, the far end, or this many steps
+  jitter:                    # further trials from perturbed starts, for statistics
+    per_side: 20
+    position_std: 0.02       # m
+    heading_std_deg: 5.0

@@ -1,0 +1,23 @@
+# The small configuration, for tests and CI: the whole pipeline on little data (a minute or two).
+# It is an overlay: `snakemake --configfile config/small.yaml` merges these keys onto
+# config/config.yaml, so everything not named here keeps its paper-scale value.
+seeds: [0, 1]
+
+collect:
+  transitions: 3000
+
+dimension:
+  max_points: 2000
+
+nets:
+  ng:    {n_units: 30, steps: 20000, magnification_control: false}
+  mcng1: {n_units: 30, steps: 20000, magnification_control: true}
+  mcng2: {n_units: 30, steps: 40000, magnification_control: true}
+
+sensorimotor:
+  online_steps: 600
+
+trials:
+  max_steps: 80
+  jitter:
+    per_side: 3
