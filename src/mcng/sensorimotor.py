@@ -1,0 +1,316 @@
+"""The sensorimotor architecture: assemblies, competence and evaluation weights, anticipation.
+
+Each of the N gas neurons is a *sensorimotor assembly* ``i`` with one node per motor command
+``a`` (A = 3: 0 = left, 1 = straight, 2 = right).  Node ``(j, a)`` stands for "situation j,
+reached by command a".  A connection from assembly ``i`` through command ``a`` to node
+``(j, a)`` carries two weights:
+
+* the **competence** ``w^c[i, a, j]`` -- how reliably command ``a`` leads from situation ``i``
+  to situation ``j`` (an estimate of the transition probability P(j | i, a));
+* the **evaluation** ``w^r[i, a, j]`` -- what that transition earned (a running mean of the
+  evaluation signal: 1.0 straight, 0.5 turn, -1.0 collision by default).
+
+Learning rules
+--------------
+For an observed transition ``(i, a) -> j`` with evaluation ``r`` (and a flag ``t`` that is 1
+when the transition ended the sequence, i.e. a collision), with the counts
+``n(i, a)`` (visits of command ``a`` in situation ``i``) and ``n(i, a, j)`` incremented first::
+
+    eta_c = max(1 / n(i, a),    eta_min)
+    eta_r = max(1 / n(i, a, j), eta_min)
+    w^c[i, a, k] <- w^c[i, a, k] + eta_c * ([k == j] - w^c[i, a, k])      for every k
+    w^r[i, a, j] <- w^r[i, a, j] + eta_r * (r - w^r[i, a, j])
+    w^t[i, a, j] <- w^t[i, a, j] + eta_r * (t - w^t[i, a, j])
+
+With ``eta_min = 0`` (the default) these are exact sample averages: ``w^c[i, a, :]`` is the
+observed frequency of each target ``j`` after command ``a`` in ``i`` (it sums to 1 once the
+command was tried), ``w^r[i, a, j]`` the mean evaluation of that transition and ``w^t`` the
+fraction of those transitions that ended in a collision.  A positive ``eta_min`` turns them
+into exponential moving averages that forget, for a non-stationary world; the first update is
+still a full step, so ``w^c[i, a, :]`` stays a probability vector.
+
+Action selection
+----------------
+* **Exploration** (the paper's footnote 5): the command tried least often in the current
+  situation, ``argmin_a n(i, a)``; ties are broken by the seeded generator.
+* **Reactive** (footnote 6): the command whose predicted next situation is best evaluated,
+  ``argmax_a Q_1(i, a)`` with the expected evaluation ``Q_1(i, a) = sum_j w^c w^r``.
+* **Anticipation** to depth D: hypothetical sequences spread along the learned transitions,
+  their evaluation is cumulated (discounted by ``gamma`` per step) and backpropagated to the
+  first command -- finite-horizon expected cumulative evaluation::
+
+      V_0(j)    = 0
+      Q_d(i, a) = sum_j w^c[i, a, j] * (w^r[i, a, j] + gamma * (1 - w^t[i, a, j]) * V_{d-1}(j))
+      V_d(j)    = max_a' Q_d(j, a')
+
+  and the command ``argmax_a Q_D(i, a)``.  Depth 1 is exactly the reactive rule.  A sequence
+  ends at a collision (``w^t``), as a trial does, so no evaluation is cumulated after it; with
+  no terminal flags given (``w^t = 0``) this is the plain form ``w^r + gamma max Q_{d-1}``.
+
+Untried transitions: a target ``j`` never observed after ``(i, a)`` has ``w^c = 0`` and
+contributes nothing.  A command never tried in situation ``i`` has no transitions at all; it
+is valued as if it earned ``untried_value`` at every remaining step,
+``Q_d = untried_value * (1 + gamma + ... + gamma^(d-1))``.  The default ``untried_value = 0``
+lies between the collision penalty and the rewards of movement: a command known to be safe is
+preferred to an unknown one, an unknown one to a command known to collide.  Ties (within
+1e-12) are broken by the seeded generator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, Protocol
+
+import numpy as np
+
+POLICIES = ("exploration", "reactive")
+_TIE_TOLERANCE = 1e-12
+
+
+class _Progress(Protocol):
+    def update(self, done: int) -> None: ...
+
+    def close(self) -> None: ...
+
+
+class SensorimotorArchitecture:
+    """Competence and evaluation weights between sensorimotor assemblies, and action selection.
+
+    Parameters
+    ----------
+    n_assemblies:
+        Number of sensorimotor assemblies N (the gas's neurons).
+    n_commands:
+        Number of motor commands A (nodes per assembly).
+    discount:
+        ``gamma``, the weight of each later step of a hypothetical sequence.
+    untried_value:
+        Per-step value of a command never tried in a situation (see the module docstring).
+    eta_min:
+        Floor of the learning rates; 0 gives exact sample averages.
+    random_state:
+        Seed or ``numpy.random.Generator`` for breaking ties.
+    """
+
+    def __init__(
+        self,
+        n_assemblies: int,
+        n_commands: int = 3,
+        discount: float = 0.9,
+        untried_value: float = 0.0,
+        eta_min: float = 0.0,
+        random_state: int | np.random.Generator | None = None,
+    ) -> None:
+        if n_assemblies < 1 or n_commands < 1:
+            raise ValueError("n_assemblies and n_commands must be positive")
+        if not 0.0 <= discount <= 1.0:
+            raise ValueError("discount must lie in [0, 1]")
+        if not 0.0 <= eta_min <= 1.0:
+            raise ValueError("eta_min must lie in [0, 1]")
+        self.n_assemblies = int(n_assemblies)
+        self.n_commands = int(n_commands)
+        self.discount = float(discount)
+        self.untried_value = float(untried_value)
+        self.eta_min = float(eta_min)
+        self.rng = np.random.default_rng(random_state)
+        shape = (self.n_assemblies, self.n_commands, self.n_assemblies)
+        self.competence_ = np.zeros(shape)
+        self.evaluation_ = np.zeros(shape)
+        self.termination_ = np.zeros(shape)
+        self.transition_counts_ = np.zeros(shape, dtype=np.int64)
+        self.visits_ = np.zeros(shape[:2], dtype=np.int64)
+
+    # ------------------------------------------------------------------ learning
+
+    def learn(self, i: int, a: int, j: int, r: float, terminal: bool = False) -> None:
+        """Learn from one transition ``(i, a) -> j`` that earned ``r``.
+
+        ``terminal`` marks a transition after which a sequence ends (a collision).
+        """
+        self.visits_[i, a] += 1
+        self.transition_counts_[i, a, j] += 1
+        eta_c = max(1.0 / self.visits_[i, a], self.eta_min)
+        eta_r = max(1.0 / self.transition_counts_[i, a, j], self.eta_min)
+        row = self.competence_[i, a]
+        row *= 1.0 - eta_c
+        row[j] += eta_c
+        self.evaluation_[i, a, j] += eta_r * (r - self.evaluation_[i, a, j])
+        self.termination_[i, a, j] += eta_r * (float(terminal) - self.termination_[i, a, j])
+
+    def learn_batch(
+        self,
+        situations: np.ndarray,
+        commands: np.ndarray,
+        next_situations: np.ndarray,
+        rewards: np.ndarray,
+        terminals: np.ndarray | None = None,
+    ) -> SensorimotorArchitecture:
+        """Learn from transitions in order (the rules depend on the order once ``eta_min > 0``).
+
+        ``terminals`` (e.g. the collision flags of a random walk) default to all False.
+        """
+        situations = np.asarray(situations, dtype=np.int64)
+        commands = np.asarray(commands, dtype=np.int64)
+        next_situations = np.asarray(next_situations, dtype=np.int64)
+        rewards = np.asarray(rewards, dtype=float)
+        n = situations.shape[0]
+        flags = np.zeros(n, bool) if terminals is None else np.asarray(terminals, dtype=bool)
+        if not (commands.shape == next_situations.shape == rewards.shape == flags.shape == (n,)):
+            raise ValueError("all transition arrays must be 1-D and of equal length")
+        for i, a, j, r, t in zip(situations, commands, next_situations, rewards, flags,
+                                 strict=True):
+            self.learn(int(i), int(a), int(j), float(r), bool(t))
+        return self
+
+    # ------------------------------------------------------------------ evaluation
+
+    def q_values(self, depth: int = 1) -> np.ndarray:
+        """``Q_depth`` for every assembly and command, shape (N, A)."""
+        if depth < 1:
+            raise ValueError("depth must be at least 1")
+        tried = self.visits_ > 0
+        continuation = self.discount * self.competence_ * (1.0 - self.termination_)
+        immediate = np.einsum("iaj,iaj->ia", self.competence_, self.evaluation_)
+        value = np.zeros(self.n_assemblies)
+        for d in range(1, depth + 1):
+            q = immediate + continuation @ value
+            q[~tried] = self.untried_value * self._horizon_weight(d)
+            value = q.max(axis=1)
+        return q
+
+    def action_values(self, i: int, depth: int = 1) -> np.ndarray:
+        """``Q_depth(i, a)`` for every command ``a`` in situation ``i``, shape (A,)."""
+        return self.q_values(depth)[i]
+
+    def _horizon_weight(self, d: int) -> float:
+        # 1 + gamma + ... + gamma^(d-1), without dividing by zero at gamma = 1.
+        return float(np.sum(self.discount ** np.arange(d)))
+
+    # ------------------------------------------------------------------ selection
+
+    def select_exploration(self, i: int) -> int:
+        """The command tried least often in situation ``i`` (seeded tie-break)."""
+        counts = self.visits_[i]
+        return self._choose(np.flatnonzero(counts == counts.min()))
+
+    def select_reactive(self, i: int, depth: int = 1) -> int:
+        """The command with the best anticipated evaluation ``Q_depth(i, .)`` (seeded tie-break)."""
+        values = self.action_values(i, depth)
+        return self._choose(np.flatnonzero(values >= values.max() - _TIE_TOLERANCE))
+
+    def select(self, i: int, policy: str, depth: int = 1) -> int:
+        """Dispatch to :meth:`select_exploration` or :meth:`select_reactive` by name."""
+        if policy == "exploration":
+            return self.select_exploration(i)
+        if policy == "reactive":
+            return self.select_reactive(i, depth)
+        raise ValueError(f"unknown policy {policy!r}; expected one of {POLICIES}")
+
+    def _choose(self, candidates: np.ndarray) -> int:
+        if candidates.size == 1:
+            return int(candidates[0])
+        return int(self.rng.choice(candidates))
+
+    # ------------------------------------------------------------------ persistence
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The learned state and parameters as arrays, for :func:`mcng.io.save_npz`."""
+        return {
+            "competence": self.competence_.copy(),
+            "evaluation": self.evaluation_.copy(),
+            "termination": self.termination_.copy(),
+            "transition_counts": self.transition_counts_.copy(),
+            "visits": self.visits_.copy(),
+            "discount": np.array(self.discount),
+            "untried_value": np.array(self.untried_value),
+            "eta_min": np.array(self.eta_min),
+        }
+
+    @classmethod
+    def from_arrays(
+        cls,
+        arrays: dict[str, np.ndarray],
+        random_state: int | np.random.Generator | None = None,
+    ) -> SensorimotorArchitecture:
+        """Rebuild an architecture from :meth:`to_arrays` output (the generator is new)."""
+        competence = np.asarray(arrays["competence"], dtype=float)
+        n_assemblies, n_commands, _ = competence.shape
+        architecture = cls(
+            n_assemblies,
+            n_commands,
+            discount=float(arrays["discount"]),
+            untried_value=float(arrays["untried_value"]),
+            eta_min=float(arrays["eta_min"]),
+            random_state=random_state,
+        )
+        architecture.competence_ = competence.copy()
+        architecture.evaluation_ = np.asarray(arrays["evaluation"], dtype=float).copy()
+        architecture.termination_ = np.asarray(arrays["termination"], dtype=float).copy()
+        architecture.transition_counts_ = np.asarray(arrays["transition_counts"],
+                                                     dtype=np.int64).copy()
+        architecture.visits_ = np.asarray(arrays["visits"], dtype=np.int64).copy()
+        return architecture
+
+
+def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
+    """``classify(obs) -> assembly``: the winner of a fitted gas (anything with ``predict``)."""
+
+    def classify(observation: np.ndarray) -> int:
+        return int(gas.predict(np.asarray(observation, dtype=float)[None, :])[0])
+
+    return classify
+
+
+def train_online(
+    architecture: SensorimotorArchitecture,
+    env: Any,
+    classify: Callable[[np.ndarray], int],
+    steps: int,
+    policy: str,
+    seed: int,
+    depth: int = 1,
+    progress: _Progress | None = None,
+) -> dict[str, np.ndarray]:
+    """Run ``env`` for ``steps`` steps, choosing by ``policy`` and learning from every step.
+
+    The environment is seeded once (``env.reset(seed=seed)``); after a termination or
+    truncation it is reset without a seed, so its own generator places the robot at a random
+    pose.  A collision marks the transition as terminal for anticipation.  Returns the online
+    transitions: ``situation``, ``command``, ``next_situation``, ``reward``, ``collision``,
+    ``goal_reached``, ``episode_end`` (a reset followed) and ``pose`` (after the step, (steps, 3)).
+    """
+    if policy not in POLICIES:
+        raise ValueError(f"unknown policy {policy!r}; expected one of {POLICIES}")
+    record: dict[str, list[Any]] = {key: [] for key in (
+        "situation", "command", "next_situation", "reward", "collision", "goal_reached",
+        "episode_end", "pose")}
+    observation, _ = env.reset(seed=seed)
+    situation = classify(observation)
+    for step in range(steps):
+        command = architecture.select(situation, policy, depth)
+        observation, reward, terminated, truncated, info = env.step(command)
+        next_situation = classify(observation)
+        collision = bool(info.get("collision", False))
+        architecture.learn(situation, command, next_situation, float(reward), collision)
+        ended = bool(terminated or truncated)
+        for key, value in (("situation", situation), ("command", command),
+                           ("next_situation", next_situation), ("reward", float(reward)),
+                           ("collision", collision),
+                           ("goal_reached", bool(info.get("goal_reached", False))),
+                           ("episode_end", ended), ("pose", np.asarray(info["pose"], float))):
+            record[key].append(value)
+        situation = classify(env.reset()[0]) if ended else next_situation
+        if progress is not None:
+            progress.update(step + 1)
+    if progress is not None:
+        progress.close()
+    return _as_arrays(record)
+
+
+def _as_arrays(record: dict[str, list[Any]]) -> dict[str, np.ndarray]:
+    dtypes = {"situation": np.int64, "command": np.int64, "next_situation": np.int64,
+              "reward": float, "collision": bool, "goal_reached": bool, "episode_end": bool,
+              "pose": float}
+    arrays = {key: np.asarray(values, dtype=dtypes[key]) for key, values in record.items()}
+    arrays["pose"] = arrays["pose"].reshape(-1, 3)
+    return arrays

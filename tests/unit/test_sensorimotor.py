@@ -1,0 +1,259 @@
+"""Learning rules, action selection and anticipation of the sensorimotor architecture."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
+
+LEFT, STRAIGHT, RIGHT = 0, 1, 2
+
+
+class CorridorEnv(gym.Env):
+    """Cells 0..length-1 in a row; straight moves one cell on, turns stay; the last cell is a wall.
+
+    Straight earns 1.0, a turn 0.5; moving straight from the last cell collides (-1.0, the
+    move is undone, the episode ends).  A reset without options starts at a random cell.
+    """
+
+    def __init__(self, length: int = 6) -> None:
+        self.length = length
+        self.observation_space = gym.spaces.Box(0.0, 1.0, (8,), np.float32)
+        self.action_space = gym.spaces.Discrete(3)
+        self.cell = 0
+
+    def _obs(self) -> np.ndarray:
+        obs = np.zeros(8, np.float32)
+        obs[0] = self.cell / (self.length - 1)
+        return obs
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.cell = int(self.np_random.integers(self.length))
+        return self._obs(), {"pose": np.array([self.cell, 0.0, 0.0])}
+
+    def step(self, action):
+        collision = action == STRAIGHT and self.cell == self.length - 1
+        if action == STRAIGHT and not collision:
+            self.cell += 1
+        reward = -1.0 if collision else (1.0 if action == STRAIGHT else 0.5)
+        info = {"pose": np.array([self.cell, 0.0, 0.0]), "collision": bool(collision),
+                "goal_reached": False}
+        return self._obs(), reward, bool(collision), False, info
+
+
+def corridor_classify(length: int):
+    return lambda obs: round(float(obs[0]) * (length - 1))
+
+
+# ---------------------------------------------------------------------- learning rules
+
+
+def test_competence_equals_observed_transition_frequencies():
+    rng = np.random.default_rng(3)
+    arch = SensorimotorArchitecture(4, random_state=0)
+    targets = rng.choice(4, size=500, p=[0.6, 0.3, 0.1, 0.0])
+    arch.learn_batch(np.zeros(500, int), np.full(500, STRAIGHT), targets, np.ones(500))
+    expected = np.bincount(targets, minlength=4) / 500
+    np.testing.assert_allclose(arch.competence_[0, STRAIGHT], expected, atol=1e-12)
+    assert arch.competence_[0, STRAIGHT].sum() == pytest.approx(1.0)
+    assert arch.visits_[0, STRAIGHT] == 500
+    # Commands never tried predict nothing.
+    assert np.all(arch.competence_[0, LEFT] == 0.0)
+
+
+def test_evaluation_is_running_mean_per_transition():
+    arch = SensorimotorArchitecture(3, random_state=0)
+    for r in (1.0, 0.5, -1.0, 0.5):
+        arch.learn(0, RIGHT, 2, r)
+    arch.learn(0, RIGHT, 1, 0.2)
+    assert arch.evaluation_[0, RIGHT, 2] == pytest.approx(0.25)
+    assert arch.evaluation_[0, RIGHT, 1] == pytest.approx(0.2)
+    assert arch.action_values(0)[RIGHT] == pytest.approx(0.8 * 0.25 + 0.2 * 0.2)
+
+
+def test_eta_min_forgets_but_keeps_a_probability_vector():
+    arch = SensorimotorArchitecture(2, eta_min=0.1, random_state=0)
+    for _ in range(50):
+        arch.learn(0, STRAIGHT, 0, 1.0)
+    for _ in range(50):
+        arch.learn(0, STRAIGHT, 1, 1.0)
+    row = arch.competence_[0, STRAIGHT]
+    assert row.sum() == pytest.approx(1.0)
+    # Sample averages would give 0.5/0.5; forgetting tracks the recent target.
+    assert row[1] > 0.99
+
+
+def test_always_colliding_command_ends_with_the_lowest_value():
+    """A random walk in which 'right' always collides and the others are safe."""
+    rng = np.random.default_rng(11)
+    n, n_states = 3000, 5
+    situations = rng.integers(n_states, size=n)
+    commands = rng.integers(3, size=n)
+    next_situations = rng.integers(n_states, size=n)
+    collide = commands == RIGHT
+    rewards = np.where(collide, -1.0, np.where(commands == STRAIGHT, 1.0, 0.5))
+    arch = SensorimotorArchitecture(n_states, random_state=0)
+    arch.learn_batch(situations, commands, next_situations, rewards, terminals=collide)
+    for depth in (1, 3):
+        q = arch.q_values(depth)
+        assert np.all(q.argmin(axis=1) == RIGHT)
+        assert np.all(q.argmax(axis=1) == STRAIGHT)
+    assert np.allclose(arch.termination_[:, RIGHT][arch.transition_counts_[:, RIGHT] > 0], 1.0)
+
+
+def test_untried_commands_are_valued_at_untried_value_per_step():
+    arch = SensorimotorArchitecture(2, discount=0.5, untried_value=0.2, random_state=0)
+    arch.learn(0, STRAIGHT, 1, 1.0)
+    assert arch.action_values(0, 1)[LEFT] == pytest.approx(0.2)
+    assert arch.action_values(0, 3)[LEFT] == pytest.approx(0.2 * (1 + 0.5 + 0.25))
+    # Straight leads to assembly 1 where nothing was tried: 1 + 0.5 * (0.2 * 1.5) at depth 3.
+    assert arch.action_values(0, 3)[STRAIGHT] == pytest.approx(1.0 + 0.5 * 0.2 * 1.5)
+
+
+# ---------------------------------------------------------------------- selection
+
+
+def test_exploration_equalises_visits():
+    arch = SensorimotorArchitecture(2, random_state=5)
+    for _ in range(31):
+        a = arch.select_exploration(0)
+        arch.learn(0, a, 1, 1.0)
+        assert arch.visits_[0].max() - arch.visits_[0].min() <= 1
+    assert sorted(arch.visits_[0]) == [10, 10, 11]
+
+
+def test_reactive_depth_one_is_argmax_of_expected_evaluation():
+    arch = SensorimotorArchitecture(3, random_state=0)
+    arch.learn_batch([0, 0, 0, 0], [STRAIGHT, STRAIGHT, LEFT, RIGHT], [1, 2, 1, 2],
+                     [1.0, -1.0, 0.5, 0.4])
+    np.testing.assert_allclose(arch.action_values(0, 1), [0.5, 0.0, 0.4])
+    assert arch.select_reactive(0, depth=1) == LEFT
+
+
+def trap_architecture() -> SensorimotorArchitecture:
+    """Straight from 0 earns 1.0 but enters 1, where every command collides; left earns 0.5
+    and enters 2, free space where straight keeps earning 1.0."""
+    arch = SensorimotorArchitecture(4, discount=0.9, random_state=0)
+    arch.learn(0, STRAIGHT, 1, 1.0)
+    arch.learn(0, LEFT, 2, 0.5)
+    arch.learn(0, RIGHT, 2, 0.4)
+    for a in (LEFT, STRAIGHT, RIGHT):
+        arch.learn(1, a, 3, -1.0, terminal=True)
+        arch.learn(2, a, 2, 1.0 if a == STRAIGHT else 0.5)
+        arch.learn(3, a, 3, 0.5)
+    return arch
+
+
+def test_anticipation_avoids_a_trap_that_depth_one_walks_into():
+    arch = trap_architecture()
+    assert arch.select_reactive(0, depth=1) == STRAIGHT
+    assert arch.select_reactive(0, depth=2) == LEFT
+    assert arch.select_reactive(0, depth=4) == LEFT
+    q2 = arch.action_values(0, 2)
+    assert q2[STRAIGHT] == pytest.approx(1.0 + 0.9 * -1.0)  # every way out of 1 collides
+    assert q2[LEFT] == pytest.approx(0.5 + 0.9 * 1.0)
+
+
+def test_terminal_flag_stops_cumulation_after_a_collision():
+    arch = trap_architecture()
+    plain = SensorimotorArchitecture.from_arrays(
+        {**arch.to_arrays(), "termination": np.zeros_like(arch.termination_)})
+    # Without the flag the sequence would continue from 3 (0.5 per step) after the collision.
+    assert plain.action_values(1, 2)[STRAIGHT] == pytest.approx(-1.0 + 0.9 * 0.5)
+    assert arch.action_values(1, 2)[STRAIGHT] == pytest.approx(-1.0)
+
+
+def test_same_seed_same_choices_and_different_seed_different_ties():
+    def choices(seed):
+        arch = SensorimotorArchitecture(3, random_state=seed)
+        return [arch.select_reactive(i % 3, depth=2) for i in range(60)]
+
+    assert choices(7) == choices(7)
+    assert choices(7) != choices(8)
+
+
+def test_round_trip_through_arrays():
+    arch = trap_architecture()
+    copy = SensorimotorArchitecture.from_arrays(arch.to_arrays(), random_state=1)
+    for depth in (1, 2, 5):
+        np.testing.assert_array_equal(copy.q_values(depth), arch.q_values(depth))
+    np.testing.assert_array_equal(copy.visits_, arch.visits_)
+    assert copy.discount == arch.discount
+
+
+def test_invalid_arguments_are_rejected():
+    arch = SensorimotorArchitecture(2)
+    with pytest.raises(ValueError):
+        arch.q_values(0)
+    with pytest.raises(ValueError):
+        arch.select(0, "greedy")
+    with pytest.raises(ValueError):
+        arch.learn_batch([0, 1], [0], [1, 1], [1.0, 1.0])
+
+
+# ---------------------------------------------------------------------- online training
+
+
+def test_train_online_exploration_learns_every_step_and_resets_on_collision():
+    length = 5
+    env = CorridorEnv(length)
+    arch = SensorimotorArchitecture(length, random_state=0)
+    out = train_online(arch, env, corridor_classify(length), 300, "exploration", seed=4)
+    assert out["command"].shape == (300,) and out["pose"].shape == (300, 3)
+    assert arch.visits_.sum() == 300
+    # Every collision was an episode end, and a reset followed it.
+    assert np.all(out["episode_end"][out["collision"]])
+    ends = np.flatnonzero(out["episode_end"][:-1])
+    assert ends.size > 0
+    # Exploration equalises visits within each situation visited often.
+    busy = arch.visits_.sum(axis=1) >= 9
+    spread = arch.visits_[busy].max(axis=1) - arch.visits_[busy].min(axis=1)
+    assert np.all(spread <= 1)
+    # The wall command ends up worst at the wall.
+    assert arch.q_values(1)[length - 1].argmin() == STRAIGHT
+
+
+def test_train_online_is_deterministic_given_seeds():
+    def run():
+        arch = SensorimotorArchitecture(5, random_state=2)
+        out = train_online(arch, CorridorEnv(5), corridor_classify(5), 120, "reactive", seed=9,
+                           depth=2)
+        return out, arch
+
+    (a, arch_a), (b, arch_b) = run(), run()
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+    np.testing.assert_array_equal(arch_a.competence_, arch_b.competence_)
+
+
+def test_train_online_reports_progress():
+    class Recorder:
+        def __init__(self):
+            self.done, self.closed = [], False
+
+        def update(self, done):
+            self.done.append(done)
+
+        def close(self):
+            self.closed = True
+
+    progress = Recorder()
+    arch = SensorimotorArchitecture(5, random_state=0)
+    train_online(arch, CorridorEnv(5), corridor_classify(5), 10, "exploration", 0,
+                 progress=progress)
+    assert progress.done[-1] == 10 and progress.closed
+
+
+def test_classifier_from_gas_uses_predict_on_one_row():
+    class Nearest:
+        prototypes = np.array([[0.0] * 8, [1.0] * 8])
+
+        def predict(self, X):
+            return np.argmin(((X[:, None, :] - self.prototypes) ** 2).sum(-1), axis=1)
+
+    classify = classifier_from_gas(Nearest())
+    assert classify(np.full(8, 0.9, np.float32)) == 1
+    assert classify(np.zeros(8, np.float32)) == 0
