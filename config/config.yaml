@@ -76,3 +76,14 @@ trials:
     per_side: 20
     position_std: 0.02       # m
     heading_std_deg: 5.0
+
+magnification:               # the theory check on inputs of known density (no robot data)
+  n_units: 30
+  steps: 200000
+  replicates: 3              # seeds per case, for the spread
+  cases:                     # input dimension and control exponent m (0 = plain NG)
+    - {dim: 1, m: 0.0}
+    - {dim: 1, m: 1.0}
+    - {dim: 1, m: 2.0}
+    - {dim: 2, m: 0.0}
+    - {dim: 2, m: 1.0}

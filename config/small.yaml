@@ -21,3 +21,7 @@ trials:
   max_steps: 80
   jitter:
     per_side: 3
+
+magnification:
+  steps: 50000
+  replicates: 1

@@ -1,0 +1,6 @@
+# Picked up automatically by `snakemake` (profiles/default/ next to the Snakefile).
+# An interrupted run (Ctrl-C, SIGTERM) leaves no partial outputs (every file is written
+# atomically), and its jobs are rerun on the next start without --rerun-incomplete by hand.
+rerun-incomplete: true
+show-failed-logs: true
+printshellcmds: false

@@ -1,0 +1,114 @@
+"""The entropy tables: the paper's Table 1, regenerated over seeds.
+
+Winner probabilities are the relative winner counts of each trained net on all sensory vectors
+of its seed's random walk (the set the net was trained on, see the ``train_gas`` stage).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+
+def counts_entropy(winner_counts: np.ndarray) -> float:
+    """Entropy (nats) of the winner distribution given by ``winner_counts``."""
+    counts = np.asarray(winner_counts, dtype=float)
+    if counts.ndim != 1 or counts.sum() <= 0 or np.any(counts < 0):
+        raise ValueError("winner_counts must be a 1-D array of non-negative counts, not all zero")
+    p = counts[counts > 0] / counts.sum()
+    return float(-(p * np.log(p)).sum())
+
+
+ENTROPY_BY_SEED_COLUMNS = ["seed", "net", "n_units", "steps", "magnification_control", "m",
+                           "d_gp", "entropy", "h_max"]
+
+
+def entropy_by_seed(records: Iterable[Mapping[str, Any]]) -> pd.DataFrame:
+    """One row per seed and net.
+
+    Each record holds ``seed``, ``net``, ``magnification_control`` and the arrays of the net's
+    ``gas_{net}.npz`` (``winner_counts``, ``m``, ``d_eff``, ``n_units``, ``steps``).
+    """
+    rows = []
+    for record in records:
+        n_units = int(record["n_units"])
+        rows.append({
+            "seed": int(record["seed"]),
+            "net": str(record["net"]),
+            "n_units": n_units,
+            "steps": int(record["steps"]),
+            "magnification_control": bool(record["magnification_control"]),
+            "m": float(record["m"]),
+            "d_gp": float(record["d_eff"]),
+            "entropy": counts_entropy(record["winner_counts"]),
+            "h_max": float(np.log(n_units)),
+        })
+    frame = pd.DataFrame(rows, columns=ENTROPY_BY_SEED_COLUMNS)
+    return frame.sort_values(["net", "seed"], kind="stable").reset_index(drop=True)
+
+
+def _summary(frame: pd.DataFrame) -> dict[str, Any]:
+    entropy = frame["entropy"]
+    return {"mean": entropy.mean(), "sd": entropy.std(ddof=1) if len(entropy) > 1 else np.nan,
+            "min": entropy.min(), "max": entropy.max()}
+
+
+def _paper_value(paper: pd.DataFrame, n_units: int, steps: int, column: str) -> float:
+    match = paper[(paper["n_units"] == n_units) & (paper["steps"] == steps)]
+    return float(match[column].iloc[0]) if len(match) else np.nan
+
+
+def _plain_partner(plain: pd.DataFrame, n_units: int, steps: int) -> str:
+    """The plain net a controlled one is compared with: same size, the nearest steps."""
+    same_size = plain[plain["n_units"] == n_units]
+    if same_size.empty:
+        return ""
+    distance = (same_size["steps"] - steps).abs()
+    return str(same_size.loc[distance.idxmin(), "net"])
+
+
+def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
+    """Table 1: one row per controlled net, beside the plain net of the same size.
+
+    Columns: neurons and steps; the plain net of equal neurons and steps and its entropy (mean
+    and sd over seeds; empty, as in the paper, when no plain net has these steps); the
+    controlled net's entropy (mean, sd, min, max); H_max = ln N; the paper's values for the same
+    neurons and steps; and, against the plain net of equal size with the nearest steps
+    (``compared_with``), the number of seeds in which the controlled entropy is the higher.
+    """
+    rows = []
+    controlled = by_seed[by_seed["magnification_control"]]
+    plain = by_seed[~by_seed["magnification_control"]]
+    for (net, n_units, steps), group in controlled.groupby(["net", "n_units", "steps"],
+                                                           sort=False):
+        partner_net = _plain_partner(plain, n_units, steps)
+        partner = plain[plain["net"] == partner_net]
+        same_steps = partner[partner["steps"] == steps]
+        ng = _summary(same_steps) if len(same_steps) else {}
+        mc = _summary(group)
+        paired = group.merge(partner, on="seed", suffixes=("_mc", "_ng"))
+        rows.append({
+            "n_units": n_units,
+            "steps": steps,
+            "net_ng": partner_net if len(same_steps) else "",
+            "entropy_ng_mean": ng.get("mean", np.nan),
+            "entropy_ng_sd": ng.get("sd", np.nan),
+            "net_controlled": net,
+            "m_mean": group["m"].mean(),
+            "entropy_controlled_mean": mc["mean"],
+            "entropy_controlled_sd": mc["sd"],
+            "entropy_controlled_min": mc["min"],
+            "entropy_controlled_max": mc["max"],
+            "h_max": float(np.log(n_units)),
+            "paper_entropy_ng": _paper_value(paper, n_units, steps, "entropy_ng"),
+            "paper_entropy_controlled": _paper_value(paper, n_units, steps,
+                                                     "entropy_controlled"),
+            "n_seeds": len(group),
+            "compared_with": partner_net,
+            "seeds_controlled_above": int((paired["entropy_mc"] > paired["entropy_ng"]).sum()),
+        })
+    return pd.DataFrame(rows).sort_values(["n_units", "steps", "net_controlled"],
+                                          kind="stable").reset_index(drop=True)

@@ -1,0 +1,42 @@
+# The world: a Khepera driven by random motor commands records what its camera sees.
+
+
+rule collect:
+    input:
+        scenario=config["scenario"],
+        code=code("mcng.collect"),
+    output:
+        RANDOM_WALK,
+    params:
+        world=world_params(),
+        transitions=config["collect"]["transitions"],
+    log:
+        "logs/collect/seed{seed}.log",
+    benchmark:
+        "logs/benchmarks/collect/seed{seed}.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../scripts/collect.py"
+
+
+rule world_figures:
+    input:
+        scenario=config["scenario"],
+        code=code("mcng.figures.world"),
+    output:
+        scenario="reports/figures/scenario.png",
+        camera="reports/figures/camera_pipeline.png",
+    params:
+        world=world_params(),
+        seed=FIGURE_SEED,
+    log:
+        "logs/world_figures.log",
+    benchmark:
+        "logs/benchmarks/world_figures.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/world_figures.py"

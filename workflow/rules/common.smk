@@ -1,0 +1,55 @@
+# Configuration checks and helpers shared by every stage.
+import os
+import sys
+
+sys.path.insert(0, os.path.join(workflow.basedir, "src"))
+
+from snakemake.exceptions import WorkflowError
+
+from mcng.config import ConfigError, net_settings, validate_config
+from mcng.sources import module_sources
+
+try:
+    validate_config(config, os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml"))
+except ConfigError as error:
+    # Refuse before any job is planned, so nothing already computed is touched.
+    raise WorkflowError(str(error)) from None
+
+SEEDS = [int(seed) for seed in config["seeds"]]
+NETS = list(config["nets"])
+FIGURE_SEED = SEEDS[0]
+
+
+wildcard_constraints:
+    seed=r"\d+",
+    net="|".join(NETS),
+
+
+def code(*modules):
+    """The library files the given mcng modules run (so code edits rerun the stage)."""
+    files = {os.path.relpath(path) for module in modules for path in module_sources(module)}
+    return sorted(files)
+
+
+def world_params():
+    """The simulator's settings, as plain values (params: trigger reruns when they change)."""
+    return {key: config[key] for key in ("robot", "camera", "reward")}
+
+
+def net_params(wildcards):
+    return net_settings(config, wildcards.net)
+
+
+def dimension_input(wildcards):
+    """Only controlled nets read d_GP, so the dimension stage does not rerun the plain NG."""
+    settings = net_settings(config, wildcards.net)
+    if settings["magnification_control"]:
+        return f"data/interim/seed{wildcards.seed}/dimension.json"
+    return []
+
+
+RANDOM_WALK = "data/raw/seed{seed}/random_walk.npz"
+DIMENSION = "data/interim/seed{seed}/dimension.json"
+GAS = "data/interim/seed{seed}/gas_{net}.npz"
+SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
+TRIALS = "data/processed/seed{seed}/trials_{net}.csv"

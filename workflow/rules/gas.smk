@@ -1,0 +1,21 @@
+# The three clusterers: a Neural Gas and two magnification-controlled ones.
+
+
+rule train_gas:
+    input:
+        walk=RANDOM_WALK,
+        dimension=dimension_input,
+        code=code("mcng.gas"),
+    output:
+        GAS,
+    params:
+        settings=net_params,
+    log:
+        "logs/train_gas/seed{seed}/{net}.log",
+    benchmark:
+        "logs/benchmarks/train_gas/seed{seed}/{net}.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../scripts/train_gas.py"

@@ -1,0 +1,116 @@
+# Tables, figures and the self-contained HTML report.
+
+
+rule magnification_check:
+    input:
+        code=code("mcng.magnification", "mcng.figures.gas"),
+    output:
+        table="reports/tables/magnification.csv",
+        figure="reports/figures/magnification.png",
+    params:
+        settings=config["magnification"],
+        gas={key: config["gas"][key] for key in ("lambda_initial", "lambda_final",
+                                                 "eps_initial", "eps_final", "eps_max")},
+    log:
+        "logs/magnification_check.log",
+    benchmark:
+        "logs/benchmarks/magnification_check.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../scripts/magnification_check.py"
+
+
+rule entropy_table:
+    input:
+        gases=expand(GAS, seed=SEEDS, net=NETS),
+        paper="data/paper/table1.csv",
+        code=code("mcng.tables"),
+    output:
+        table="reports/tables/entropy.csv",
+        by_seed="reports/tables/entropy_by_seed.csv",
+    params:
+        seeds=SEEDS,
+        nets={net: config["nets"][net]["magnification_control"] for net in NETS},
+    log:
+        "logs/entropy_table.log",
+    script:
+        "../scripts/entropy_table.py"
+
+
+rule gas_figures:
+    input:
+        gases=expand(GAS, seed=FIGURE_SEED, net=NETS),
+        by_seed="reports/tables/entropy_by_seed.csv",
+        scenario=config["scenario"],
+        code=code("mcng.figures.gas", "mcng.figures.world"),
+    output:
+        prototypes="reports/figures/prototypes.png",
+        entropy="reports/figures/entropy_traces.png",
+    params:
+        nets=NETS,
+        seed=FIGURE_SEED,
+        fields=config["camera"]["receptive_fields"],
+    log:
+        "logs/gas_figures.log",
+    script:
+        "../scripts/gas_figures.py"
+
+
+rule behaviour_table:
+    input:
+        trials=expand(TRIALS, seed=SEEDS, net=NETS),
+        claims="data/paper/behaviour_claims.yaml",
+        code=code("mcng.behaviour", "mcng.trials"),
+    output:
+        metrics="reports/tables/trial_metrics.csv",
+        table="reports/tables/behaviour.csv",
+        claims="reports/tables/claims.csv",
+    params:
+        seeds=SEEDS,
+        nets=NETS,
+    log:
+        "logs/behaviour_table.log",
+    script:
+        "../scripts/behaviour_table.py"
+
+
+rule behaviour_figures:
+    input:
+        trials=expand(TRIALS, seed=FIGURE_SEED, net=NETS),
+        table="reports/tables/behaviour.csv",
+        scenario=config["scenario"],
+        code=code("mcng.figures.behaviour", "mcng.figures.world"),
+    output:
+        trials="reports/figures/trials.png",
+        stats="reports/figures/behaviour_stats.png",
+    params:
+        nets=NETS,
+        seed=FIGURE_SEED,
+    log:
+        "logs/behaviour_figures.log",
+    script:
+        "../scripts/behaviour_figures.py"
+
+
+rule report:
+    input:
+        tables=multiext("reports/tables/", "entropy.csv", "entropy_by_seed.csv",
+                        "magnification.csv", "behaviour.csv", "claims.csv"),
+        dimensions=expand(DIMENSION, seed=SEEDS),
+        figures=multiext("reports/figures/", "scenario.png", "camera_pipeline.png",
+                         "prototypes.png", "entropy_traces.png", "magnification.png",
+                         "trials.png", "behaviour_stats.png"),
+        correlation_sum=f"reports/figures/seed{FIGURE_SEED}/correlation_sum.png",
+        code=code("mcng.report"),
+    output:
+        "reports/report.html",
+    params:
+        config=config,
+        seed=FIGURE_SEED,
+        benchmarks="logs/benchmarks",
+    log:
+        "logs/report.log",
+    script:
+        "../scripts/report.py"

@@ -1,0 +1,23 @@
+# Competence and evaluation weights: the random transitions, then online steps in the simulator.
+
+
+rule train_sensorimotor:
+    input:
+        walk=RANDOM_WALK,
+        gas=GAS,
+        scenario=config["scenario"],
+        code=code("mcng.sensorimotor", "mcng.env", "mcng.gas"),
+    output:
+        SENSORIMOTOR,
+    params:
+        world=world_params(),
+        settings=config["sensorimotor"],
+    log:
+        "logs/train_sensorimotor/seed{seed}/{net}.log",
+    benchmark:
+        "logs/benchmarks/train_sensorimotor/seed{seed}/{net}.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../scripts/train_sensorimotor.py"

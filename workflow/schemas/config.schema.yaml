@@ -1,0 +1,166 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: mcng pipeline configuration
+description: >
+  The configuration of the mcng replication (config/config.yaml and overlays such as
+  config/small.yaml). Every key is required and no other key is allowed, so a typo fails at
+  once with the name of the key.
+type: object
+additionalProperties: false
+required: [seeds, scenario, robot, camera, reward, collect, dimension, gas, nets, sensorimotor, trials,
+           magnification]
+
+$defs:
+  positive_number: {type: number, exclusiveMinimum: 0}
+  rate: {type: number, exclusiveMinimum: 0, maximum: 1}
+
+properties:
+  seeds:
+    description: independent replications; each is a wildcard value in the paths
+    type: array
+    minItems: 1
+    uniqueItems: true
+    items: {type: integer, minimum: 0, maximum: 4294967295}
+
+  scenario:
+    description: path of the scenario YAML, relative to the working directory
+    type: string
+    minLength: 1
+
+  robot:
+    type: object
+    additionalProperties: false
+    required: [body_diameter, wheel_base, turn_deg, step_length]
+    properties:
+      body_diameter: {type: number, minimum: 0.01, maximum: 0.5}
+      wheel_base: {type: number, minimum: 0.01, maximum: 0.5}
+      turn_deg: {type: number, exclusiveMinimum: 0, maximum: 90}
+      step_length: {type: number, exclusiveMinimum: 0, maximum: 0.2}
+
+  camera:
+    type: object
+    additionalProperties: false
+    required: [image_size, n_azimuth, n_radius, height, elevation_min_deg, elevation_max_deg,
+               max_range, noise_std, lighting_jitter, receptive_fields]
+    properties:
+      image_size: {type: integer, minimum: 16, maximum: 1024}
+      n_azimuth: {type: integer, minimum: 16, maximum: 3600}
+      n_radius: {type: integer, minimum: 4, maximum: 512}
+      height: {type: number, exclusiveMinimum: 0, maximum: 1}
+      elevation_min_deg: {type: number, minimum: -89, maximum: 0}
+      elevation_max_deg: {type: number, minimum: 0, maximum: 89}
+      max_range: {type: number, exclusiveMinimum: 0, maximum: 10}
+      noise_std: {type: number, minimum: 0, maximum: 64}
+      lighting_jitter: {type: number, minimum: 0, maximum: 0.9}
+      receptive_fields:
+        type: array
+        minItems: 8
+        maxItems: 8
+        items:
+          type: object
+          additionalProperties: false
+          required: [azimuth_deg, width_deg]
+          properties:
+            azimuth_deg: {type: number, minimum: -180, maximum: 180}
+            width_deg: {type: number, exclusiveMinimum: 0, maximum: 360}
+
+  reward:
+    type: object
+    additionalProperties: false
+    required: [straight, turn, collision]
+    properties:
+      straight: {type: number}
+      turn: {type: number}
+      collision: {type: number, exclusiveMaximum: 0}
+
+  collect:
+    type: object
+    additionalProperties: false
+    required: [transitions]
+    properties:
+      transitions: {type: integer, minimum: 100, maximum: 10000000}
+
+  dimension:
+    type: object
+    additionalProperties: false
+    required: [max_points, n_radii, theiler_window]
+    properties:
+      max_points: {type: integer, minimum: 100, maximum: 50000}
+      n_radii: {type: integer, minimum: 8, maximum: 500}
+      theiler_window: {type: integer, minimum: 0}
+
+  gas:
+    type: object
+    additionalProperties: false
+    required: [lambda_initial, lambda_final, eps_initial, eps_final, eps_max, entropy_checkpoints]
+    properties: &gas_settings
+      lambda_initial: {$ref: "#/$defs/positive_number", description: initial neighbourhood range}
+      lambda_final: {$ref: "#/$defs/positive_number", description: final neighbourhood range}
+      eps_initial: {$ref: "#/$defs/rate", description: initial learning rate}
+      eps_final: {$ref: "#/$defs/rate", description: final learning rate}
+      eps_max: {$ref: "#/$defs/rate", description: upper bound of the controlled learning rate}
+      entropy_checkpoints: {type: integer, minimum: 0, maximum: 10000}
+
+  nets:
+    description: the clusterers; names become the {net} wildcard
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [n_units, steps, magnification_control]
+      properties:
+        <<: *gas_settings
+        n_units: {type: integer, minimum: 2, maximum: 1000}
+        steps: {type: integer, minimum: 1, maximum: 100000000}
+        magnification_control: {type: boolean}
+        m:
+          description: explicit control exponent; default 2 / d_GP when control is on
+          type: number
+          exclusiveMinimum: -1
+          maximum: 10
+
+  sensorimotor:
+    type: object
+    additionalProperties: false
+    required: [online_steps, policy, depth, discount]
+    properties:
+      online_steps: {type: integer, minimum: 0, maximum: 10000000}
+      policy: {enum: [exploration, reactive]}
+      depth: {type: integer, minimum: 1, maximum: 10}
+      discount: {type: number, exclusiveMinimum: 0, maximum: 1}
+
+  trials:
+    type: object
+    additionalProperties: false
+    required: [max_steps, jitter]
+    properties:
+      max_steps: {type: integer, minimum: 1, maximum: 100000}
+      jitter:
+        type: object
+        additionalProperties: false
+        required: [per_side, position_std, heading_std_deg]
+        properties:
+          per_side: {type: integer, minimum: 0, maximum: 10000}
+          position_std: {type: number, minimum: 0, maximum: 0.2}
+          heading_std_deg: {type: number, minimum: 0, maximum: 90}
+
+  magnification:
+    description: the check of the magnification theory on inputs of known density
+    type: object
+    additionalProperties: false
+    required: [n_units, steps, replicates, cases]
+    properties:
+      n_units: {type: integer, minimum: 5, maximum: 1000}
+      steps: {type: integer, minimum: 1000, maximum: 100000000}
+      replicates: {type: integer, minimum: 1, maximum: 100}
+      cases:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [dim, m]
+          properties:
+            dim: {enum: [1, 2]}
+            m: {type: number, exclusiveMinimum: -1, maximum: 10}

@@ -1,0 +1,20 @@
+"""Stage dimension: the Grassberger-Procaccia dimension of one seed's sensory vectors."""
+
+from mcng.dimension import correlation_dimension
+from mcng.figures.dimension import figure_correlation_sum
+from mcng.io import load_npz, save_figure, write_json
+from mcng.seeding import stream_int
+
+seed = int(snakemake.wildcards.seed)
+settings = snakemake.params.settings
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    observations = load_npz(snakemake.input.walk)["observations"]
+    result = correlation_dimension(observations, max_points=settings["max_points"],
+                                   n_radii=settings["n_radii"],
+                                   theiler_window=settings["theiler_window"],
+                                   random_state=stream_int(seed, "dimension"))
+    write_json(snakemake.output.result, result.to_dict())
+    save_figure(snakemake.output.figure,
+                figure_correlation_sum(result, title=f"Sensory vectors, seed {seed}"))
+    log.write(f"d_GP = {result.dimension:.4f} from {result.n_points} points, "
+              f"fit range {result.fit_range}\n")
