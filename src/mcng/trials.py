@@ -1,0 +1,136 @@
+"""Behaviour trials from start poses, and the metrics of one trial.
+
+A trial places the robot at a start (the scenario's left or right start, or any pose), then
+lets the trained architecture choose every command reactively (anticipation depth ``depth``;
+depth 1 is the paper's rule) without learning, until a collision, the goal line at the far
+end, or ``max_steps``.  Like the paper's Figure 3 it records the position and the evaluation
+signal of every step.
+
+Row ``k`` of a trial frame is the node activated at step ``k``: the ``command`` executed in step
+``k`` and the ``assembly`` (situation) it led to, with the pose after the step and the
+evaluation signal it earned.  Row 0 is the start: its pose and assembly, no command, no reward.
+The command of step ``k + 1`` was chosen in the assembly of row ``k``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from mcng.sensorimotor import SensorimotorArchitecture
+
+STRAIGHT = 1
+TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
+                 "goal_reached")
+
+
+def run_trial(
+    env: Any,
+    architecture: SensorimotorArchitecture,
+    classify: Callable[[np.ndarray], int],
+    options: Mapping[str, Any],
+    max_steps: int,
+    depth: int = 1,
+    seed: int | None = None,
+) -> pd.DataFrame:
+    """Run one trial from ``env.reset(seed=seed, options=options)``; one row per step.
+
+    The trial ends at the first step that collides, reaches the goal, or that the environment
+    terminates or truncates, or after ``max_steps`` commands -- whichever comes first.
+    """
+    observation, info = env.reset(seed=seed, options=dict(options))
+    assembly = classify(observation)
+    rows = [_row(0, _start_pose(info, options), None, assembly, np.nan, False, False)]
+    for step in range(1, max_steps + 1):
+        command = architecture.select_reactive(assembly, depth)
+        observation, reward, terminated, truncated, info = env.step(command)
+        assembly = classify(observation)
+        collision = bool(info.get("collision", False))
+        goal = bool(info.get("goal_reached", False))
+        rows.append(_row(step, info["pose"], command, assembly, float(reward), collision, goal))
+        if collision or goal or terminated or truncated:
+            break
+    return _frame(rows)
+
+
+def _start_pose(info: Mapping[str, Any], options: Mapping[str, Any]) -> Sequence[float]:
+    # The reset info should carry the pose; a pose given in the options is the fallback.
+    if "pose" in info:
+        return info["pose"]
+    return options.get("pose", (np.nan, np.nan, np.nan))
+
+
+def _row(step: int, pose: Sequence[float], command: int | None, assembly: int, reward: float,
+         collision: bool, goal: bool) -> dict[str, Any]:
+    x, y, heading = (float(v) for v in pose)
+    return {"step": step, "x": x, "y": y, "heading": heading, "command": command,
+            "assembly": int(assembly), "reward": reward, "collision": collision,
+            "goal_reached": goal}
+
+
+def _frame(rows: list[dict[str, Any]]) -> pd.DataFrame:
+    frame = pd.DataFrame(rows, columns=list(TRIAL_COLUMNS))
+    # Nullable integers: step 0 has no command.
+    frame["command"] = frame["command"].astype("Int64")
+    return frame.astype({"step": np.int64, "assembly": np.int64, "collision": bool,
+                         "goal_reached": bool})
+
+
+def jittered_starts(
+    scenario_start_pose: Sequence[float],
+    n: int,
+    position_std: float,
+    heading_std_deg: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """``n`` start poses (x, y, heading), shape (n, 3): the nominal pose plus Gaussian noise.
+
+    Position noise has standard deviation ``position_std`` (m) per axis, heading noise
+    ``heading_std_deg`` (degrees); headings are wrapped to [-pi, pi).
+    """
+    nominal = np.asarray(scenario_start_pose, dtype=float)
+    if nominal.shape != (3,):
+        raise ValueError("scenario_start_pose must be (x, y, heading)")
+    noise = rng.normal(size=(n, 3)) * np.array(
+        [position_std, position_std, np.deg2rad(heading_std_deg)])
+    poses = nominal + noise
+    poses[:, 2] = _wrap(poses[:, 2])
+    return poses
+
+
+def _wrap(angle: np.ndarray) -> np.ndarray:
+    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
+def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
+    """Summary of one trial.
+
+    * ``collided``, ``reached_goal`` -- how it ended;
+    * ``steps`` -- commands executed;
+    * ``first_avoidance_step`` -- 1-based step of the first non-straight command, NaN if none;
+    * ``n_turns`` -- non-straight commands;
+    * ``path_length`` -- metres travelled (sum of the step displacements);
+    * ``curvature`` -- mean absolute heading change per metre travelled,
+      ``sum |wrap(delta heading)| / path_length`` in rad/m (NaN if the robot never moved);
+    * ``cumulative_evaluation`` -- sum of the evaluation signal.
+    """
+    moves = trial_frame.iloc[1:]
+    commands = moves["command"].to_numpy(dtype=float, na_value=np.nan)
+    turning = commands != STRAIGHT
+    first_turn = moves["step"].to_numpy()[turning]
+    xy = trial_frame[["x", "y"]].to_numpy(dtype=float)
+    path_length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
+    heading_change = float(np.abs(_wrap(np.diff(trial_frame["heading"].to_numpy(float)))).sum())
+    return {
+        "collided": bool(trial_frame["collision"].any()),
+        "reached_goal": bool(trial_frame["goal_reached"].any()),
+        "steps": len(moves),
+        "first_avoidance_step": float(first_turn[0]) if first_turn.size else np.nan,
+        "n_turns": int(turning.sum()),
+        "path_length": path_length,
+        "curvature": heading_change / path_length if path_length > 0 else np.nan,
+        "cumulative_evaluation": float(np.nansum(moves["reward"].to_numpy(float))),
+    }
