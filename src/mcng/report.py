@@ -1,0 +1,330 @@
+"""The replication report: one self-contained HTML page.
+
+Figures are embedded as base64 PNG data URIs and the style sheet is inline, so the page makes
+no request outside itself and looks the same opened from disk or served.  Every table on the
+page is the verbatim content of one CSV file under ``reports/tables/`` (its ``data-source``
+attribute names the file), so the page and the tables cannot disagree.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import io
+import platform
+import subprocess
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+PACKAGES = ("numpy", "scipy", "pymunk", "opencv-python-headless", "pandas", "matplotlib",
+            "numba", "gymnasium", "snakemake", "mcng")
+
+STYLE = """
+body { font-family: system-ui, -apple-system, "Segoe UI", sans-serif; margin: 0 auto;
+       max-width: 1150px; padding: 1.5em; color: #222; line-height: 1.45; }
+h1 { font-size: 1.6em; margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc;
+     margin-top: 2em; } h3 { margin-top: 1.4em; }
+table { border-collapse: collapse; margin: 0.6em 0 1.2em; font-size: 0.82em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: right; }
+th { background: #f2f2f2; } td.text { text-align: left; }
+.table-wrap { overflow-x: auto; }
+figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
+figcaption { font-size: 0.88em; color: #555; }
+.verdict { font-weight: 600; white-space: nowrap; }
+.supported { color: #1a7f37; } .not-supported { color: #b3261e; } .undecided { color: #8a6d00; }
+pre { background: #f7f7f7; padding: 0.8em; overflow-x: auto; font-size: 0.8em; }
+.caption { color: #555; font-size: 0.9em; }
+"""
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One of the paper's claims with the replication's verdict and the numbers behind it."""
+
+    claim: str
+    verdict: str
+    evidence: str
+
+
+@dataclass
+class ReportInputs:
+    """Everything the report shows, as paths and plain values."""
+
+    tables: Mapping[str, Path]
+    figures: Mapping[str, Path]
+    dimensions: Sequence[Mapping[str, Any]]
+    seeds: Sequence[int]
+    figure_seed: int
+    config: Mapping[str, Any]
+    benchmarks: Path | None = None
+    repository: Path | None = None
+    extra_claims: list[Claim] = field(default_factory=list)
+
+
+def image_data_uri(path: Path) -> str:
+    """The PNG at ``path`` as a ``data:`` URI."""
+    return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
+
+
+def csv_table_html(path: Path, caption: str = "") -> str:
+    """The CSV file at ``path`` as an HTML table whose cells are the file's own strings."""
+    with open(path, encoding="utf-8", newline="") as handle:
+        rows = list(csv.reader(handle))
+    header, body = rows[0], rows[1:]
+    head = "".join(f"<th>{html.escape(name)}</th>" for name in header)
+    lines = []
+    for row in body:
+        cells = []
+        for value in row:
+            numeric = _is_number(value)
+            css = "" if numeric or value == "" else ' class="text"'
+            cells.append(f"<td{css}>{html.escape(value)}</td>")
+        lines.append("<tr>" + "".join(cells) + "</tr>")
+    cap = f"<caption>{html.escape(caption)}</caption>" if caption else ""
+    return (f'<div class="table-wrap"><table data-source="{html.escape(Path(path).name)}">{cap}'
+            f"<thead><tr>{head}</tr></thead><tbody>{''.join(lines)}</tbody></table></div>")
+
+
+def _is_number(value: str) -> bool:
+    try:
+        float(value)
+    except ValueError:
+        return False
+    return True
+
+
+def figure_html(path: Path, caption: str) -> str:
+    return (f'<figure><img src="{image_data_uri(path)}" alt="{html.escape(caption)}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def verdict_html(verdict: str) -> str:
+    css = {"supported": "supported", "not supported": "not-supported"}.get(verdict, "undecided")
+    return f'<span class="verdict {css}">{html.escape(verdict)}</span>'
+
+
+def entropy_claims(entropy: pd.DataFrame) -> list[Claim]:
+    """Table 1's claims: controlled entropy above the plain NG's and close to H_max."""
+    claims = []
+    for row in entropy.itertuples(index=False):
+        above = int(row.seeds_controlled_above)
+        verdict = ("supported" if above == row.n_seeds else
+                   "not supported" if above == 0 else "partly supported")
+        ng_text = ("" if not row.compared_with else
+                   f" against {row.compared_with}")
+        claims.append(Claim(
+            claim=(f"Magnification control raises the winner entropy ({row.net_controlled}, "
+                   f"{row.n_units} neurons, {row.steps} steps){ng_text}; paper: "
+                   f"{_fmt(row.paper_entropy_controlled)} vs NG {_fmt(row.paper_entropy_ng)}, "
+                   f"H_max {_fmt(row.h_max)}."),
+            verdict=verdict,
+            evidence=(f"higher in {above} of {row.n_seeds} seeds; controlled "
+                      f"{_fmt(row.entropy_controlled_mean)} ± {_fmt(row.entropy_controlled_sd)}"
+                      f" (m = {_fmt(row.m_mean, 3)})"
+                      + (f", NG {_fmt(row.entropy_ng_mean)} ± {_fmt(row.entropy_ng_sd)}"
+                         if row.net_ng else "")),
+        ))
+    return claims
+
+
+# How far a measured exponent may lie from α(m+1) and still support the theory: the width of
+# the acceptance bands the unit tests use for α' = 1 (0.9-1.1).
+MAGNIFICATION_TOLERANCE = 0.1
+
+
+def magnification_claims(magnification: pd.DataFrame) -> list[Claim]:
+    """The theory's claim α' = α(m + 1), checked case by case (±MAGNIFICATION_TOLERANCE)."""
+    claims = []
+    for row in magnification.itertuples(index=False):
+        error = abs(row.alpha_measured - row.alpha_theory)
+        verdict = "supported" if error <= MAGNIFICATION_TOLERANCE else "not supported"
+        claims.append(Claim(
+            claim=f"Magnification exponent α' = α(m+1) in {row.dim}-D with m = {row.m:g}",
+            verdict=verdict,
+            evidence=(f"measured {_fmt(row.alpha_measured, 3)}, theory "
+                      f"{_fmt(row.alpha_theory, 3)}; entropy {_fmt(row.entropy, 4)} of "
+                      f"{_fmt(row.entropy_max, 4)}"),
+        ))
+    return claims
+
+
+def behaviour_claims(claims: pd.DataFrame) -> list[Claim]:
+    """The behavioural claims as judged by :func:`mcng.behaviour.claim_verdicts`."""
+    out = []
+    for row in claims.to_dict("records"):
+        evidence = str(row.get("evidence", ""))
+        test = str(row.get("test", ""))
+        out.append(Claim(claim=str(row.get("claim", row.get("id", ""))),
+                         verdict=str(row["verdict"]),
+                         evidence=f"{evidence} ({test})" if test else evidence))
+    return out
+
+
+def _fmt(value: Any, digits: int = 4) -> str:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    return "n/a" if number != number else f"{number:.{digits}f}"
+
+
+def claims_html(claims: Sequence[Claim]) -> str:
+    rows = "".join(
+        f'<tr><td class="text">{html.escape(c.claim)}</td><td class="text">'
+        f"{verdict_html(c.verdict)}</td><td class=\"text\">{html.escape(c.evidence)}</td></tr>"
+        for c in claims)
+    return ('<div class="table-wrap"><table class="claims"><thead><tr><th>claim</th>'
+            f"<th>verdict</th><th>numbers</th></tr></thead><tbody>{rows}</tbody></table></div>")
+
+
+def benchmark_frame(directory: Path) -> pd.DataFrame:
+    """Run time and peak memory of every job, from the rules' ``benchmark:`` files."""
+    rows = []
+    for path in sorted(Path(directory).rglob("*.tsv")):
+        data = pd.read_csv(path, sep="\t")
+        job = path.relative_to(directory).with_suffix("").as_posix()
+        rows.append({"job": job, "seconds": float(data["s"].iloc[-1]),
+                     "max_rss_mb": float(data["max_rss"].iloc[-1])
+                     if "max_rss" in data else float("nan")})
+    return pd.DataFrame(rows, columns=["job", "seconds", "max_rss_mb"])
+
+
+def code_version(repository: Path | None) -> str:
+    if repository is None:
+        return "unknown"
+    try:
+        described = subprocess.run(["git", "describe", "--always", "--dirty", "--abbrev=12"],
+                                   cwd=repository, capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return "unknown (git not available)"
+    return described.stdout.strip() or "unknown (not a git checkout)"
+
+
+def package_versions() -> dict[str, str]:
+    versions = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "not installed"
+    return versions
+
+
+def _frame_table(frame: pd.DataFrame, css_class: str) -> str:
+    buffer = io.StringIO()
+    frame.to_html(buffer, index=False, classes=css_class, border=0, float_format="%.2f",
+                  na_rep="")
+    return f'<div class="table-wrap">{buffer.getvalue()}</div>'
+
+
+def provenance_html(inputs: ReportInputs) -> str:
+    versions = "".join(f"<tr><td class=\"text\">{html.escape(k)}</td><td class=\"text\">"
+                       f"{html.escape(v)}</td></tr>" for k, v in package_versions().items())
+    parts = [
+        f"<p>Code version: <code>{html.escape(code_version(inputs.repository))}</code>; "
+        f"platform {html.escape(platform.platform())}.</p>",
+        '<h3>Package versions</h3><div class="table-wrap"><table class="versions"><tbody>'
+        f"{versions}</tbody></table></div>",
+    ]
+    if inputs.benchmarks is not None and Path(inputs.benchmarks).is_dir():
+        frame = benchmark_frame(Path(inputs.benchmarks))
+        total = frame["seconds"].sum()
+        parts.append(f"<h3>Stage run times and peak memory</h3><p>{len(frame)} jobs, "
+                     f"{total:.1f} s of job time in all, largest peak memory "
+                     f"{frame['max_rss_mb'].max():.0f} MB (from the rules' benchmark files; "
+                     "jobs that did not rerun in the last run keep their earlier figures).</p>"
+                     + _frame_table(frame, "benchmarks"))
+    config_text = yaml.safe_dump(dict(inputs.config), sort_keys=False, default_flow_style=None)
+    parts.append(f"<h3>Configuration</h3><pre>{html.escape(config_text)}</pre>")
+    return "\n".join(parts)
+
+
+def dimension_html(inputs: ReportInputs) -> str:
+    rows = "".join(
+        f"<tr><td>{seed}</td><td>{_fmt(d['dimension'], 3)}</td>"
+        f"<td>{_fmt(2.0 / d['dimension'], 3)}</td><td>{d['n_points']}</td>"
+        f"<td>{_fmt(d['fit_range'][0], 4)} – {_fmt(d['fit_range'][1], 4)}</td></tr>"
+        for seed, d in zip(inputs.seeds, inputs.dimensions, strict=True))
+    return ('<div class="table-wrap"><table class="dimension"><thead><tr><th>seed</th>'
+            "<th>d_GP</th><th>m = 2 / d_GP</th><th>points</th><th>fitted radii</th></tr>"
+            f"</thead><tbody>{rows}</tbody></table></div>")
+
+
+def render_report(inputs: ReportInputs) -> str:
+    """The whole report page as an HTML string."""
+    t, f = inputs.tables, inputs.figures
+    entropy = pd.read_csv(t["entropy"])
+    claims = (entropy_claims(entropy)
+              + magnification_claims(pd.read_csv(t["magnification"]))
+              + behaviour_claims(pd.read_csv(t["claims"]))
+              + list(inputs.extra_claims))
+    n_seeds = len(inputs.seeds)
+    seed = inputs.figure_seed
+    sections = [
+        "<h1>Magnification control for the Neural Gas in a sensorimotor architecture — "
+        "replication report</h1>",
+        '<p class="caption">Villmann &amp; Heinze, <em>Application of Magnification Control '
+        "for the Neural Gas Network in a Sensorimotor Architecture for Robot Navigation</em>, "
+        f"replicated in simulation over {n_seeds} seed(s): {', '.join(map(str, inputs.seeds))}."
+        f" Figures for single runs show seed {seed}, as the paper shows a single run.</p>",
+        "<h2>Summary: the paper's claims</h2>",
+        "<p>Each claim with the replication's verdict. Where the replication disagrees with the"
+        " paper, the verdict says so; that is a result.</p>",
+        claims_html(claims),
+        "<h2>Table 1: winner entropy</h2>",
+        "<p>Entropy H = −Σ p<sub>i</sub> ln p<sub>i</sub> (nats) of the winner distribution, "
+        "with p<sub>i</sub> the relative winner counts of each trained net on <strong>all "
+        "sensory vectors of its seed's random walk</strong> (the set it was trained on). "
+        f"Means and standard deviations over {n_seeds} seed(s); H_max = ln N; the paper's "
+        "values beside ours.</p>",
+        csv_table_html(t["entropy"], "reports/tables/entropy.csv"),
+        "<h3>Per seed</h3>",
+        csv_table_html(t["entropy_by_seed"], "reports/tables/entropy_by_seed.csv"),
+        figure_html(f["entropy_traces"], "Winner entropy over training, seed "
+                    f"{seed}, with H_max = ln N."),
+        "<h2>Correlation dimension and the control exponent</h2>",
+        "<p>The Grassberger–Procaccia dimension d_GP of the sensory vectors fixes "
+        "m = 2 / d_GP, the exponent for which the controlled map is information-optimal "
+        "(α' = 1).</p>",
+        dimension_html(inputs),
+        figure_html(f["correlation_sum"], f"Correlation sum C(r) and local slopes, seed {seed};"
+                    " the fitted scaling range is highlighted."),
+        "<h2>The magnification theory, measured</h2>",
+        "<p>Nets trained on 1-D and 2-D inputs of known density; the measured exponent α' of "
+        "ρ ∝ P<sup>α'</sup> against the theory α(m+1) with α = d/(d+2).</p>",
+        csv_table_html(t["magnification"], "reports/tables/magnification.csv"),
+        figure_html(f["magnification"], "Measured against theoretical magnification exponent."),
+        "<h2>Figure 2: the sensory representations</h2>",
+        figure_html(f["prototypes"], f"The scenario and the 30 prototypes of each net (seed "
+                    f"{seed}) as octagons: one triangle per receptive field, its size the "
+                    "field's size, dark = obstacle, light = free space."),
+        "<h2>Figure 3: behaviour</h2>",
+        figure_html(f["trials"], f"Trials from the left and the right start for each net (seed "
+                    f"{seed}): positions at every step, and the evaluation signal per step "
+                    "below; collisions marked."),
+        "<h3>Behaviour over all seeds and starts</h3>",
+        csv_table_html(t["behaviour"], "reports/tables/behaviour.csv"),
+        figure_html(f["behaviour_stats"], "Collision rates with Wilson 95 % intervals, per net "
+                    "and start side."),
+        "<h3>The behavioural claims in detail</h3>",
+        csv_table_html(t["claims"], "reports/tables/claims.csv"),
+        "<h2>The world and the camera</h2>",
+        figure_html(f["scenario"], "The scenario from above, with the start poses."),
+        figure_html(f["camera_pipeline"], "The camera pipeline for one pose: omnidirectional "
+                    "image, polar panorama, blue–yellow map with the 8 receptive fields, and "
+                    "the sensory vector as an octagon."),
+        "<h2>Provenance</h2>",
+        provenance_html(inputs),
+    ]
+    body = "\n".join(sections)
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
+            "<title>mcng replication report</title>"
+            f"<style>{STYLE}</style></head><body>\n{body}\n</body></html>\n")

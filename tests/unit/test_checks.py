@@ -1,0 +1,69 @@
+"""The table checks catch what they claim to catch."""
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from mcng.checks import invariant_problems, result_checks, table_problems
+
+
+def write(tmp_path, frame, name="entropy_by_seed"):
+    frame.to_csv(tmp_path / f"{name}.csv", index=False)
+
+
+def schema_file(tmp_path):
+    schema = {"tables": {"entropy_by_seed": {"columns": {
+        "seed": "int", "net": "str", "n_units": "int", "magnification_control": "bool",
+        "entropy": "float", "h_max": "float", "d_gp": "float?"}}}}
+    path = tmp_path / "schema.yaml"
+    path.write_text(yaml.safe_dump(schema))
+    return path
+
+
+def good_frame():
+    return pd.DataFrame({"seed": [0, 1], "net": ["ng", "mc"], "n_units": [30, 30],
+                         "magnification_control": [False, True], "entropy": [3.0, 3.3],
+                         "h_max": [np.log(30)] * 2, "d_gp": [np.nan, 4.2]})
+
+
+def test_good_table_passes(tmp_path):
+    write(tmp_path, good_frame())
+    assert table_problems(tmp_path, schema_file(tmp_path)) == []
+
+
+def test_structural_problems_are_found(tmp_path):
+    frame = good_frame().drop(columns="h_max").assign(extra=1)
+    frame["seed"] = [0.5, 1.0]
+    frame["magnification_control"] = ["no", "yes"]
+    write(tmp_path, frame)
+    problems = "\n".join(table_problems(tmp_path, schema_file(tmp_path)))
+    assert "missing columns ['h_max']" in problems
+    assert "undeclared columns ['extra']" in problems
+    assert "entropy_by_seed.seed: not int" in problems
+    assert "entropy_by_seed.magnification_control: not bool" in problems
+
+
+def test_missing_table_and_empty_values(tmp_path):
+    frame = good_frame()
+    frame.loc[1, "net"] = None
+    write(tmp_path, frame)
+    assert any("net: 1 empty" in p for p in table_problems(tmp_path, schema_file(tmp_path)))
+    (tmp_path / "entropy_by_seed.csv").unlink()
+    assert table_problems(tmp_path, schema_file(tmp_path)) == ["entropy_by_seed: table missing"]
+
+
+def test_invariants():
+    frame = good_frame()
+    frame.loc[1, "entropy"] = 3.5  # above ln 30
+    assert any("outside [0, ln N]" in p for p in invariant_problems({"entropy_by_seed": frame}))
+    behaviour = pd.DataFrame({"collision_rate": [0.5, 1.2], "collision_rate_low": [0.2, 0.9],
+                              "collision_rate_high": [0.4, 1.0]})
+    problems = "\n".join(invariant_problems({"behaviour": behaviour}))
+    assert "outside [0, 1]" in problems and "collision_rate_low <= collision_rate" in problems
+
+
+def test_result_checks_report_each_controlled_net():
+    entropy = pd.DataFrame({"net_controlled": ["mc1", "mc2"], "compared_with": ["ng", "ng"],
+                            "seeds_controlled_above": [3, 2], "n_seeds": [3, 3]})
+    assert result_checks({"entropy": entropy}) == [
+        "PASS: mc1 entropy above ng in 3/3 seeds", "FAIL: mc2 entropy above ng in 2/3 seeds"]

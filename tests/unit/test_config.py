@@ -1,0 +1,87 @@
+"""Configuration loading and validation (the workflow refuses what these refuse)."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mcng.config import ConfigError, load_config, merge, net_settings, validate_config
+
+REPO = Path(__file__).resolve().parents[2]
+SCHEMA = REPO / "workflow/schemas/config.schema.yaml"
+
+
+@pytest.fixture
+def config():
+    return load_config([REPO / "config/config.yaml"])
+
+
+def test_default_and_small_configs_are_valid(config):
+    validate_config(config, SCHEMA, root=REPO)
+    small = load_config([REPO / "config/config.yaml", REPO / "config/small.yaml"])
+    validate_config(small, SCHEMA, root=REPO)
+    assert small["seeds"] == [0, 1]
+    assert small["nets"]["mcng2"]["steps"] < config["nets"]["mcng2"]["steps"]
+    assert small["robot"] == config["robot"]  # overlay keeps what it does not name
+
+
+def test_merge_is_deep_and_does_not_alias():
+    base = {"a": {"b": 1, "c": [1]}, "d": 2}
+    merged = merge(base, {"a": {"b": 3}})
+    assert merged == {"a": {"b": 3, "c": [1]}, "d": 2}
+    merged["a"]["c"].append(2)
+    assert base["a"]["c"] == [1]
+
+
+BAD_EDITS = [
+    ("wrong type", lambda c: c["collect"].update(transitions="many"), "collect.transitions"),
+    ("out of range", lambda c: c["camera"].update(noise_std=-1), "camera.noise_std"),
+    ("unknown key", lambda c: c["nets"]["mcng2"].update(stepz=5), "nets.mcng2.stepz"),
+    ("unknown top key", lambda c: c.update(seed=[0]), "seed: unknown key"),
+    ("missing key", lambda c: c["robot"].pop("turn_deg"), "robot: 'turn_deg' is a required"),
+    ("empty seed list", lambda c: c.update(seeds=[]), "seeds"),
+    ("duplicate seeds", lambda c: c.update(seeds=[1, 1]), "seeds"),
+    ("negative seed", lambda c: c.update(seeds=[-3]), "seeds[0]"),
+    ("missing scenario", lambda c: c.update(scenario="data/scenarios/nope.yaml"), "scenario"),
+    ("bad policy", lambda c: c["sensorimotor"].update(policy="greedy"), "sensorimotor.policy"),
+    ("m at or below -1", lambda c: c["nets"]["ng"].update(m=-1), "nets.ng.m"),
+    ("epsilon above 1", lambda c: c["gas"].update(eps_initial=1.5), "gas.eps_initial"),
+    ("seven receptive fields", lambda c: c["camera"]["receptive_fields"].pop(),
+     "camera.receptive_fields"),
+    ("bad net name", lambda c: c["nets"].update({"Bad Net": c["nets"]["ng"]}), "nets"),
+]
+
+
+@pytest.mark.parametrize(("kind", "edit", "key"), BAD_EDITS, ids=[b[0] for b in BAD_EDITS])
+def test_bad_configs_are_refused_naming_the_key(config, kind, edit, key):
+    edit(config)
+    with pytest.raises(ConfigError) as raised:
+        validate_config(config, SCHEMA, root=REPO)
+    assert key in str(raised.value)
+
+
+def test_all_problems_are_reported_together(config):
+    config["collect"]["transitions"] = 0
+    config["trials"]["max_steps"] = "x"
+    with pytest.raises(ConfigError, match=r"2 problem\(s\)") as raised:
+        validate_config(config, SCHEMA, root=REPO)
+    assert "collect.transitions" in str(raised.value)
+    assert "trials.max_steps" in str(raised.value)
+
+
+def test_invalid_scenario_file_is_refused(config, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"arena": "nonsense"}))
+    config["scenario"] = str(bad)
+    with pytest.raises(ConfigError, match=r"scenario: .* is not a valid scenario"):
+        validate_config(config, SCHEMA, root="/")
+
+
+def test_net_settings_override_shared_gas_settings(config):
+    config["nets"]["mcng2"]["eps_max"] = 0.5
+    settings = net_settings(config, "mcng2")
+    assert settings["eps_max"] == 0.5
+    assert settings["lambda_initial"] == config["gas"]["lambda_initial"]
+    assert net_settings(config, "ng")["eps_max"] == config["gas"]["eps_max"]
+    with pytest.raises(ConfigError, match=r"nets\.nope"):
+        net_settings(config, "nope")

@@ -1,0 +1,42 @@
+"""Atomic, deterministic writers."""
+
+import hashlib
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from mcng.io import atomic_open, load_npz, save_npz, write_csv, write_json
+
+
+def digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_npz_round_trip_and_identical_bytes(tmp_path):
+    arrays = {"b": np.arange(5, dtype=np.int8), "a": np.linspace(0, 1, 7).reshape(7, 1)}
+    save_npz(tmp_path / "one.npz", arrays)
+    save_npz(tmp_path / "two.npz", dict(reversed(list(arrays.items()))))
+    loaded = load_npz(tmp_path / "one.npz")
+    assert set(loaded) == {"a", "b"}
+    np.testing.assert_array_equal(loaded["a"], arrays["a"])
+    assert loaded["b"].dtype == np.int8
+    assert digest(tmp_path / "one.npz") == digest(tmp_path / "two.npz")
+
+
+def test_failed_write_leaves_previous_file_and_no_temporary(tmp_path):
+    target = tmp_path / "table.csv"
+    target.write_text("old\n")
+    with pytest.raises(RuntimeError), atomic_open(target) as handle:
+        handle.write("half a ta")
+        raise RuntimeError("interrupted")
+    assert target.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["table.csv"]
+
+
+def test_csv_and_json_are_deterministic(tmp_path):
+    frame = pd.DataFrame({"x": [1.0 / 3.0, 2.0], "name": ["a", "b"]})
+    write_csv(tmp_path / "t.csv", frame)
+    assert (tmp_path / "t.csv").read_text() == "x,name\n0.333333,a\n2,b\n"
+    write_json(tmp_path / "d.json", {"b": np.float64(1.5), "a": np.arange(2)})
+    assert (tmp_path / "d.json").read_text() == '{\n  "a": [\n    0,\n    1\n  ],\n  "b": 1.5\n}\n'

@@ -1,0 +1,29 @@
+"""Seeded streams and source-file tracking."""
+
+import subprocess
+import sys
+
+from mcng.seeding import stream_int, stream_rng
+from mcng.sources import module_sources
+
+
+def test_streams_are_reproducible_and_independent():
+    a = stream_rng(3, "gas", "ng").random(4)
+    assert (a == stream_rng(3, "gas", "ng").random(4)).all()
+    assert not (a == stream_rng(3, "gas", "mcng1").random(4)).any()
+    assert not (a == stream_rng(4, "gas", "ng").random(4)).any()
+
+
+def test_stream_seed_is_the_same_in_another_process():
+    code = "from mcng.seeding import stream_int; print(stream_int(7, 'collect'))"
+    other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           check=True).stdout.strip()
+    assert int(other) == stream_int(7, "collect")
+
+
+def test_module_sources_follow_imports_transitively():
+    names = {path.name for path in module_sources("mcng.config")}
+    assert {"__init__.py", "config.py", "scenario.py"} <= names
+    figure = {path.as_posix() for path in module_sources("mcng.figures.octagon")}
+    assert any(p.endswith("mcng/figures/__init__.py") for p in figure)
+    assert not any(p.endswith("mcng/gas.py") for p in figure)
