@@ -111,7 +111,8 @@ def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
     * ``collided``, ``reached_goal`` -- how it ended;
     * ``steps`` -- commands executed;
     * ``first_avoidance_step`` -- 1-based step of the first non-straight command, NaN if none;
-    * ``n_turns`` -- non-straight commands;
+    * ``n_turns`` -- non-straight commands; ``turn_fraction`` -- their share of the commands
+      (NaN for an empty trial);
     * ``path_length`` -- metres travelled (sum of the step displacements);
     * ``curvature`` -- mean absolute heading change per metre travelled,
       ``sum |wrap(delta heading)| / path_length`` in rad/m (NaN if the robot never moved);
@@ -130,6 +131,7 @@ def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
         "steps": len(moves),
         "first_avoidance_step": float(first_turn[0]) if first_turn.size else np.nan,
         "n_turns": int(turning.sum()),
+        "turn_fraction": float(turning.mean()) if turning.size else np.nan,
         "path_length": path_length,
         "curvature": heading_change / path_length if path_length > 0 else np.nan,
         "cumulative_evaluation": float(np.nansum(moves["reward"].to_numpy(float))),

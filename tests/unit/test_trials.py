@@ -167,7 +167,7 @@ def test_trial_metrics_on_a_hand_made_trial():
     assert m["collided"] is True and m["reached_goal"] is False
     assert m["steps"] == 5
     assert m["first_avoidance_step"] == 3.0
-    assert m["n_turns"] == 2
+    assert m["n_turns"] == 2 and m["turn_fraction"] == pytest.approx(0.4)
     assert m["path_length"] == pytest.approx(4.0)
     assert m["curvature"] == pytest.approx(np.pi / 4.0)  # two quarter turns over 4 m
     assert m["cumulative_evaluation"] == pytest.approx(2.5)

@@ -1,0 +1,172 @@
+# The paper's behavioural claims (Villmann & Heinze, section 5.2 and the caption of Figure 3),
+# as data for mcng.behaviour.claim_verdicts.
+#
+# The paper ran ONE trial per net and start on the real robot; its "values" below are single
+# observations, not rates.  Here each claim is tested over all trials (seeds x nominal and
+# jittered starts).
+#
+# Fields
+#   id         short name
+#   section    where the paper says it
+#   text       the paper's words (quoted; [...] marks cuts, (...) our clarification)
+#   kind       rate:    the rate of a yes/no quantity against `threshold`, for every net and
+#                       side listed (all must agree)
+#              compare: `nets` (pooled) against `reference` (pooled), over `sides` (pooled)
+#   quantity   a column of mcng.trials.trial_metrics: collided, reached_goal,
+#              first_avoidance_step, n_turns, turn_fraction, curvature, cumulative_evaluation
+#   direction  less | greater: the claimed direction of `nets` relative to `reference`
+#              (compare) or of the rate relative to `threshold` (rate)
+#   threshold  (rate) the rate that separates "collides" from "does not collide"
+#   margin     (compare) the smallest effect that matters, on the effect's scale (rate
+#              difference, or Cliff's delta in [-1, 1]); an interval that excludes every effect
+#              this large in the claimed direction makes the claim "not supported"
+#   paper      what the paper reports for its single trials
+#
+# Not encoded: "all systems are able to navigate without collisions in safe situations such as
+# between obstacles or free space (not depicted)" -- the paper shows no data and the trials
+# here start at the two ends, so it has no test.
+
+claims:
+  - id: ng_collides_right
+    section: "5.2; Figure 3 caption"
+    text: >-
+      "the system with the normal NG starts its avoidance motions too late when approaching
+      the obstacle and starting from the right starting point" [...] "Although the system
+      based on a NG cluster (left) suffers a collision, the executed avoidance motion in front
+      of the wall is clearly visible."
+    kind: rate
+    quantity: collided
+    nets: [ng]
+    sides: [right]
+    direction: greater
+    threshold: 0.5
+    paper: {ng_right: collision}
+
+  - id: mcng1_avoids_right
+    section: "5.2; Figure 3 caption"
+    text: >-
+      "These circles also demonstrate the successful obstacle avoidance for the chosen path by
+      the mcNG1 (middle)." (the text discusses the right start)
+    kind: rate
+    quantity: collided
+    nets: [mcng1]
+    sides: [right]
+    direction: less
+    threshold: 0.5
+    paper: {mcng1_right: no collision}
+
+  - id: mcng1_collides_less_than_ng_right
+    section: "5.2; Figure 3"
+    text: >-
+      From the right start NG collides, mcNG1 avoids the obstacle successfully (Figure 3 left
+      and middle column).
+    kind: compare
+    quantity: collided
+    nets: [mcng1]
+    reference: [ng]
+    sides: [right]
+    direction: less
+    margin: 0.1
+    paper: {ng_right: collision, mcng1_right: no collision}
+
+  - id: mcng1_avoids_earlier_than_ng_right
+    section: "5.2"
+    text: >-
+      "The first avoidance motion is executed in step 11 (from start), while the system with
+      mcNG1 starts avoiding in step 7 (cf. figure 3 middle)."
+    kind: compare
+    quantity: first_avoidance_step
+    nets: [mcng1]
+    reference: [ng]
+    sides: [right]
+    direction: less
+    margin: 0.1
+    paper: {ng_right: 11, mcng1_right: 7}
+
+  - id: mcng2_collides_both_starts
+    section: "Figure 3 caption"
+    text: >-
+      "The behavior of mcNG2 (right) results in collisions during both tests due to
+      exceedingly rare turning motions"
+    kind: rate
+    quantity: collided
+    nets: [mcng2]
+    sides: [left, right]
+    direction: greater
+    threshold: 0.5
+    paper: {mcng2_left: collision, mcng2_right: collision}
+
+  - id: mcng2_turns_rarely
+    section: "Figure 3 caption"
+    text: >-
+      mcNG2 collides "due to exceedingly rare turning motions as evidenced by the high
+      evaluation signals for the motor command 'straight ahead'" (compared here, as a share
+      of the commands, with the other two nets)
+    kind: compare
+    quantity: turn_fraction
+    nets: [mcng2]
+    reference: [ng, mcng1]
+    sides: [left, right]
+    direction: less
+    margin: 0.1
+    paper: {mcng2: rare turns}
+
+  - id: mcng2_avoids_later_than_mcng1_right
+    section: "5.2"
+    text: >-
+      "Starting from the right starting point [...] the sensorimotor assemblies representing a
+      situation between two obstacles are activated during the first five steps. [...] mcNG2
+      [...] uses an assembly representing free space during the following three steps. [...]
+      mcNG2 is too late to initiate an avoidance movement"
+    kind: compare
+    quantity: first_avoidance_step
+    nets: [mcng2]
+    reference: [mcng1]
+    sides: [right]
+    direction: greater
+    margin: 0.1
+    paper: {mcng1_right: 7, mcng2_right: "after step 8 (5 + 3 steps without a wall assembly)"}
+
+  - id: controlled_less_curved
+    section: "5.2"
+    text: >-
+      "In general, we have found that the motion behavior is improved if the controlled NG is
+      used. Especially, the motion seems to be fewer curved as in the uncontrolled case which
+      may be regarded to an 'earlier viewing' of critical situations."
+    kind: compare
+    quantity: curvature
+    nets: [mcng1, mcng2]
+    reference: [ng]
+    sides: [left, right]
+    direction: less
+    margin: 0.1
+    paper: {controlled: less curved}
+
+  - id: controlled_better_evaluated
+    section: "5.2; 6"
+    text: >-
+      "the motion behavior is improved if the controlled NG is used" [...] "in comparison to
+      the uncontrolled NG the controlled NG shows some improvements in the resulted motion
+      behavior" (measured here as the cumulative evaluation of a trial)
+    kind: compare
+    quantity: cumulative_evaluation
+    nets: [mcng1, mcng2]
+    reference: [ng]
+    sides: [left, right]
+    direction: greater
+    margin: 0.1
+    paper: {controlled: improved}
+
+  - id: controlled_fewer_collisions
+    section: "5.2"
+    text: >-
+      "Moreover, we have some indications that the controlled NG rather leads to navigation
+      without collisions. However, as shown above this property can not guaranteed up to now."
+    kind: compare
+    quantity: collided
+    nets: [mcng1, mcng2]
+    reference: [ng]
+    sides: [left, right]
+    direction: less
+    margin: 0.1
+    paper: {ng: "a collision (right start)", mcng1: "no collision shown", mcng2: "2 of 2 trials collided"}

@@ -1,0 +1,125 @@
+"""Behaviour figures: the paper's Figure 3 (trials with evaluation signals) and the statistics.
+
+:func:`figure_trials` draws one column per net (NG, mcNG1, mcNG2): the arena from above with
+the robot's body as a circle at every step of the trial from the left and from the right
+start, and below it the evaluation signal of every step for both starts, collisions marked.
+:func:`figure_behaviour_stats` draws the collision and goal rates per net and side with their
+Wilson 95 % intervals.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.collections import PatchCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+NET_LABELS = {"ng": "NG", "mcng1": "mcNG1", "mcng2": "mcNG2"}
+SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
+COLLISION_COLOUR = "crimson"
+KHEPERA_DIAMETER = 0.055  # m
+
+
+def _net_order(nets: Sequence[str]) -> list[str]:
+    known = [n for n in NET_LABELS if n in nets]
+    return known + sorted(n for n in nets if n not in NET_LABELS)
+
+
+def _side_colour(side: str) -> str:
+    return SIDE_COLOURS.get(side, "tab:gray")
+
+
+def figure_trials(
+    trials_by_net: Mapping[str, Mapping[str, pd.DataFrame]],
+    scenario: Any,
+    body_diameter: float = KHEPERA_DIAMETER,
+) -> Figure:
+    """The paper's Figure 3: per net, the trials from above and their evaluation signals.
+
+    ``trials_by_net[net][side]`` is a trial frame of :func:`mcng.trials.run_trial`.  With
+    ``scenario`` None the arena is left out (the trajectories alone are drawn).
+    """
+    nets = _net_order(list(trials_by_net))
+    figure, axes = plt.subplots(2, len(nets), figsize=(4.2 * len(nets), 6.0), squeeze=False,
+                                gridspec_kw={"height_ratios": [2.0, 1.0]})
+    for column, net in enumerate(nets):
+        top, bottom = axes[0, column], axes[1, column]
+        _draw_arena(top, scenario)
+        for side, frame in trials_by_net[net].items():
+            _draw_path(top, frame, _side_colour(side), body_diameter / 2.0)
+            _draw_evaluation(bottom, frame, _side_colour(side), side)
+        top.set_title(NET_LABELS.get(net, net))
+        bottom.set_xlabel("step")
+        if column == 0:
+            bottom.set_ylabel("evaluation signal")
+            bottom.legend(loc="lower left", fontsize="small")
+    figure.tight_layout()
+    return figure
+
+
+def _draw_arena(ax: Axes, scenario: Any) -> None:
+    if scenario is not None:
+        # Imported here: the arena drawing lives with the scenario code.
+        from mcng.figures.world import draw_scenario
+
+        draw_scenario(ax, scenario)
+        ax.set_xlim(0.0, scenario.width)
+        ax.set_ylim(0.0, scenario.height)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def _draw_path(ax: Axes, frame: pd.DataFrame, colour: str, radius: float) -> None:
+    centres = frame[["x", "y"]].to_numpy(float)
+    circles = [Circle((x, y), radius) for x, y in centres]
+    ax.add_collection(PatchCollection(circles, facecolor="none", edgecolor=colour,
+                                      linewidth=0.8))
+    ax.plot(*centres[0], marker="o", color=colour, markersize=4)
+    hits = frame["collision"].to_numpy(bool)
+    ax.plot(centres[hits, 0], centres[hits, 1], linestyle="none", marker="x",
+            color=COLLISION_COLOUR, markersize=9, markeredgewidth=2)
+    ax.autoscale_view()
+
+
+def _draw_evaluation(ax: Axes, frame: pd.DataFrame, colour: str, side: str) -> None:
+    moves = frame.iloc[1:]
+    ax.plot(moves["step"], moves["reward"], marker="o", markersize=3, linewidth=1.0,
+            color=colour, label=f"{side} start")
+    hits = moves[moves["collision"].astype(bool)]
+    ax.plot(hits["step"], hits["reward"], linestyle="none", marker="x", markersize=9,
+            markeredgewidth=2, color=COLLISION_COLOUR)
+    ax.axhline(0.0, color="0.7", linewidth=0.6)
+    ax.set_ylim(-1.25, 1.25)
+
+
+def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
+    """Collision and goal rates per net and side with Wilson intervals (from
+    :func:`mcng.behaviour.behaviour_table`)."""
+    nets = _net_order(list(dict.fromkeys(table["net"])))
+    sides = list(dict.fromkeys(table["side"]))
+    figure, axes = plt.subplots(1, 2, figsize=(8.5, 3.4), sharey=True)
+    offsets = np.linspace(-0.15, 0.15, len(sides)) if len(sides) > 1 else np.zeros(1)
+    for ax, prefix, title in zip(axes, ("collision", "goal"), ("collision rate", "goal rate"),
+                                 strict=True):
+        for offset, side in zip(offsets, sides, strict=True):
+            rows = table[table["side"] == side].set_index("net").reindex(nets)
+            rate = rows[f"{prefix}_rate"].to_numpy(float)
+            errors = np.clip(np.vstack([rate - rows[f"{prefix}_low"],
+                                        rows[f"{prefix}_high"] - rate]), 0.0, None)
+            ax.errorbar(np.arange(len(nets)) + offset, rate, yerr=errors, fmt="o", capsize=3,
+                        color=_side_colour(side), label=f"{side} start")
+        ax.set_xticks(np.arange(len(nets)), [NET_LABELS.get(n, n) for n in nets])
+        ax.set_xlim(-0.5, len(nets) - 0.5)
+        ax.set_ylim(-0.03, 1.03)
+        ax.set_title(f"{title} (Wilson 95 % interval)")
+    axes[0].set_ylabel("fraction of trials")
+    axes[0].legend(loc="best", fontsize="small")
+    figure.tight_layout()
+    return figure
