@@ -297,7 +297,7 @@ def train_online(
                            ("next_situation", next_situation), ("reward", float(reward)),
                            ("collision", collision),
                            ("goal_reached", bool(info.get("goal_reached", False))),
-                           ("episode_end", ended), ("pose", np.asarray(info["pose"], float))):
+                           ("episode_end", ended), ("pose", np.array(info["pose"], float))):
             record[key].append(value)
         situation = classify(env.reset()[0]) if ended else next_situation
         if progress is not None:

@@ -257,3 +257,17 @@ def test_classifier_from_gas_uses_predict_on_one_row():
     classify = classifier_from_gas(Nearest())
     assert classify(np.full(8, 0.9, np.float32)) == 1
     assert classify(np.zeros(8, np.float32)) == 0
+
+
+def test_train_online_copies_poses_that_the_env_mutates_in_place():
+    class InPlacePose(CorridorEnv):
+        buffer = np.zeros(3)
+
+        def step(self, action):
+            obs, reward, terminated, truncated, info = super().step(action)
+            self.buffer[:] = info["pose"]
+            return obs, reward, terminated, truncated, {**info, "pose": self.buffer}
+
+    arch = SensorimotorArchitecture(5, random_state=0)
+    out = train_online(arch, InPlacePose(5), corridor_classify(5), 40, "exploration", seed=1)
+    assert np.unique(out["pose"][:, 0]).size > 1

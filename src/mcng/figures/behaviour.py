@@ -58,7 +58,7 @@ def figure_trials(
         bottom.set_xlabel("step")
         if column == 0:
             bottom.set_ylabel("evaluation signal")
-            bottom.legend(loc="lower left", fontsize="small")
+            bottom.legend(loc="center left", fontsize="small")
     figure.tight_layout()
     return figure
 
