@@ -1,0 +1,194 @@
+"""The Khepera I robot in a pymunk space: three motor commands and collision detection.
+
+The robot is a kinematic pymunk body with a circle shape (55 mm across); the arena's walls
+(segments) and obstacles (polygons, circles) are static shapes of the same space.
+
+Sign convention.  The paper writes its commands as steering angles φ = −12° ("go left
+ahead"), 0°, +12° ("go right ahead"): φ is measured clockwise, as a driver steers.  Poses
+here are mathematical (counterclockwise heading), so a command changes the heading by −φ:
+
+=======  ==========  ======================  ==============================
+action   name        paper's φ               heading change
+=======  ==========  ======================  ==============================
+0        ``left``    −12°                    +12° (counterclockwise)
+1        straight    0°                      0
+2        ``right``   +12°                    −12° (clockwise)
+=======  ==========  ======================  ==============================
+
+Each command turns on the spot (the wheels, ``wheel_base`` apart, run in opposite
+directions; a disc turning about its centre sweeps no new area, so the turn cannot collide)
+and then drives ``step_length`` straight ahead.
+
+Collisions.  Kinematic bodies pass through static ones, so contacts are detected, not
+resolved: after the move, ``space.shape_query`` with the robot's shape lists what it
+overlaps.  On a hit the translation is undone, the turn is kept, and the step reports a
+collision.  Keeping the robot where it was (facing a new direction) lets a random walk carry
+on from a free pose; a real Khepera would have stalled against the obstacle, which is what
+"undo" approximates.  A 2.1 cm step cannot tunnel through anything, because passing a wall
+without overlapping it would take a step longer than the 5.5 cm body.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import MISSING, asdict, dataclass, fields
+from typing import Any, TypeVar
+
+import numpy as np
+import pymunk
+
+from mcng.scenario import Scenario
+
+LEFT, STRAIGHT, RIGHT = 0, 1, 2
+ACTION_NAMES = ("left", "straight", "right")
+
+# Shapes in this group do not see each other: the robot's own shape in queries and rays.
+ROBOT_GROUP = 1
+
+C = TypeVar("C")
+
+
+def config_from_dict(cls: type[C], values: Mapping[str, Any] | C | None, section: str) -> C:
+    """Build the config dataclass ``cls`` from a config section; missing keys take defaults.
+
+    An instance of ``cls`` is returned as is.  Unknown keys raise ``ValueError`` naming the
+    key and the section, so a typo in ``config.yaml`` cannot silently fall back to a default.
+    """
+    if values is None:
+        return cls()
+    if isinstance(values, cls):
+        return values
+    if not isinstance(values, Mapping):
+        raise ValueError(f"{section}: expected a mapping, got {type(values).__name__}")
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ValueError(f"{section}: unknown key {unknown[0]!r} (expected some of "
+                         f"{sorted(known)})")
+    return cls(**values)
+
+
+def config_defaults(cls: type) -> dict[str, Any]:
+    """The default values of a config dataclass as a plain dict (the config file's shape)."""
+    out = {}
+    for f in fields(cls):
+        value = f.default if f.default is not MISSING else f.default_factory()
+        out[f.name] = value
+    return out
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """The ``robot:`` section of the config: Khepera I body and the paper's commands."""
+
+    body_diameter: float = 0.055
+    wheel_base: float = 0.053
+    turn_deg: float = 12.0
+    step_length: float = 0.021
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
+                raise ValueError(f"robot.{f.name}: expected a positive number, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any] | None) -> RobotConfig:
+        """From the ``robot:`` config section (missing keys take the defaults)."""
+        return config_from_dict(cls, values, "robot")
+
+    def to_dict(self) -> dict[str, float]:
+        """The config section this object was built from."""
+        return asdict(self)
+
+    @property
+    def radius(self) -> float:
+        """Body radius (m)."""
+        return self.body_diameter / 2.0
+
+    def heading_change(self, action: int) -> float:
+        """Counterclockwise heading change (radians) of a command: left +, right −."""
+        return math.radians(self.turn_deg) * (1 - int(action))
+
+    def wheel_travel(self, action: int) -> tuple[float, float]:
+        """Distance (m) the left and right wheels roll during the turn of a command."""
+        arc = self.heading_change(action) * self.wheel_base / 2.0
+        return -arc, arc
+
+
+def build_space(scenario: Scenario) -> tuple[pymunk.Space, dict[pymunk.Shape, float]]:
+    """A pymunk space holding the scenario's walls and obstacles as static shapes.
+
+    Returns the space and each static shape's height (for the camera's ray caster).
+    """
+    space = pymunk.Space()
+    heights: dict[pymunk.Shape, float] = {}
+    body = space.static_body
+    for x0, y0, x1, y1 in scenario.wall_segments():
+        heights[pymunk.Segment(body, (x0, y0), (x1, y1), 0.0)] = scenario.wall_height
+    for ob in scenario.obstacles:
+        if ob.shape == "box":
+            shape: pymunk.Shape = pymunk.Poly(body, [tuple(map(float, v)) for v in ob.polygon()])
+        else:
+            shape = pymunk.Circle(body, float(ob.radius), offset=ob.center)
+        heights[shape] = ob.height
+    space.add(*heights)
+    return space, heights
+
+
+class Robot:
+    """A Khepera I in a scenario: a pose, three motor commands and pymunk collision checks."""
+
+    def __init__(self, scenario: Scenario, config: RobotConfig | Mapping[str, Any] | None = None):
+        self.scenario = scenario
+        self.config = config_from_dict(RobotConfig, config, "robot")
+        self.space, self.shape_heights = build_space(scenario)
+        self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self.shape = pymunk.Circle(self.body, self.config.radius)
+        self.shape.filter = pymunk.ShapeFilter(group=ROBOT_GROUP)
+        self.space.add(self.body, self.shape)
+        self._heading = 0.0
+        first_start = next(iter(scenario.starts.values()), None)
+        self.set_pose(first_start or (scenario.width / 2, scenario.height / 2, 0.0))
+
+    @property
+    def pose(self) -> np.ndarray:
+        """(x, y, heading) in metres and radians, heading in (−π, π]."""
+        x, y = self.body.position
+        return np.array([x, y, self._heading], dtype=np.float64)
+
+    def set_pose(self, pose: tuple[float, float, float] | np.ndarray) -> None:
+        """Place the robot (no collision check; see :meth:`colliding`)."""
+        x, y, heading = (float(v) for v in pose)
+        self._move_to(x, y)
+        self._heading = wrap_angle(heading)
+
+    def colliding(self) -> bool:
+        """Whether the robot's disc overlaps a wall or an obstacle (touching is not a hit)."""
+        return bool(self.space.shape_query(self.shape))
+
+    def step(self, action: int) -> bool:
+        """Execute a motor command (0 left, 1 straight, 2 right); return whether it collided."""
+        if action not in (LEFT, STRAIGHT, RIGHT):
+            raise ValueError(f"action must be 0 (left), 1 (straight) or 2 (right), got {action!r}")
+        self._heading = wrap_angle(self._heading + self.config.heading_change(action))
+        x, y = self.body.position
+        step = self.config.step_length
+        self._move_to(x + step * math.cos(self._heading), y + step * math.sin(self._heading))
+        if self.colliding():
+            self._move_to(x, y)
+            return True
+        return False
+
+    def _move_to(self, x: float, y: float) -> None:
+        self.body.position = (x, y)
+        # Kinematic bodies are not re-indexed until a space step; queries need the new place.
+        self.space.reindex_shapes_for_body(self.body)
+
+
+def wrap_angle(angle: float) -> float:
+    """The same angle in (−π, π]."""
+    wrapped = math.remainder(angle, math.tau)
+    return math.pi if wrapped == -math.pi else wrapped

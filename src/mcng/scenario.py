@@ -1,0 +1,284 @@
+"""The arena: walls, yellow obstacles, named start poses and goal lines.
+
+A scenario is a rectangle ``[0, width] x [0, height]`` (metres, origin at the lower-left
+corner, x to the right, y up) enclosed by yellow walls of ``wall_height``, with yellow boxes
+and cylinders standing on a white floor.  Headings and box angles are radians,
+counterclockwise, 0 along +x.  Each named start pose (``left``, ``right``) has a goal line
+``x = goals[start]`` at the far end: a run from that start is done when the robot crosses it.
+
+Scenarios are loaded from YAML (see ``data/scenarios/obstacles.yaml``) and validated on
+construction, so a hand-built :class:`Scenario` in a test is checked as strictly as a file.
+Every error names the offending item, e.g. ``obstacles[2] (box 'B3'): extends outside the
+arena ...``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib.resources import files
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+SHAPES = ("box", "cylinder")
+
+# Half the Khepera's 55 mm body: the disc that must be free at every start pose.
+DEFAULT_START_CLEARANCE = 0.0275
+
+
+class ScenarioError(ValueError):
+    """A scenario file or object that cannot describe a valid arena."""
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A yellow box or cylinder standing on the floor.
+
+    ``size`` is (length along the box's own x axis, width) and ``angle`` the box's rotation;
+    ``radius`` is the cylinder's.  ``height`` matters to the camera only: the robot collides
+    with the footprint whatever the height.
+    """
+
+    name: str
+    shape: str
+    center: tuple[float, float]
+    height: float
+    size: tuple[float, float] | None = None
+    angle: float = 0.0
+    radius: float | None = None
+
+    @property
+    def label(self) -> str:
+        """How error messages and figures refer to the obstacle: ``box 'B3'``."""
+        return f"{self.shape} {self.name!r}"
+
+    def polygon(self) -> np.ndarray:
+        """Corners (4, 2) of a box, counterclockwise."""
+        if self.shape != "box" or self.size is None:
+            raise ScenarioError(f"{self.label}: only a box has a polygon")
+        half_l, half_w = self.size[0] / 2.0, self.size[1] / 2.0
+        local = np.array([[-half_l, -half_w], [half_l, -half_w], [half_l, half_w],
+                          [-half_l, half_w]])
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        return local @ np.array([[c, s], [-s, c]]) + np.asarray(self.center)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """Axis-aligned footprint (xmin, ymin, xmax, ymax)."""
+        if self.shape == "box":
+            corners = self.polygon()
+            (xmin, ymin), (xmax, ymax) = corners.min(axis=0), corners.max(axis=0)
+            return float(xmin), float(ymin), float(xmax), float(ymax)
+        cx, cy = self.center
+        r = float(self.radius)
+        return cx - r, cy - r, cx + r, cy + r
+
+    def distance_to(self, x: float, y: float) -> float:
+        """Distance from a point to the footprint; negative inside (depth for a cylinder)."""
+        if self.shape == "cylinder":
+            return math.hypot(x - self.center[0], y - self.center[1]) - float(self.radius)
+        corners = self.polygon()
+        edges = np.roll(corners, -1, axis=0) - corners
+        gap = min(_point_segment_distance((x, y), a, e) for a, e in
+                  zip(corners, edges, strict=True))
+        # Counterclockwise polygon: inside means left of every edge.
+        cross = edges[:, 0] * (y - corners[:, 1]) - edges[:, 1] * (x - corners[:, 0])
+        return -gap if np.all(cross > 0) else gap
+
+
+def _point_segment_distance(p: tuple[float, float], a: np.ndarray, e: np.ndarray) -> float:
+    t = np.clip(((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / float(e @ e), 0.0, 1.0)
+    return math.hypot(p[0] - a[0] - t * e[0], p[1] - a[1] - t * e[1])
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """An arena with its obstacles, named start poses (x, y, heading) and goal lines (x)."""
+
+    width: float
+    height: float
+    wall_height: float
+    obstacles: tuple[Obstacle, ...]
+    starts: dict[str, tuple[float, float, float]]
+    goals: dict[str, float]
+    name: str = "scenario"
+    start_clearance: float = field(default=DEFAULT_START_CLEARANCE, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "obstacles", tuple(self.obstacles))
+        object.__setattr__(self, "starts", {k: tuple(float(v) for v in pose)
+                                            for k, pose in self.starts.items()})
+        object.__setattr__(self, "goals", {k: float(v) for k, v in self.goals.items()})
+        _validate(self)
+
+    def goal_for(self, start: str) -> float:
+        """The goal line (x) of the run from ``start``."""
+        if start not in self.goals:
+            raise KeyError(f"no goal for start {start!r}; starts: {sorted(self.starts)}")
+        return self.goals[start]
+
+    def direction(self, start: str) -> int:
+        """Direction of travel along x of the run from ``start``: +1 or -1."""
+        return 1 if self.goal_for(start) > self.starts[start][0] else -1
+
+    def goal_reached(self, start: str, x: float) -> bool:
+        """Whether a robot at ``x`` has crossed the goal line of the run from ``start``."""
+        return self.direction(start) * (x - self.goal_for(start)) >= 0.0
+
+    def wall_segments(self) -> np.ndarray:
+        """The four walls as segments (4, 4): x0, y0, x1, y1, counterclockwise."""
+        w, h = self.width, self.height
+        return np.array([[0, 0, w, 0], [w, 0, w, h], [w, h, 0, h], [0, h, 0, 0]], dtype=float)
+
+    def clearance(self, x: float, y: float) -> tuple[float, str]:
+        """Distance from a point to the nearest wall or obstacle footprint, and what it is."""
+        walls = {"the left wall": x, "the right wall": self.width - x,
+                 "the bottom wall": y, "the top wall": self.height - y}
+        items = [(d, name) for name, d in walls.items()]
+        items += [(ob.distance_to(x, y), f"obstacle {ob.label}") for ob in self.obstacles]
+        return min(items)
+
+
+def _validate(sc: Scenario) -> None:
+    for key in ("width", "height", "wall_height"):
+        if not (getattr(sc, key) > 0 and math.isfinite(getattr(sc, key))):
+            raise ScenarioError(f"arena: {key} must be a positive number, got {getattr(sc, key)}")
+    for i, ob in enumerate(sc.obstacles):
+        _validate_obstacle(sc, i, ob)
+    for name, pose in sc.starts.items():
+        if len(pose) != 3:
+            raise ScenarioError(f"starts[{name!r}]: expected x, y, heading, got {pose}")
+        gap, what = sc.clearance(pose[0], pose[1])
+        if gap < sc.start_clearance:
+            raise ScenarioError(
+                f"starts[{name!r}]: the robot (radius {sc.start_clearance} m) at "
+                f"({pose[0]}, {pose[1]}) is inside or touches {what} (clearance {gap:.4f} m)")
+    for name, x in sc.goals.items():
+        if name not in sc.starts:
+            raise ScenarioError(f"goals[{name!r}]: no start of that name; starts: "
+                                f"{sorted(sc.starts)}")
+        if not 0.0 < x < sc.width:
+            raise ScenarioError(f"goals[{name!r}]: goal line x = {x} is outside the arena "
+                                f"(0, {sc.width})")
+    for name in sc.starts:
+        if name not in sc.goals:
+            raise ScenarioError(f"starts[{name!r}]: no goal line; add goals: {{{name}: x}}")
+
+
+def _validate_obstacle(sc: Scenario, i: int, ob: Obstacle) -> None:
+    where = f"obstacles[{i}] ({ob.label})"
+    if ob.shape not in SHAPES:
+        raise ScenarioError(f"{where}: unknown shape {ob.shape!r} (expected one of {SHAPES})")
+    if not ob.height > 0:
+        raise ScenarioError(f"{where}: height must be positive, got {ob.height}")
+    if ob.shape == "box" and (ob.size is None or len(ob.size) != 2 or min(ob.size) <= 0):
+        raise ScenarioError(f"{where}: size must be two positive numbers, got {ob.size}")
+    if ob.shape == "cylinder" and (ob.radius is None or not ob.radius > 0):
+        raise ScenarioError(f"{where}: radius must be positive, got {ob.radius}")
+    xmin, ymin, xmax, ymax = ob.bounds()
+    tol = 1e-9  # boxes flush with a wall must not be refused for rounding in the rotation
+    if xmin < -tol or ymin < -tol or xmax > sc.width + tol or ymax > sc.height + tol:
+        raise ScenarioError(
+            f"{where}: extends outside the arena [0, {sc.width}] x [0, {sc.height}] "
+            f"(footprint x {xmin:.3f}..{xmax:.3f}, y {ymin:.3f}..{ymax:.3f})")
+
+
+# --- loading -------------------------------------------------------------------------------
+
+_OBSTACLE_KEYS = {"box": {"name", "shape", "center", "size", "angle", "height"},
+                  "cylinder": {"name", "shape", "center", "radius", "height"}}
+_OPTIONAL_KEYS = {"angle"}
+
+
+def default_scenario_path() -> Path:
+    """The packaged arena of the replication (``data/scenarios/obstacles.yaml``)."""
+    return Path(str(files("mcng") / "scenarios" / "obstacles.yaml"))
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario YAML file; raise :class:`ScenarioError` naming the problem."""
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ScenarioError(f"{path}: cannot read scenario: {exc}") from exc
+    try:
+        return scenario_from_dict(raw, default_name=path.stem)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path}: {exc}") from None
+
+
+def scenario_from_dict(raw: Any, default_name: str = "scenario") -> Scenario:
+    """Build a :class:`Scenario` from the parsed YAML structure."""
+    top = _mapping(raw, "scenario")
+    _check_keys(top, "scenario", required={"arena", "obstacles", "starts", "goals"},
+                allowed={"name", "description"})
+    arena = _mapping(top["arena"], "arena")
+    _check_keys(arena, "arena", required={"width", "height", "wall_height"})
+    if not isinstance(top["obstacles"], list):
+        raise ScenarioError("obstacles: expected a list")
+    return Scenario(
+        width=_number(arena["width"], "arena.width"),
+        height=_number(arena["height"], "arena.height"),
+        wall_height=_number(arena["wall_height"], "arena.wall_height"),
+        obstacles=tuple(_obstacle(item, i) for i, item in enumerate(top["obstacles"])),
+        starts={str(k): _start(v, str(k)) for k, v in _mapping(top["starts"], "starts").items()},
+        goals={str(k): _number(v, f"goals[{k!r}]")
+               for k, v in _mapping(top["goals"], "goals").items()},
+        name=str(top.get("name", default_name)),
+    )
+
+
+def _obstacle(item: Any, i: int) -> Obstacle:
+    item = _mapping(item, f"obstacles[{i}]")
+    shape, name = item.get("shape"), item.get("name", f"#{i}")
+    where = f"obstacles[{i}] ({shape} {name!r})"
+    if shape not in SHAPES:
+        raise ScenarioError(f"{where}: unknown shape {shape!r} (expected one of {SHAPES})")
+    keys = _OBSTACLE_KEYS[shape]
+    _check_keys(item, where, required=keys - _OPTIONAL_KEYS, allowed=keys)
+    center = _pair(item["center"], f"{where}.center")
+    height = _number(item["height"], f"{where}.height")
+    if shape == "box":
+        return Obstacle(str(name), shape, center, height, size=_pair(item["size"], f"{where}.size"),
+                        angle=_number(item.get("angle", 0.0), f"{where}.angle"))
+    return Obstacle(str(name), shape, center, height,
+                    radius=_number(item["radius"], f"{where}.radius"))
+
+
+def _start(value: Any, name: str) -> tuple[float, float, float]:
+    where = f"starts[{name!r}]"
+    value = _mapping(value, where)
+    _check_keys(value, where, required={"x", "y", "heading"})
+    return tuple(_number(value[k], f"{where}.{k}") for k in ("x", "y", "heading"))
+
+
+def _mapping(value: Any, where: str) -> Mapping:
+    if not isinstance(value, Mapping):
+        raise ScenarioError(f"{where}: expected a mapping, got {type(value).__name__}")
+    return value
+
+
+def _check_keys(value: Mapping, where: str, required: set[str],
+                allowed: set[str] | None = None) -> None:
+    missing = sorted(required - set(value))
+    if missing:
+        raise ScenarioError(f"{where}: missing key {missing[0]!r}")
+    unknown = sorted(set(value) - required - (allowed or set()))
+    if unknown:
+        raise ScenarioError(f"{where}: unknown key {unknown[0]!r}")
+
+
+def _number(value: Any, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ScenarioError(f"{where}: expected a number, got {value!r}")
+    return float(value)
+
+
+def _pair(value: Any, where: str) -> tuple[float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        raise ScenarioError(f"{where}: expected two numbers [a, b], got {value!r}")
+    return _number(value[0], where), _number(value[1], where)
