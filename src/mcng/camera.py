@@ -1,0 +1,332 @@
+"""The omnidirectional camera: rendered RGB image → panorama → opponent colours → 8 fields.
+
+Geometry of the (simulated) catadioptric camera.  The camera sits ``height`` above the floor
+on the robot's centre, looking at a convex mirror.  In the square RGB image the robot's front
+is up and its left is to the left (counterclockwise azimuth runs counterclockwise in the
+image); the distance of a pixel from the image centre maps linearly to elevation, from
+``elevation_min_deg`` at the centre (the floor close around the robot) to
+``elevation_max_deg`` at the mirror's rim.  A pixel at relative azimuth a and elevation e
+shows a yellow obstacle when the horizontal ray at a meets a wall or obstacle at distance
+d ≤ ``max_range`` and the viewing ray is then between the floor and the shape's top::
+
+    −H / d  ≤  tan e  ≤  (h − H) / d        (H camera height, h the shape's height)
+
+otherwise the white floor (tan e < 0) or the bright room above (tan e ≥ 0).  A nearer
+obstacle therefore covers more of the radius: it "appears taller".  Only the nearest shape
+per azimuth is seen; a taller one behind it stays hidden even where it would rise above.
+
+Per frame, the image gets a lighting gain drawn uniformly from 1 ± ``lighting_jitter`` and
+Gaussian pixel noise of ``noise_std`` (0..255 scale), both from the caller's
+``numpy.random.Generator``.  The noise is drawn by inverse-transform sampling from a 16-bit
+table of the normal quantile function: ten times cheaper than NumPy's normal sampler for
+the 27 648 values of a frame, and indistinguishable once the pixel is rounded to uint8
+(the table truncates the tails at ±4.4 σ).
+
+Processing, as in the paper: polar transformation into a panorama (``cv2.remap`` with maps
+precomputed once per camera; rows = elevation from the top, columns = azimuth from +180° on
+the left, through 0° (ahead) in the middle, to −180° on the right), the opponent colour
+transform with ``cv2.transform`` (intensity (R+G+B)/3, blue–yellow B − (R+G)/2), and the
+receptive fields: field k averages the blue–yellow map over all rows and the columns of its
+azimuth range (boundary columns weighted by their overlap).  The sensory value is
+``clip(−mean(BY) / BY_YELLOW, 0, 1)``: 0 for white or grey, 1 when the obstacle colour fills
+the field at nominal lighting.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import cv2
+import numba
+import numpy as np
+from scipy.special import ndtri
+
+from mcng.raycast import RayCaster
+from mcng.robot import config_from_dict
+from mcng.scenario import Scenario
+
+# Colours (RGB, 0..255) of the rendered world.  Greys have no blue-yellow component.
+OUTSIDE_RGB = (0, 0, 0)          # outside the mirror
+FLOOR_RGB = (215, 215, 215)      # white floor
+BACKGROUND_RGB = (240, 240, 240)  # the bright room above the walls
+OBSTACLE_RGB = (230, 210, 40)    # yellow walls and obstacles
+# Blue-yellow value of the obstacle colour: B - (R + G) / 2 = -180.
+BY_YELLOW = OBSTACLE_RGB[2] - (OBSTACLE_RGB[0] + OBSTACLE_RGB[1]) / 2.0
+
+# Opponent colour transform of an RGB pixel: (blue-yellow, intensity).
+OPPONENT_MATRIX = np.array([[-0.5, -0.5, 1.0], [1 / 3, 1 / 3, 1 / 3]], dtype=np.float32)
+
+_NOISE_TABLE_BITS = 16
+
+
+@dataclass(frozen=True)
+class ReceptiveField:
+    """A receptive field: centre azimuth (degrees, counterclockwise, 0 = ahead) and width."""
+
+    azimuth_deg: float
+    width_deg: float
+
+
+DEFAULT_RECEPTIVE_FIELDS = (
+    ReceptiveField(22.5, 15.0), ReceptiveField(7.5, 15.0),
+    ReceptiveField(-7.5, 15.0), ReceptiveField(-22.5, 15.0),
+    ReceptiveField(-67.5, 75.0), ReceptiveField(-142.5, 75.0),
+    ReceptiveField(142.5, 75.0), ReceptiveField(67.5, 75.0),
+)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """The ``camera:`` section of the config (see ``config/config.yaml`` for the meanings)."""
+
+    image_size: int = 96
+    n_azimuth: int = 180
+    n_radius: int = 24
+    height: float = 0.05
+    elevation_min_deg: float = -35.0
+    elevation_max_deg: float = 25.0
+    max_range: float = 0.6
+    noise_std: float = 4.0
+    lighting_jitter: float = 0.15
+    receptive_fields: tuple[ReceptiveField, ...] = field(default=DEFAULT_RECEPTIVE_FIELDS)
+
+    def __post_init__(self) -> None:
+        fields_ = tuple(_receptive_field(rf, i) for i, rf in enumerate(self.receptive_fields))
+        object.__setattr__(self, "receptive_fields", fields_)
+        for name in ("image_size", "n_azimuth", "n_radius"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 4:
+                raise ValueError(f"camera.{name}: expected an integer >= 4, got {value!r}")
+        if not -90.0 < self.elevation_min_deg < self.elevation_max_deg < 90.0:
+            raise ValueError("camera: need -90 < elevation_min_deg < elevation_max_deg < 90, "
+                             f"got {self.elevation_min_deg}, {self.elevation_max_deg}")
+        for name in ("height", "max_range"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"camera.{name}: expected a positive number")
+        if self.noise_std < 0 or not 0 <= self.lighting_jitter < 1:
+            raise ValueError("camera: need noise_std >= 0 and 0 <= lighting_jitter < 1")
+        if not fields_:
+            raise ValueError("camera.receptive_fields: need at least one field")
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any] | None) -> CameraConfig:
+        """From the ``camera:`` config section (missing keys take the defaults)."""
+        return config_from_dict(cls, values, "camera")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The config section, receptive fields as a list of dicts."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["receptive_fields"] = [{"azimuth_deg": rf.azimuth_deg, "width_deg": rf.width_deg}
+                                   for rf in self.receptive_fields]
+        return out
+
+    @property
+    def field_azimuths_deg(self) -> list[float]:
+        """Centre azimuths of the receptive fields (degrees)."""
+        return [rf.azimuth_deg for rf in self.receptive_fields]
+
+    @property
+    def field_widths_deg(self) -> list[float]:
+        """Widths of the receptive fields (degrees)."""
+        return [rf.width_deg for rf in self.receptive_fields]
+
+
+def _receptive_field(value: Any, i: int) -> ReceptiveField:
+    if isinstance(value, ReceptiveField):
+        rf = value
+    elif isinstance(value, Mapping):
+        unknown = sorted(set(value) - {"azimuth_deg", "width_deg"})
+        missing = sorted({"azimuth_deg", "width_deg"} - set(value))
+        if unknown or missing:
+            raise ValueError(f"camera.receptive_fields[{i}]: "
+                             + (f"unknown key {unknown[0]!r}" if unknown
+                                else f"missing key {missing[0]!r}"))
+        rf = ReceptiveField(float(value["azimuth_deg"]), float(value["width_deg"]))
+    else:
+        raise ValueError(f"camera.receptive_fields[{i}]: expected a mapping, got {value!r}")
+    if not 0 < rf.width_deg < 360:
+        raise ValueError(f"camera.receptive_fields[{i}]: width_deg must be in (0, 360)")
+    return rf
+
+
+def column_azimuths(n_azimuth: int) -> np.ndarray:
+    """Centre azimuth (radians, relative to the heading) of each panorama column."""
+    return math.pi - (np.arange(n_azimuth) + 0.5) * (2.0 * math.pi / n_azimuth)
+
+
+def field_weights(config: CameraConfig) -> np.ndarray:
+    """(n_fields, n_azimuth) weights, rows summing to 1: each column's overlap with the field."""
+    width = 360.0 / config.n_azimuth
+    centres = np.rad2deg(column_azimuths(config.n_azimuth))
+    weights = np.zeros((len(config.receptive_fields), config.n_azimuth))
+    for k, rf in enumerate(config.receptive_fields):
+        offset = (centres - rf.azimuth_deg + 180.0) % 360.0 - 180.0
+        lo = np.maximum(offset - width / 2, -rf.width_deg / 2)
+        hi = np.minimum(offset + width / 2, rf.width_deg / 2)
+        weights[k] = np.clip(hi - lo, 0.0, None)
+    return weights / weights.sum(axis=1, keepdims=True)
+
+
+@numba.njit(cache=True)
+def _render(az_idx, tan_el, dist, heights, cam_height, palette, gain, noise_idx, noise_table,
+            out):  # pragma: no cover - compiled
+    n_rays = dist.size
+    lo = np.empty(n_rays)
+    hi = np.empty(n_rays)
+    for a in range(n_rays):
+        if np.isfinite(dist[a]) and dist[a] > 0.0:
+            lo[a] = -cam_height / dist[a]
+            hi[a] = (heights[a] - cam_height) / dist[a]
+        else:  # nothing in range (or touching): never yellow
+            lo[a] = np.inf
+            hi[a] = -np.inf
+    with_noise = noise_idx.size > 0
+    for p in range(az_idx.size):
+        a = az_idx[p]
+        if a < 0:
+            cls = 0
+        else:
+            t = tan_el[p]
+            if lo[a] <= t <= hi[a]:
+                cls = 3
+            elif t < 0.0:
+                cls = 1
+            else:
+                cls = 2
+        for ch in range(3):
+            v = palette[cls, ch] * gain
+            if with_noise:
+                v += noise_table[noise_idx[3 * p + ch]]
+            v = min(max(v + 0.5, 0.0), 255.0)
+            out[3 * p + ch] = np.uint8(v)
+
+
+class OmniCamera:
+    """Renders and processes the omnidirectional view from a pose in a scenario.
+
+    Everything that depends only on the camera (pixel azimuths and elevations, the polar
+    maps, the receptive-field weights, the noise table) is computed once here.
+    """
+
+    def __init__(self, scenario: Scenario, config: CameraConfig | Mapping[str, Any] | None = None):
+        self.scenario = scenario
+        self.config = cfg = config_from_dict(CameraConfig, config, "camera")
+        self.azimuths = column_azimuths(cfg.n_azimuth)
+        self.caster = RayCaster(scenario, self.azimuths, cfg.max_range)
+        self.weights = field_weights(cfg)
+        self._palette = np.array([OUTSIDE_RGB, FLOOR_RGB, BACKGROUND_RGB, OBSTACLE_RGB],
+                                 dtype=np.float64)
+        size = cfg.image_size
+        # One pixel of rim at the top elevation keeps the bilinear unwrap inside the mirror.
+        self._rim = size / 2.0 - 1.0
+        self._az_idx, self._tan_el = self._pixel_tables()
+        self._map_x, self._map_y = self._polar_maps()
+        self._noise_table = (ndtri((np.arange(2 ** _NOISE_TABLE_BITS) + 0.5)
+                                   / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
+        self._no_noise = np.empty(0, dtype=np.uint16)
+        self._image = np.empty((size, size, 3), dtype=np.uint8)
+
+    # --- precomputed tables ------------------------------------------------------------------
+
+    def _elevation_of_radius(self, rho: np.ndarray) -> np.ndarray:
+        cfg = self.config
+        lo, hi = math.radians(cfg.elevation_min_deg), math.radians(cfg.elevation_max_deg)
+        return lo + np.clip(rho / self._rim, 0.0, 1.0) * (hi - lo)
+
+    def _pixel_tables(self) -> tuple[np.ndarray, np.ndarray]:
+        size, n_az = self.config.image_size, self.config.n_azimuth
+        centre = (size - 1) / 2.0
+        rows, cols = np.mgrid[0:size, 0:size].astype(np.float64)
+        dx, dy = cols - centre, centre - rows
+        rho = np.hypot(dx, dy)
+        azimuth = np.arctan2(-dx, dy)  # 0 = up = ahead, +90 deg = image left = robot's left
+        az_idx = np.floor((math.pi - azimuth) / (2 * math.pi) * n_az).astype(np.int32) % n_az
+        az_idx[rho > size / 2.0] = -1
+        return az_idx.ravel(), np.tan(self._elevation_of_radius(rho)).ravel()
+
+    def _polar_maps(self) -> tuple[np.ndarray, np.ndarray]:
+        cfg = self.config
+        lo, hi = cfg.elevation_min_deg, cfg.elevation_max_deg
+        elevations = hi - (np.arange(cfg.n_radius) + 0.5) / cfg.n_radius * (hi - lo)
+        rho = (elevations - lo) / (hi - lo) * self._rim
+        centre = (cfg.image_size - 1) / 2.0
+        map_x = centre - rho[:, None] * np.sin(self.azimuths)[None, :]
+        map_y = centre - rho[:, None] * np.cos(self.azimuths)[None, :]
+        return map_x.astype(np.float32), map_y.astype(np.float32)
+
+    # --- per frame ---------------------------------------------------------------------------
+
+    def render(self, pose: np.ndarray | tuple[float, float, float],
+               rng: np.random.Generator | None = None) -> np.ndarray:
+        """The RGB omnidirectional image (image_size, image_size, 3) uint8 at ``pose``.
+
+        Without ``rng`` the image is noise-free at nominal lighting.  The returned array is
+        reused by the next call; copy it to keep it.
+        """
+        cfg = self.config
+        dist, heights = self.caster.cast(pose)
+        gain, noise_idx = 1.0, self._no_noise
+        if rng is not None:
+            if cfg.lighting_jitter > 0:
+                gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
+            if cfg.noise_std > 0:
+                noise_idx = rng.integers(0, 2 ** _NOISE_TABLE_BITS, size=self._image.size,
+                                         dtype=np.uint16)
+        _render(self._az_idx, self._tan_el, dist, heights, cfg.height, self._palette, gain,
+                noise_idx, self._noise_table, self._image.reshape(-1))
+        return self._image
+
+    def unwrap(self, image: np.ndarray) -> np.ndarray:
+        """Polar transformation: the panorama (n_radius, n_azimuth, 3) uint8."""
+        return cv2.remap(image, self._map_x, self._map_y, cv2.INTER_LINEAR,
+                         borderMode=cv2.BORDER_REPLICATE)
+
+    @staticmethod
+    def opponent(panorama: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Blue-yellow and intensity maps (float32, 0..255 scale) of an RGB panorama."""
+        maps = cv2.transform(panorama.astype(np.float32), OPPONENT_MATRIX)
+        return maps[..., 0], maps[..., 1]
+
+    def fields(self, blue_yellow: np.ndarray) -> np.ndarray:
+        """The sensory vector (n_fields,) float32 in [0, 1] from a blue-yellow map."""
+        column_means = blue_yellow.mean(axis=0, dtype=np.float64)
+        values = (self.weights @ column_means) / BY_YELLOW
+        return np.clip(values, 0.0, 1.0).astype(np.float32)
+
+    def observe(self, pose: np.ndarray | tuple[float, float, float],
+                rng: np.random.Generator | None = None, return_images: bool = False
+                ) -> np.ndarray | tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Sensory vector at ``pose``; with ``return_images`` also the intermediate images.
+
+        The images are ``omni`` (RGB), ``panorama`` (RGB), ``blue_yellow`` and
+        ``intensity`` (float32).
+        """
+        image = self.render(pose, rng)
+        panorama = self.unwrap(image)
+        blue_yellow, intensity = self.opponent(panorama)
+        values = self.fields(blue_yellow)
+        if not return_images:
+            return values
+        return values, {"omni": image.copy(), "panorama": panorama,
+                        "blue_yellow": blue_yellow, "intensity": intensity}
+
+    def field_columns(self) -> list[list[tuple[int, int]]]:
+        """Per field, the column ranges [start, stop) it covers (two if it wraps around)."""
+        out = []
+        for row in self.weights:
+            cols = np.flatnonzero(row > 0)
+            breaks = np.flatnonzero(np.diff(cols) > 1)
+            starts = np.r_[cols[0], cols[breaks + 1]]
+            stops = np.r_[cols[breaks], cols[-1]] + 1
+            out.append([(int(a), int(b)) for a, b in zip(starts, stops, strict=True)])
+        return out
+
+
+def sensory_values(scenario: Scenario, pose: Sequence[float],
+                   config: CameraConfig | Mapping[str, Any] | None = None,
+                   rng: np.random.Generator | None = None) -> np.ndarray:
+    """One sensory vector at ``pose`` (convenience; builds a camera each call)."""
+    return OmniCamera(scenario, config).observe(np.asarray(pose, dtype=float), rng)

@@ -1,0 +1,173 @@
+"""``KheperaEnv``: the Khepera in its arena as a Gymnasium environment.
+
+Observations are the camera's receptive-field values (8 floats in [0, 1]); actions the
+paper's three commands (0 left, 1 straight, 2 right; see :mod:`mcng.robot` for the sign
+convention).  The reward is the paper's evaluation signal: ``straight`` for a straight step,
+``turn`` for a turn, ``collision`` for a step that hit something (instead of the other two).
+
+An episode started with ``options={"start": name}`` has the goal line of that start and
+terminates when the robot crosses it; any episode terminates at a collision when
+``terminate_on_collision`` is set.  There is no time limit here (``truncated`` is always
+False): wrap the environment in ``gymnasium.wrappers.TimeLimit`` for one.
+
+All randomness (random start poses, pixel noise, lighting) comes from ``self.np_random``,
+so ``reset(seed=s)`` followed by the same actions gives the same observations, byte for byte.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from mcng.camera import CameraConfig, OmniCamera
+from mcng.robot import STRAIGHT, Robot, RobotConfig, config_from_dict
+from mcng.scenario import Scenario, default_scenario_path, load_scenario
+
+_MAX_POSE_DRAWS = 10_000
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """The ``reward:`` section of the config: the evaluation signal per step."""
+
+    straight: float = 1.0
+    turn: float = 0.5
+    collision: float = -1.0
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any] | None) -> RewardConfig:
+        """From the ``reward:`` config section (missing keys take the defaults)."""
+        return config_from_dict(cls, values, "reward")
+
+    def to_dict(self) -> dict[str, float]:
+        """The config section this object was built from."""
+        return asdict(self)
+
+    def __call__(self, action: int, collision: bool) -> float:
+        """The reward of one step."""
+        if collision:
+            return self.collision
+        return self.straight if action == STRAIGHT else self.turn
+
+
+def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
+    """A scenario object from an object, a path, or None (the packaged default)."""
+    if isinstance(scenario, Scenario):
+        return scenario
+    return load_scenario(default_scenario_path() if scenario is None else scenario)
+
+
+class KheperaEnv(gym.Env):
+    """A Khepera I with an omnidirectional camera among yellow obstacles."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        scenario: Scenario | str | Path | None = None,
+        robot: Mapping[str, Any] | None = None,
+        camera: Mapping[str, Any] | None = None,
+        reward: Mapping[str, Any] | None = None,
+        terminate_on_collision: bool = True,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} "
+                             f"or None, got {render_mode!r}")
+        self.scenario = resolve_scenario(scenario)
+        self.robot_config = config_from_dict(RobotConfig, robot, "robot")
+        self.camera_config = config_from_dict(CameraConfig, camera, "camera")
+        self.reward_config = config_from_dict(RewardConfig, reward, "reward")
+        self.terminate_on_collision = bool(terminate_on_collision)
+        self.render_mode = render_mode
+        self.robot = Robot(self.scenario, self.robot_config)
+        self.camera = OmniCamera(self.scenario, self.camera_config)
+        n_fields = len(self.camera_config.receptive_fields)
+        self.action_space = spaces.Discrete(3)
+        self.observation_space = spaces.Box(0.0, 1.0, (n_fields,), dtype=np.float32)
+        self.start: str | None = None
+
+    # --- gymnasium API -----------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Place the robot and return the first observation.
+
+        ``options`` may hold ``start`` (a start name: its pose, and the goal line at the far
+        end) and/or ``pose`` ((x, y, heading), m and rad: overrides the start's pose but keeps
+        its goal, e.g. for jittered starts).  With neither, the pose is drawn uniformly among
+        collision-free poses from the seeded generator, and there is no goal.
+        """
+        super().reset(seed=seed)
+        options = dict(options or {})
+        unknown = sorted(set(options) - {"start", "pose"})
+        if unknown:
+            raise ValueError(f"reset: unknown option {unknown[0]!r} (expected 'start', 'pose')")
+        self.start = options.get("start")
+        if self.start is not None and self.start not in self.scenario.starts:
+            raise ValueError(f"reset: unknown start {self.start!r}; "
+                             f"scenario has {sorted(self.scenario.starts)}")
+        if "pose" in options:
+            self._place(options["pose"])
+        elif self.start is not None:
+            self._place(self.scenario.starts[self.start])
+        else:
+            self._place_randomly()
+        return self._observe(), self._info(collision=False)
+
+    def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Execute a motor command; ``(obs, reward, terminated, truncated, info)``."""
+        if not self.action_space.contains(action):
+            raise ValueError(f"invalid action {action!r}: expected 0 (left), 1 (straight) "
+                             "or 2 (right)")
+        action = int(action)
+        collision = self.robot.step(action)
+        info = self._info(collision)
+        terminated = info["goal_reached"] or (collision and self.terminate_on_collision)
+        reward = self.reward_config(action, collision)
+        return self._observe(), reward, bool(terminated), False, info
+
+    def render(self) -> np.ndarray | None:
+        """The current omnidirectional RGB image (``rgb_array`` mode), noise-free."""
+        if self.render_mode != "rgb_array":
+            return None
+        return self.camera.render(self.robot.pose).copy()
+
+    # --- helpers -----------------------------------------------------------------------------
+
+    @property
+    def pose(self) -> np.ndarray:
+        """The robot's pose (x, y, heading)."""
+        return self.robot.pose
+
+    def _observe(self) -> np.ndarray:
+        return self.camera.observe(self.robot.pose, self.np_random)
+
+    def _info(self, collision: bool) -> dict[str, Any]:
+        pose = self.robot.pose
+        goal = self.start is not None and self.scenario.goal_reached(self.start, pose[0])
+        return {"pose": pose, "collision": bool(collision), "goal_reached": bool(goal)}
+
+    def _place(self, pose: Any) -> None:
+        pose = np.asarray(pose, dtype=np.float64)
+        if pose.shape != (3,) or not np.all(np.isfinite(pose)):
+            raise ValueError(f"reset: pose must be finite (x, y, heading), got {pose}")
+        self.robot.set_pose(pose)
+        if self.robot.colliding():
+            raise ValueError(f"reset: pose {tuple(pose)} overlaps a wall or an obstacle")
+
+    def _place_randomly(self) -> None:
+        r, sc = self.robot_config.radius, self.scenario
+        for _ in range(_MAX_POSE_DRAWS):
+            x, y = self.np_random.uniform((r, r), (sc.width - r, sc.height - r))
+            heading = self.np_random.uniform(-np.pi, np.pi)
+            self.robot.set_pose((x, y, heading))
+            if not self.robot.colliding():
+                return
+        raise RuntimeError(f"no collision-free pose found in {_MAX_POSE_DRAWS} draws")
