@@ -1,0 +1,269 @@
+"""The Grassberger–Procaccia estimator on sets of known dimension, and its contract.
+
+Tolerances come from running each set-up below over 20 other seeds (mean, sd, range quoted);
+each is about the observed mean error plus three standard deviations, rounded up, so a seed
+change will not break it, yet a wrong exponent, a mis-placed scaling region or a broken Theiler
+window fails:
+
+* Closed manifolds (circle, 2-sphere in 8-D) have no boundary, so C(r) ∝ r^d holds up to large
+  r: ±0.05 (observed 1.000 ± 0.003 and 2.002 ± 0.007).
+* Uniform cubes are biased low by their faces (see the module docstring), more so as d grows
+  because the usable radii grow and more points sit near a face; the mean bias is roughly
+  0.02·d².  Accepted interval [d − LOWER_BIAS[d], d + 0.05]: the bias never pushes the estimate
+  up, so the upper side stays tight.  Observed with 3 000 points (mean ± sd):
+  0.996 ± 0.003, 1.951 ± 0.007, 2.860 ± 0.019, 3.706 ± 0.046, 4.514 ± 0.058.
+* Hénon map (D₂ ≈ 1.21, Grassberger & Procaccia 1983), 3 000 points: ±0.07 (observed
+  1.202 ± 0.016, range 1.17–1.23; the lacunar structure makes the local slopes oscillate).
+* Lorenz attractor (D₂ ≈ 2.05), 2 500 points at dt = 0.05, Theiler window 10: ±0.12 (observed
+  2.072 ± 0.035, range 2.01–2.13: 125 time units of orbit cover the attractor unevenly).
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+from scipy.integrate import solve_ivp
+from scipy.spatial.distance import pdist, squareform
+from scipy.stats import special_ortho_group
+
+from mcng.dimension import CorrelationDimension, correlation_dimension
+from mcng.figures.dimension import figure_correlation_sum
+
+N_POINTS = 3000
+LOWER_BIAS = {1: 0.05, 2: 0.10, 3: 0.22, 4: 0.45, 5: 0.70}
+UPPER_TOLERANCE = 0.05
+HENON_D2, HENON_TOLERANCE = 1.21, 0.07
+LORENZ_D2, LORENZ_TOLERANCE = 2.05, 0.12
+
+
+def _embed(points: np.ndarray, dim: int, rng: np.random.Generator) -> np.ndarray:
+    """Pad to ``dim`` coordinates and rotate at random, so no axis is special."""
+    padded = np.zeros((len(points), dim))
+    padded[:, :points.shape[1]] = points
+    return padded @ special_ortho_group.rvs(dim, random_state=rng).T
+
+
+def _circle(n: int, rng: np.random.Generator) -> np.ndarray:
+    angle = rng.uniform(0.0, 2 * np.pi, n)
+    return _embed(np.column_stack([np.cos(angle), np.sin(angle)]), 8, rng)
+
+
+def _sphere(n: int, rng: np.random.Generator) -> np.ndarray:
+    directions = rng.standard_normal((n, 3))
+    return _embed(directions / np.linalg.norm(directions, axis=1, keepdims=True), 8, rng)
+
+
+def _henon(n: int, rng: np.random.Generator, a: float = 1.4, b: float = 0.3) -> np.ndarray:
+    x, y = rng.uniform(-0.1, 0.1, 2)
+    orbit = np.empty((n, 2))
+    for step in range(-1000 - n, 0):  # the first 1 000 steps fall onto the attractor
+        x, y = 1.0 - a * x * x + y, b * x
+        if step >= -n:
+            orbit[step + n] = x, y
+    return orbit
+
+
+def _lorenz(n: int, rng: np.random.Generator, dt: float = 0.05) -> np.ndarray:
+    def field(_t: float, state: np.ndarray) -> list[float]:
+        x, y, z = state
+        return [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
+
+    transient = 20.0  # time units, long enough to forget the start
+    times = transient + dt * np.arange(n)
+    start = np.array([1.0, 1.0, 20.0]) + rng.normal(0.0, 1.0, 3)
+    solution = solve_ivp(field, (0.0, times[-1]), start, t_eval=times, method="LSODA",
+                         rtol=1e-8, atol=1e-8)
+    assert solution.success
+    return solution.y.T
+
+
+# --- known dimensions ------------------------------------------------------------------------
+
+@pytest.mark.parametrize("d", [1, 2, 3, 4, 5])
+def test_uniform_cube_within_boundary_bias(d: int) -> None:
+    points = np.random.default_rng(d).random((N_POINTS, d))
+    estimate = correlation_dimension(points).dimension
+    assert d - LOWER_BIAS[d] <= estimate <= d + UPPER_TOLERANCE
+
+
+def test_cube_estimates_increase_with_dimension() -> None:
+    estimates = [correlation_dimension(np.random.default_rng(10 + d).random((N_POINTS, d)))
+                 .dimension for d in range(1, 6)]
+    assert np.all(np.diff(estimates) > 0.5)
+
+
+@pytest.mark.parametrize(("make", "true_dimension"), [(_circle, 1.0), (_sphere, 2.0)])
+def test_manifold_embedded_in_8d(make, true_dimension: float) -> None:
+    points = make(N_POINTS, np.random.default_rng(7))
+    assert points.shape == (N_POINTS, 8)
+    estimate = correlation_dimension(points).dimension
+    assert estimate == pytest.approx(true_dimension, abs=0.05)
+
+
+def test_henon_map() -> None:
+    estimate = correlation_dimension(_henon(N_POINTS, np.random.default_rng(3))).dimension
+    assert estimate == pytest.approx(HENON_D2, abs=HENON_TOLERANCE)
+
+
+def test_lorenz_attractor_with_theiler_window() -> None:
+    points = _lorenz(2500, np.random.default_rng(4))
+    estimate = correlation_dimension(points, theiler_window=10).dimension
+    assert estimate == pytest.approx(LORENZ_D2, abs=LORENZ_TOLERANCE)
+
+
+def test_theiler_window_removes_flow_bias_on_oversampled_lorenz() -> None:
+    # At dt = 0.001 successive states are much closer than recurrences; counting them pulls
+    # the slope toward the 1 of a single trajectory.  Only 20 time units of orbit: the
+    # estimate itself varies a lot with the start (1.8–2.5), the gap from the window does not
+    # (0.12–0.41 over 12 starts).
+    points = _lorenz(20_000, np.random.default_rng(5), dt=0.001)
+    kwargs = {"max_points": 2500, "random_state": 0}
+    without = correlation_dimension(points, theiler_window=0, **kwargs).dimension
+    with_window = correlation_dimension(points, theiler_window=100, **kwargs).dimension
+    assert with_window - without > 0.08
+
+
+# --- the correlation sum itself ---------------------------------------------------------------
+
+def test_correlation_sums_match_brute_force_with_theiler_window() -> None:
+    points = np.random.default_rng(0).random((400, 3))
+    window = 5
+    result = correlation_dimension(points, theiler_window=window)
+    steps = np.abs(np.subtract.outer(np.arange(400), np.arange(400)))
+    upper = np.triu(steps > window)
+    distances = squareform(pdist(points))[upper]
+    assert result.n_pairs == distances.size
+    expected = [(distances < r).mean() for r in result.radii[:-1]]
+    np.testing.assert_allclose(result.correlation_sums[:-1], expected, rtol=0, atol=1e-12)
+    assert result.correlation_sums[-1] == 1.0
+
+
+def test_theiler_window_counts_steps_of_the_original_order_after_subsampling() -> None:
+    # Points at integer positions on a line: a pair's distance is its separation in time, so
+    # the window must remove exactly the pairs closer than window + 1.
+    n, window, kept = 20_000, 30, 2000
+    line = np.column_stack([np.arange(n, dtype=float), np.zeros(n)])
+    result = correlation_dimension(line, max_points=kept, theiler_window=window, random_state=1)
+    assert result.n_points == kept
+    assert result.radii[0] > window
+    # Windowing by position in the subsample instead would drop ~kept·window = 60 000 pairs;
+    # in time order only ~(kept²/2)·(2·window/n) ≈ 6 000 fall inside it.
+    all_pairs = kept * (kept - 1) // 2
+    assert 0 < all_pairs - result.n_pairs < 12_000
+
+
+def test_duplicates_count_at_every_radius() -> None:
+    rng = np.random.default_rng(2)
+    points = np.repeat(rng.random((300, 2)), 2, axis=0)  # each point twice, in succession
+    with_duplicates = correlation_dimension(points)
+    assert with_duplicates.correlation_sums[0] >= 300 / with_duplicates.n_pairs
+    # The duplicates are neighbours in time, so a window of 1 removes all of them.
+    windowed = correlation_dimension(points, theiler_window=1)
+    assert windowed.correlation_sums[0] < 300 / windowed.n_pairs
+
+
+# --- contract: reproducibility, invariance, result ---------------------------------------------
+
+def test_same_random_state_same_result_and_other_state_other_subsample() -> None:
+    points = np.random.default_rng(0).random((4000, 3))
+    first = correlation_dimension(points, max_points=1000, random_state=42)
+    again = correlation_dimension(points, max_points=1000, random_state=42)
+    other = correlation_dimension(points, max_points=1000, random_state=43)
+    assert first.to_dict() == again.to_dict()
+    assert not np.array_equal(first.correlation_sums, other.correlation_sums)
+    assert other.dimension == pytest.approx(first.dimension, abs=0.15)
+
+
+def test_no_subsampling_ignores_random_state() -> None:
+    points = np.random.default_rng(0).random((500, 2))
+    results = [correlation_dimension(points, random_state=seed).to_dict() for seed in (1, 2)]
+    assert results[0] == results[1]
+    assert results[0]["n_points"] == 500
+
+
+def test_invariant_to_scaling_and_translation() -> None:
+    points = _sphere(2000, np.random.default_rng(8))
+    base = correlation_dimension(points)
+    moved = correlation_dimension(1000.0 * points + 5.0)
+    assert moved.dimension == pytest.approx(base.dimension, rel=1e-9)
+    np.testing.assert_allclose(moved.radii, 1000.0 * base.radii, rtol=1e-9)
+    np.testing.assert_array_equal(moved.correlation_sums, base.correlation_sums)
+
+
+def test_result_fields_are_consistent_and_json_ready() -> None:
+    result = correlation_dimension(_circle(1000, np.random.default_rng(9)), n_radii=25)
+    assert isinstance(result, CorrelationDimension)
+    assert result.radii.shape == result.correlation_sums.shape == result.local_slopes.shape
+    assert result.radii.size == 25
+    assert np.all(np.diff(result.radii) > 0)
+    assert np.all(np.diff(result.correlation_sums) >= 0)
+    low, high = result.fit_range
+    assert result.radii[0] <= low < high <= result.radii[-1]
+    inside = result.fit_mask()
+    assert inside.sum() >= 4
+    # Inside the chosen region the local slopes agree with the fit.
+    assert np.all(np.abs(result.local_slopes[inside] - result.dimension) < 0.2)
+    payload = json.loads(json.dumps(result.to_dict()))
+    assert payload["dimension"] == result.dimension
+    assert payload["fit_range"] == [low, high]
+    assert len(payload["radii"]) == 25
+
+
+def test_figure_shows_fit_and_slopes() -> None:
+    result = correlation_dimension(_sphere(1000, np.random.default_rng(10)))
+    figure = figure_correlation_sum(result, title="sphere")
+    assert isinstance(figure, Figure)
+    upper, lower = figure.axes
+    assert upper.get_title() == "sphere"
+    assert any(f"{result.dimension:.3f}" in text.get_text()
+               for text in lower.get_legend().get_texts())
+    figure.canvas.draw()
+
+
+# --- validation ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize(
+    ("points", "message"),
+    [
+        (np.full((100, 2), np.nan), "NaN or infinite"),
+        (np.concatenate([np.zeros((99, 2)), [[np.inf, 0.0]]]), "NaN or infinite"),
+        (np.zeros(100), "2-D"),
+        (np.zeros((10, 10, 2)), "2-D"),
+        (np.zeros((10, 2)), "at least 50"),
+        (np.zeros((100, 0)), "at least one feature"),
+        ([["a", "b"]] * 100, "numeric"),
+        (np.ones((100, 3)), "identical"),
+    ],
+)
+def test_bad_points_raise(points, message: str) -> None:
+    with pytest.raises(ValueError, match=rf"points.*{message}|{message}.*points"):
+        correlation_dimension(points)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"max_points": 10}, r"max_points must be at least 50"),
+        ({"max_points": 1000.0}, r"max_points must be an integer"),
+        ({"max_points": True}, r"max_points must be an integer"),
+        ({"n_radii": 3}, r"n_radii must be at least 8"),
+        ({"n_radii": "40"}, r"n_radii must be an integer"),
+        ({"theiler_window": -1}, r"theiler_window must be at least 0"),
+        ({"theiler_window": 1.5}, r"theiler_window must be an integer"),
+        ({"theiler_window": 99}, r"theiler_window=99 leaves only 0 pairs"),
+    ],
+)
+def test_bad_parameters_raise(kwargs: dict, message: str) -> None:
+    points = np.random.default_rng(0).random((100, 2))
+    with pytest.raises(ValueError, match=message):
+        correlation_dimension(points, **kwargs)
+
+
+def test_numpy_integers_are_accepted() -> None:
+    points = np.random.default_rng(0).random((200, 2))
+    result = correlation_dimension(points, max_points=np.int64(150), n_radii=np.int32(20),
+                                   theiler_window=np.int64(0), random_state=0)
+    assert result.n_points == 150
