@@ -17,19 +17,21 @@ the set and large against the spacing of the points [Grassberger & Procaccia, Ph
    they are successive, not because the attractor is dense there, and counting them pulls the
    slope toward 1 at small radii.
 2. Pair distances are computed block-wise (``scipy.spatial.distance.cdist`` on row blocks, the
-   same distances as ``pdist``) and binned at once into a fine logarithmic histogram, so memory
-   stays bounded for any ``max_points`` and time is one pass over the ``n(n-1)/2`` pairs.
+   same distances as ``pdist``) and binned at once into a fine logarithmic histogram, so only
+   one block of rows is held at a time and the cost is one pass over the ``n(n-1)/2`` pairs.
+   Duplicate points (distance 0) count at every radius, as in the definition; many of them
+   flatten C at small r, which the flatness search below then avoids.
    The ``n_radii`` radii are fine-histogram edges spaced evenly in ``log r`` from the radius
    where the first few (``_GRID_MIN_PAIRS``) pairs are counted to the largest distance; ``C``
    is exact at each of them.
 3. Local slopes ``d log C / d log r`` (central differences) are computed at every radius.
 4. The scaling region is searched only among radii with enough pairs for a stable slope
    (at least ``n_points`` pairs, i.e. on average two neighbours per point) and below
-   saturation (``C ≤ _FIT_MAX_C``).  Among all runs of consecutive radii there (at least
-   ``_MIN_FIT_RADII`` long) whose local slopes stay within ``±_SLOPE_TOL`` (relative) of the
-   run's median, the longest is taken, ties going to the smallest spread of slopes.  If no run
-   is that flat the tolerance is widened step by step; in the end the whole admissible range
-   is used.
+   saturation (``C ≤ _FIT_MAX_C``).  Among all runs of consecutive radii there, at least
+   ``max(_MIN_FIT_RADII, n_radii // 8)`` long, whose local slopes stay within ``±_SLOPE_TOL``
+   (relative) of the run's median, the longest is taken, ties going to the smallest spread of
+   slopes.  If no run is that flat the tolerance is widened step by step; in the end the whole
+   admissible range is used.
 5. The dimension is the least-squares slope of ``log C`` against ``log r`` over that run.
 
 Bias
@@ -38,10 +40,11 @@ The estimate is biased *low* for sets with boundaries.  Near a face of a uniform
 of radius ``r`` is partly empty, so ``C(r)`` grows more slowly than ``r^d`` and the local slope
 falls as ``d − O(d·r)``.  With a finite sample the usable radii are bounded below by pair
 statistics (here a few thousand pairs) and the fraction of points near a face grows with ``d``,
-so the bias grows with the dimension: with 3 000 points in a unit cube we measure about 1.0 for
-d = 1 but only about 4.4 for d = 5 (see ``tests/unit/test_dimension.py`` and
-``benchmarks/bench_dimension.py``).  Closed manifolds (a circle, a sphere) have no such bias.
-Sampling many points is the only cure; the estimator does not correct for it.  Sets of high
+so the bias grows with the dimension, roughly as 0.02·d²: with 3 000 points in a unit cube we
+measure 1.00, 1.95, 2.86, 3.71 and 4.51 for d = 1 … 5 (means over 20 seeds; see
+``tests/unit/test_dimension.py`` and ``benchmarks/bench_dimension.py``).  Closed manifolds
+(a circle, a sphere) have no such bias.  Sampling many points is the only cure; the estimator
+does not correct for it.  Sets of high
 dimension are underestimated in any case, because ``n`` points cannot resolve more than about
 ``2 log10 n`` dimensions [Eckmann & Ruelle, Physica 56D, 1992].
 """
