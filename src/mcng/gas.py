@@ -1,0 +1,479 @@
+"""Neural Gas (Martinetz et al.) with optional magnification control (Villmann & Heinze, eq. 4.9).
+
+Training is online: at step ``t = 0 … T−1`` one input ``v`` is drawn uniformly at random from
+the training set, the prototypes are ranked by their distance to ``v`` (rank ``k_i = 0`` for
+the winner ``s``; ranks are the inverse permutation of the argsort, ties broken by the lower
+unit index), and every prototype moves (eqs. 3.3, 3.4, 4.4)::
+
+    w_i ← w_i + ε_s(t) · exp(−k_i / λ(t)) · (v − w_i)
+
+with the exponential schedules λ(t) = λ_i (λ_f/λ_i)^(t/(T−1)) and ε(t) = ε_i (ε_f/ε_i)^(t/(T−1)).
+Without control (``m = 0``) ``ε_s(t) = ε(t)``.
+
+Magnification control
+---------------------
+The local rate should follow ⟨ε_s⟩ ∝ P(w_s)^m (eq. 4.5), which moves the magnification
+exponent from α = d/(d+2) to α' = α(m+1) (eq. 4.7).  The paper estimates P(w_s) from what the
+net already knows, P(w_s) ∝ p_s ρ_s (eq. 4.8): the winner probability p_s by 1/Δt_s (Δt_s =
+steps since s last won) and the receptive-field density ρ_s by 1/‖v − w_s‖^d_eff (eq. 4.9).
+
+Taken literally, one sample of each is far too noisy (Δt_s is geometric, 1/‖v−w_s‖^d is
+heavy-tailed) and its scale is arbitrary: it depends on T, N and the units of the data, so
+under the cap ε_max most steps are clipped and the measured exponent collapses as m grows.
+This module therefore uses a smoothed, scale-free version of eq. 4.9:
+
+1. per neuron, exponential moving averages over that neuron's own wins (weight
+   ``smoothing`` per win) of the two factors *separately*:
+   ``Δ̄_s ← Δ̄_s + β (Δt_s − Δ̄_s)`` and ``D̄_s ← D̄_s + β (‖v − w_s‖^d_eff − D̄_s)``.
+   The mean interval estimates 1/p_s and the mean d_eff-th power distance is proportional to
+   the receptive-field volume, so ``P̂_s = 1 / (Δ̄_s · D̄_s)`` estimates P(w_s) up to a factor
+   common to all neurons.  Averaging the ratio instead would estimate E[1/(Δt·‖v−w‖^d)],
+   which is dominated by its tail.
+2. the estimate is taken relative to its geometric mean over the neurons (the mean of
+   ``log P̂_i`` over all neurons that have an estimate, recomputed every step), which removes
+   the arbitrary factor: ``r_s = P̂_s / exp(mean_i log P̂_i)``.
+3. the local rate is ``ε_s(t) = min(ε(t) · r_s^m, ε_max)``, evaluated in the log domain so that
+   no r_s, however extreme, overflows.  The schedule ε(t) plays the role of eq. 4.9's ε_0.
+
+A neuron has no estimate until it has won twice (its first Δt_s would be the time since the
+start, not an interval); until then it learns at ε(t) and is left out of the mean.  D̄_s is
+floored at 1e-300 so a prototype sitting exactly on repeated inputs gives a large but finite
+r_s, which the cap then bounds.  The fraction of steps at which the cap bound is reported
+as ``capped_fraction_``; with this estimator it is small, which is the point.
+
+Performance
+-----------
+The loop is compiled with numba (``fastmath`` off, so the result is the same on every run).
+Neighbours whose weight exp(−k/λ) is below 1e-20 are skipped: only the nearest
+``K = ⌈46 λ⌉`` units are ranked (a partial insertion sort), which late in training means the
+winner and a few neighbours.  Their updates would change a prototype by less than 1e-20 of
+its distance to the input, far below what any result here can see.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import Literal, Protocol
+
+import numpy as np
+from numba import njit
+
+# Neighbourhood weights below this are skipped (see the module docstring).
+_H_CUTOFF = 1e-20
+_H_CUTOFF_LOG = -math.log(_H_CUTOFF)
+# Floor of the smoothed distance power, so log(D̄_s) stays finite on repeated inputs.
+_DIST_FLOOR = 1e-300
+
+
+class _ProgressLike(Protocol):
+    def update(self, done: int) -> None: ...
+
+
+@njit(cache=True)
+def _train_kernel(
+    X: np.ndarray,
+    sample_idx: np.ndarray,
+    W: np.ndarray,
+    t_start: int,
+    t_stop: int,
+    t_last: float,
+    lambda_initial: float,
+    lambda_final: float,
+    eps_initial: float,
+    eps_final: float,
+    m: float,
+    d_eff: float,
+    eps_max: float,
+    smoothing: float,
+    last_win: np.ndarray,
+    wins: np.ndarray,
+    mean_dt: np.ndarray,
+    mean_dist: np.ndarray,
+    log_p: np.ndarray,
+) -> int:
+    """Train ``W`` in place on steps ``t_start … t_stop−1``; return how many steps were capped.
+
+    The per-neuron arrays carry the control state between calls, so training in segments
+    gives the same result as training in one call.
+    """
+    n_units, dim = W.shape
+    control = m != 0.0
+    half_d = 0.5 * d_eff
+    log_eps_max = math.log(eps_max)
+    dist2 = np.empty(n_units)
+    order = np.empty(n_units, dtype=np.int64)
+    capped = 0
+    for t in range(t_start, t_stop):
+        v = X[sample_idx[t]]
+        frac = t / t_last
+        lam = lambda_initial * (lambda_final / lambda_initial) ** frac
+        eps_t = eps_initial * (eps_final / eps_initial) ** frac
+        for i in range(n_units):
+            acc = 0.0
+            for j in range(dim):
+                diff = v[j] - W[i, j]
+                acc += diff * diff
+            dist2[i] = acc
+        n_ranked = min(n_units, math.ceil(_H_CUTOFF_LOG * lam) + 1)
+        _partial_order(dist2, order, n_ranked)
+        s = order[0]
+
+        rate = eps_t
+        if control:
+            rate, was_capped = _local_rate(
+                s, t, dist2[s], eps_t, m, half_d, log_eps_max, smoothing,
+                last_win, wins, mean_dt, mean_dist, log_p,
+            )
+            capped += was_capped
+
+        q = math.exp(-1.0 / lam)
+        h = 1.0
+        for k in range(n_ranked):
+            i = order[k]
+            c = rate * h
+            for j in range(dim):
+                W[i, j] += c * (v[j] - W[i, j])
+            h *= q
+            if h < _H_CUTOFF:
+                break
+    return capped
+
+
+@njit(cache=True)
+def _partial_order(dist2: np.ndarray, order: np.ndarray, n_ranked: int) -> None:
+    """Put the indices of the ``n_ranked`` smallest ``dist2`` into ``order[:n_ranked]``, sorted.
+
+    A stable insertion sort (strict ``<``): equal distances keep the lower index first, like
+    ``numpy.argsort(kind="stable")``.
+    """
+    n_units = dist2.shape[0]
+    filled = 0
+    for i in range(n_units):
+        d = dist2[i]
+        if filled == n_ranked and not d < dist2[order[filled - 1]]:
+            continue
+        pos = filled if filled < n_ranked else n_ranked - 1
+        while pos > 0 and d < dist2[order[pos - 1]]:
+            order[pos] = order[pos - 1]
+            pos -= 1
+        order[pos] = i
+        if filled < n_ranked:
+            filled += 1
+
+
+@njit(cache=True)
+def _local_rate(
+    s: int,
+    t: int,
+    dist2_s: float,
+    eps_t: float,
+    m: float,
+    half_d: float,
+    log_eps_max: float,
+    smoothing: float,
+    last_win: np.ndarray,
+    wins: np.ndarray,
+    mean_dt: np.ndarray,
+    mean_dist: np.ndarray,
+    log_p: np.ndarray,
+) -> tuple[float, int]:
+    """Update winner ``s``'s density estimate and return (its local rate, 1 if capped)."""
+    dist_pow = dist2_s**half_d
+    if wins[s] == 1:
+        # First real interval: start the averages from it.
+        mean_dt[s] = t - last_win[s]
+        mean_dist[s] = dist_pow
+    elif wins[s] > 1:
+        mean_dt[s] += smoothing * ((t - last_win[s]) - mean_dt[s])
+        mean_dist[s] += smoothing * (dist_pow - mean_dist[s])
+    wins[s] += 1
+    last_win[s] = t
+    if wins[s] < 2:
+        return min(eps_t, math.exp(log_eps_max)), 0
+    log_p[s] = -math.log(mean_dt[s]) - math.log(max(mean_dist[s], _DIST_FLOOR))
+
+    total = 0.0
+    count = 0
+    for i in range(log_p.shape[0]):
+        if wins[i] >= 2:
+            total += log_p[i]
+            count += 1
+    log_rate = math.log(eps_t) + m * (log_p[s] - total / count)
+    if log_rate >= log_eps_max:
+        return math.exp(log_eps_max), 1
+    return math.exp(log_rate), 0
+
+
+@njit(cache=True)
+def _winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
+    """Index of the nearest prototype for every row of ``X`` (lowest index on ties)."""
+    n, dim = X.shape
+    out = np.empty(n, dtype=np.int64)
+    for p in range(n):
+        best = np.inf
+        arg = 0
+        for i in range(W.shape[0]):
+            acc = 0.0
+            for j in range(dim):
+                diff = X[p, j] - W[i, j]
+                acc += diff * diff
+            if acc < best:
+                best = acc
+                arg = i
+        out[p] = arg
+    return out
+
+
+def winner_entropy(
+    labels_or_counts: np.ndarray,
+    n_units: int,
+    kind: Literal["auto", "labels", "counts"] = "auto",
+) -> float:
+    """Entropy H = −Σ p_i ln p_i (nats) of the winner distribution over ``n_units`` units (eq. 4.2).
+
+    ``labels_or_counts`` is either winner indices (one per input, in ``0 … n_units−1``) or win
+    counts per unit (length ``n_units``).  With ``kind="auto"`` an array of length
+    ``n_units`` is taken as counts, anything else as labels; pass ``kind`` explicitly when
+    there may be exactly ``n_units`` labels.  The maximum is ln(n_units).
+    """
+    if n_units < 1:
+        raise ValueError(f"n_units must be >= 1, got {n_units}")
+    values = np.asarray(labels_or_counts)
+    if values.ndim != 1:
+        raise ValueError(f"labels_or_counts must be 1-D, got shape {values.shape}")
+    if kind == "auto":
+        kind = "counts" if values.size == n_units else "labels"
+    if kind == "labels":
+        if values.size and (values.min() < 0 or values.max() >= n_units):
+            raise ValueError(f"labels must lie in 0 … {n_units - 1}")
+        counts = np.bincount(values.astype(np.int64), minlength=n_units).astype(float)
+    elif kind == "counts":
+        if values.size != n_units or np.any(values < 0) or not np.all(np.isfinite(values)):
+            raise ValueError(f"counts must be {n_units} finite non-negative numbers")
+        counts = values.astype(float)
+    else:
+        raise ValueError(f"kind must be 'auto', 'labels' or 'counts', got {kind!r}")
+    total = counts.sum()
+    if total <= 0:
+        raise ValueError("winner_entropy needs at least one win")
+    p = counts[counts > 0] / total
+    return float(-(p * np.log(p)).sum())
+
+
+class NeuralGas:
+    """Online Neural Gas, optionally magnification-controlled (scikit-learn style).
+
+    Parameters
+    ----------
+    n_units : number of prototypes N.
+    steps : number of online training steps T (one input each).
+    m : magnification control exponent (m > −1); 0 is the plain NG.  α' = d/(d+2)·(m+1), so
+        m = 2/d aims at α' = 1 (maximal winner entropy).
+    d_eff : effective (intrinsic) dimension used in the density estimate; required if m ≠ 0.
+    eps_max : upper bound of the controlled local learning rate, in (0, 1].
+    lambda_initial, lambda_final : neighbourhood range schedule (> 0).
+    eps_initial, eps_final : learning-rate schedule, in (0, 1].
+    entropy_checkpoints : how many times (evenly spaced, the last at the end) the winner
+        entropy on the evaluation data is recorded in ``entropy_trace_``; 0 for none.
+    random_state : seed (or ``numpy.random.Generator``) for initialisation and input order.
+    smoothing : per-win weight β of the per-neuron moving averages of the control, in (0, 1].
+
+    Attributes
+    ----------
+    prototypes_ : (n_units, d) float64 array of the learned prototypes.
+    winner_counts_ : (n_units,) int array of wins on ``X_eval`` (or ``X``) after training.
+    entropy_trace_ : (k, 2) array of (training step, winner entropy in nats).
+    capped_fraction_ : fraction of steps whose local rate hit ``eps_max`` (0 without control).
+    log_density_ : (n_units,) the control's final log density estimate relative to its mean
+        over the neurons (NaN for neurons without an estimate, all NaN without control).
+    n_features_in_ : input dimension d.
+    """
+
+    def __init__(
+        self,
+        n_units: int = 30,
+        steps: int = 100_000,
+        m: float = 0.0,
+        d_eff: float | None = None,
+        eps_max: float = 0.9,
+        lambda_initial: float = 15.0,
+        lambda_final: float = 0.01,
+        eps_initial: float = 0.5,
+        eps_final: float = 0.005,
+        entropy_checkpoints: int = 0,
+        random_state: int | np.random.Generator | None = None,
+        smoothing: float = 0.05,
+    ) -> None:
+        self.n_units = n_units
+        self.steps = steps
+        self.m = m
+        self.d_eff = d_eff
+        self.eps_max = eps_max
+        self.lambda_initial = lambda_initial
+        self.lambda_final = lambda_final
+        self.eps_initial = eps_initial
+        self.eps_final = eps_final
+        self.entropy_checkpoints = entropy_checkpoints
+        self.random_state = random_state
+        self.smoothing = smoothing
+
+    # -- validation -------------------------------------------------------------------------
+
+    def _validate_params(self) -> None:
+        if not _is_int(self.n_units) or self.n_units < 1:
+            raise ValueError(f"n_units must be an integer >= 1, got {self.n_units!r}")
+        if not _is_int(self.steps) or self.steps < 1:
+            raise ValueError(f"steps must be an integer >= 1, got {self.steps!r}")
+        if not _is_int(self.entropy_checkpoints) or self.entropy_checkpoints < 0:
+            raise ValueError(
+                f"entropy_checkpoints must be an integer >= 0, got {self.entropy_checkpoints!r}"
+            )
+        if not (math.isfinite(self.m) and self.m > -1.0):
+            raise ValueError(
+                f"m must be finite and > -1 (m <= -1 inverts the control), got {self.m!r}"
+            )
+        if self.m != 0.0 and (
+            self.d_eff is None or not math.isfinite(self.d_eff) or self.d_eff <= 0
+        ):
+            raise ValueError(
+                f"d_eff must be a finite number > 0 when m != 0 (it is the exponent of the "
+                f"receptive-field density estimate), got {self.d_eff!r}"
+            )
+        for name in ("eps_initial", "eps_final", "eps_max", "smoothing"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and 0.0 < value <= 1.0):
+                raise ValueError(f"{name} must lie in (0, 1] (a learning rate), got {value!r}")
+        for name in ("lambda_initial", "lambda_final"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} must be a finite number > 0 (a range), got {value!r}")
+
+    def _validate_data(self, X: np.ndarray, name: str, dim: int | None = None) -> np.ndarray:
+        X = np.asarray(X, dtype=np.float64)
+        if X.ndim != 2:
+            raise ValueError(f"{name} must be a 2-D array (samples × features), got {X.shape}")
+        if not np.all(np.isfinite(X)):
+            raise ValueError(f"{name} contains NaN or inf")
+        if dim is not None and X.shape[1] != dim:
+            raise ValueError(f"{name} has {X.shape[1]} features, the gas has {dim}")
+        return np.ascontiguousarray(X)
+
+    # -- training ---------------------------------------------------------------------------
+
+    def fit(
+        self,
+        X: np.ndarray,
+        X_eval: np.ndarray | None = None,
+        progress: _ProgressLike | None = None,
+    ) -> NeuralGas:
+        """Train on the rows of ``X``; win counts and entropies are taken on ``X_eval`` (or ``X``).
+
+        ``progress`` (e.g. :class:`mcng.progress.Progress`) gets ``update(steps_done)`` calls.
+        """
+        self._validate_params()
+        X = self._validate_data(X, "X")
+        if X.shape[0] < self.n_units:
+            raise ValueError(
+                f"X has {X.shape[0]} points, fewer than n_units={self.n_units}: "
+                "the prototypes are initialised on distinct points"
+            )
+        X_eval = X if X_eval is None else self._validate_data(X_eval, "X_eval", X.shape[1])
+
+        init_idx, sample_idx = draw_indices(
+            X.shape[0], self.n_units, self.steps, self.random_state
+        )
+        W = X[init_idx].copy()
+        state = _ControlState(self.n_units)
+        t_last = float(max(self.steps - 1, 1))
+        m = float(self.m)
+        d_eff = float(self.d_eff) if self.d_eff is not None else 0.0
+
+        trace = []
+        capped = 0
+        for t0, t1, record in _segments(self.steps, self.entropy_checkpoints):
+            capped += _train_kernel(
+                X, sample_idx, W, t0, t1, t_last,
+                float(self.lambda_initial), float(self.lambda_final),
+                float(self.eps_initial), float(self.eps_final),
+                m, d_eff, float(self.eps_max), float(self.smoothing),
+                state.last_win, state.wins, state.mean_dt, state.mean_dist, state.log_p,
+            )
+            if record:
+                trace.append((t1, winner_entropy(_winners(X_eval, W), self.n_units, "labels")))
+            if progress is not None:
+                progress.update(t1)
+
+        self.prototypes_ = W
+        self.n_features_in_ = X.shape[1]
+        self.winner_counts_ = np.bincount(_winners(X_eval, W), minlength=self.n_units)
+        self.entropy_trace_ = np.array(trace, dtype=float).reshape(-1, 2)
+        self.capped_fraction_ = capped / self.steps
+        self.log_density_ = state.relative_log_density()
+        return self
+
+    # -- use --------------------------------------------------------------------------------
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        """Index of the winning (nearest) prototype for every row of ``X``."""
+        self._check_fitted()
+        X = self._validate_data(X, "X", self.n_features_in_)
+        return _winners(X, self.prototypes_)
+
+    def winner_entropy(self, X: np.ndarray) -> float:
+        """Winner entropy (nats) of the trained gas on the rows of ``X`` (eq. 4.2)."""
+        return winner_entropy(self.predict(X), self.n_units, kind="labels")
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "prototypes_"):
+            raise RuntimeError("this NeuralGas is not fitted yet; call fit(X) first")
+
+
+class _ControlState:
+    """Per-neuron state of the magnification control, shared by all kernel segments."""
+
+    def __init__(self, n_units: int) -> None:
+        self.last_win = np.full(n_units, -1, dtype=np.int64)
+        self.wins = np.zeros(n_units, dtype=np.int64)
+        self.mean_dt = np.zeros(n_units)
+        self.mean_dist = np.zeros(n_units)
+        self.log_p = np.zeros(n_units)
+
+    def relative_log_density(self) -> np.ndarray:
+        out = np.full(self.log_p.shape, np.nan)
+        known = self.wins >= 2
+        if known.any():
+            out[known] = self.log_p[known] - self.log_p[known].mean()
+        return out
+
+
+def draw_indices(
+    n_points: int,
+    n_units: int,
+    steps: int,
+    random_state: int | np.random.Generator | None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The random draws of one training run: initial prototype rows and one input row per step.
+
+    Drawn up front (initialisation first, then the inputs) so that any implementation given
+    the same seed trains on exactly the same inputs.
+    """
+    rng = np.random.default_rng(random_state)
+    init_idx = rng.choice(n_points, size=n_units, replace=False)
+    sample_idx = rng.integers(0, n_points, size=steps)
+    return init_idx, sample_idx
+
+
+def _segments(steps: int, checkpoints: int) -> list[tuple[int, int, bool]]:
+    """Step ranges to train between entropy checkpoints (or progress reports, at least 20)."""
+    n_seg = max(checkpoints, 20) if steps >= 20 else 1
+    bounds = np.unique(np.round(np.linspace(0, steps, n_seg + 1)).astype(np.int64))
+    marks = set()
+    if checkpoints:
+        marks = {int(b) for b in np.round(np.linspace(0, steps, checkpoints + 1)[1:])}
+        bounds = np.union1d(bounds, sorted(marks))
+    return [(int(a), int(b), int(b) in marks) for a, b in itertools.pairwise(bounds)]
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, int | np.integer) and not isinstance(value, bool)

@@ -1,0 +1,169 @@
+"""Tests of mcng.gas: equivalence with the numpy reference, validation, stability, entropy."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ng_reference import robot_like_data, train_reference
+
+from mcng.gas import NeuralGas, draw_indices, winner_entropy
+
+SCHEDULE = {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5, "eps_final": 0.005}
+
+
+@pytest.fixture(scope="module")
+def robot() -> np.ndarray:
+    return robot_like_data()
+
+
+@pytest.mark.parametrize(
+    ("m", "d_eff", "dataset"),
+    [(0.0, None, "uniform"), (1.0, 3.0, "uniform"), (2.0, 1.0, "ramp"), (2 / 3, 3.0, "robot")],
+)
+def test_kernel_matches_numpy_reference(m, d_eff, dataset, robot):
+    rng = np.random.default_rng(5)
+    X = {
+        "uniform": rng.random((500, 3)),
+        "ramp": rng.random((500, 1)) ** 0.5,
+        "robot": robot[:2000],
+    }[dataset]
+    steps, n_units, seed = 4000, 12, 11
+    gas = NeuralGas(n_units=n_units, steps=steps, m=m, d_eff=d_eff, random_state=seed,
+                    **SCHEDULE).fit(X)
+    init_idx, sample_idx = draw_indices(len(X), n_units, steps, seed)
+    ref = train_reference(X, init_idx, sample_idx, m=m, d_eff=d_eff or 1.0, **SCHEDULE)
+    np.testing.assert_allclose(gas.prototypes_, ref, rtol=0, atol=1e-9)
+    # The reference is a real check only if training moved the prototypes.
+    assert np.abs(ref - np.asarray(X, dtype=float)[init_idx]).max() > 1e-3
+
+
+def test_same_seed_same_result_and_seeds_differ(robot):
+    params = {"n_units": 10, "steps": 3000, "m": 0.5, "d_eff": 3.0}
+    a = NeuralGas(random_state=3, **params).fit(robot).prototypes_
+    b = NeuralGas(random_state=3, **params).fit(robot).prototypes_
+    c = NeuralGas(random_state=4, **params).fit(robot).prototypes_
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)
+
+
+def test_checkpoints_do_not_change_training(robot):
+    params = {"n_units": 10, "steps": 5000, "m": 1.0, "d_eff": 2.0, "random_state": 1}
+    plain = NeuralGas(**params).fit(robot)
+    traced = NeuralGas(entropy_checkpoints=7, **params).fit(robot)
+    np.testing.assert_array_equal(plain.prototypes_, traced.prototypes_)
+    assert plain.entropy_trace_.shape == (0, 2)
+    trace = traced.entropy_trace_
+    assert trace.shape == (7, 2)
+    assert np.all(np.diff(trace[:, 0]) > 0) and trace[-1, 0] == 5000
+    assert trace[-1, 1] == pytest.approx(traced.winner_entropy(robot))
+
+
+@pytest.mark.parametrize("m", [-0.5, 0.0, 0.5, 1.0, 2.0, 4.0])
+def test_no_divergence_on_robot_like_data(m, robot):
+    gas = NeuralGas(n_units=30, steps=30_000, m=m, d_eff=3.0, random_state=0).fit(robot)
+    W = gas.prototypes_
+    assert np.all(np.isfinite(W))
+    # Every update is a convex step towards an input, so prototypes stay in the data's box.
+    lo, hi = robot.min(axis=0), robot.max(axis=0)
+    assert np.all(W >= lo - 1e-9) and np.all(W <= hi + 1e-9)
+    assert np.isfinite(gas.winner_entropy(robot))
+    assert 0.0 <= gas.capped_fraction_ <= 1.0
+
+
+def test_control_raises_entropy_on_inhomogeneous_data(robot):
+    common = {"n_units": 30, "steps": 60_000, "random_state": 0}
+    plain = NeuralGas(m=0.0, **common).fit(robot).winner_entropy(robot)
+    controlled = NeuralGas(m=2 / 3, d_eff=3.0, **common).fit(robot).winner_entropy(robot)
+    assert controlled > plain + 0.02
+
+
+def test_fit_outputs_and_predict(robot):
+    X_eval = robot[:5000]
+    gas = NeuralGas(n_units=8, steps=2000, random_state=0).fit(robot, X_eval=X_eval)
+    assert gas.prototypes_.shape == (8, 8)
+    assert gas.winner_counts_.shape == (8,) and gas.winner_counts_.sum() == len(X_eval)
+    labels = gas.predict(X_eval)
+    assert labels.dtype.kind == "i" and labels.shape == (5000,)
+    np.testing.assert_array_equal(np.bincount(labels, minlength=8), gas.winner_counts_)
+    d2 = ((X_eval[:, None, :].astype(float) - gas.prototypes_[None]) ** 2).sum(axis=2)
+    np.testing.assert_array_equal(labels, d2.argmin(axis=1))
+    assert np.all(np.isnan(gas.log_density_))
+
+
+def test_progress_is_reported(robot):
+    seen: list[int] = []
+
+    class Recorder:
+        def update(self, done: int) -> None:
+            seen.append(done)
+
+    NeuralGas(n_units=5, steps=1234, random_state=0).fit(robot, progress=Recorder())
+    assert seen[-1] == 1234 and seen == sorted(seen) and len(seen) > 1
+
+
+def test_predict_before_fit_raises():
+    with pytest.raises(RuntimeError, match="not fitted"):
+        NeuralGas().predict(np.zeros((3, 2)))
+
+
+@pytest.mark.parametrize(
+    ("params", "word"),
+    [
+        ({"m": 1.0, "d_eff": 0.0}, "d_eff"),
+        ({"m": 1.0, "d_eff": -2.0}, "d_eff"),
+        ({"m": 1.0, "d_eff": None}, "d_eff"),
+        ({"m": -1.0}, "m"),
+        ({"m": -3.0}, "m"),
+        ({"m": float("nan")}, "m"),
+        ({"eps_initial": 0.0}, "eps_initial"),
+        ({"eps_final": 1.5}, "eps_final"),
+        ({"eps_max": -0.1}, "eps_max"),
+        ({"lambda_initial": 0.0}, "lambda_initial"),
+        ({"lambda_final": -1.0}, "lambda_final"),
+        ({"steps": 0}, "steps"),
+        ({"n_units": 0}, "n_units"),
+        ({"entropy_checkpoints": -1}, "entropy_checkpoints"),
+    ],
+)
+def test_invalid_parameters_raise(params, word):
+    X = np.random.default_rng(0).random((50, 2))
+    with pytest.raises(ValueError, match=word):
+        NeuralGas(**{"n_units": 5, "steps": 10, **params}).fit(X)
+
+
+def test_d_eff_is_not_needed_without_control():
+    X = np.random.default_rng(0).random((50, 2))
+    NeuralGas(n_units=5, steps=10, m=0.0, d_eff=None).fit(X)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_data_raises(bad):
+    X = np.random.default_rng(0).random((50, 2))
+    X[7, 1] = bad
+    with pytest.raises(ValueError, match="NaN or inf"):
+        NeuralGas(n_units=5, steps=10).fit(X)
+    with pytest.raises(ValueError, match="X_eval"):
+        NeuralGas(n_units=5, steps=10).fit(np.nan_to_num(X, posinf=0, neginf=0), X_eval=X)
+
+
+def test_fewer_points_than_units_raises():
+    with pytest.raises(ValueError, match="fewer than n_units"):
+        NeuralGas(n_units=10, steps=10).fit(np.zeros((9, 2)))
+
+
+def test_winner_entropy_function():
+    n = 30
+    assert winner_entropy(np.arange(n).repeat(4), n) == pytest.approx(math.log(n))
+    assert winner_entropy(np.full(n, 7), n, kind="counts") == pytest.approx(math.log(n))
+    assert winner_entropy(np.zeros(100, dtype=int), n) == 0.0
+    labels = np.random.default_rng(0).integers(0, n, 1000)
+    counts = np.bincount(labels, minlength=n)
+    assert winner_entropy(labels, n) == pytest.approx(winner_entropy(counts, n))
+    p = counts / counts.sum()
+    assert winner_entropy(counts, n) == pytest.approx(-(p[p > 0] * np.log(p[p > 0])).sum())
+    with pytest.raises(ValueError):
+        winner_entropy(np.array([0, 30]), n)
+    with pytest.raises(ValueError):
+        winner_entropy(np.zeros(n), n, kind="counts")
