@@ -229,6 +229,11 @@ class OmniCamera:
         self._no_noise = np.empty(0, dtype=np.uint16)
         self._image = np.empty((size, size, 3), dtype=np.uint8)
 
+    @property
+    def mirror_radius(self) -> float:
+        """Image radius (pixels) of the top elevation; elevation is linear in radius up to it."""
+        return self._rim
+
     # --- precomputed tables ------------------------------------------------------------------
 
     def _elevation_of_radius(self, rho: np.ndarray) -> np.ndarray:
@@ -294,7 +299,8 @@ class OmniCamera:
         """The sensory vector (n_fields,) float32 in [0, 1] from a blue-yellow map."""
         column_means = blue_yellow.mean(axis=0, dtype=np.float64)
         values = (self.weights @ column_means) / BY_YELLOW
-        return np.clip(values, 0.0, 1.0).astype(np.float32)
+        # + 0.0 turns the -0.0 of grey (0 / negative) into 0.0.
+        return (np.clip(values, 0.0, 1.0) + 0.0).astype(np.float32)
 
     def observe(self, pose: np.ndarray | tuple[float, float, float],
                 rng: np.random.Generator | None = None, return_images: bool = False

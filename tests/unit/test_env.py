@@ -1,0 +1,130 @@
+"""KheperaEnv: the Gymnasium contract, starts and goals, rewards, determinism."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from gymnasium.utils.env_checker import check_env
+
+from mcng.env import KheperaEnv, RewardConfig
+from mcng.robot import LEFT, RIGHT, STRAIGHT
+from mcng.scenario import Scenario, default_scenario_path
+
+REPO = Path(__file__).resolve().parents[2]
+REWARD = {"straight": 1.0, "turn": 0.25, "collision": -2.0}
+
+
+def corridor() -> Scenario:
+    """An empty arena with a start at each end, facing the other."""
+    return Scenario(1.2, 0.8, 0.08, (), {"left": (0.1, 0.4, 0.0), "right": (1.1, 0.4, math.pi)},
+                    {"left": 1.0, "right": 0.2})
+
+
+def test_check_env_passes():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "no spec" for render modes: not a failure
+        check_env(KheperaEnv(), skip_render_check=True)
+        check_env(KheperaEnv(render_mode="rgb_array"))
+
+
+def test_default_construction_uses_the_packaged_scenario():
+    env = KheperaEnv()
+    assert env.scenario.name == "obstacles"
+    assert env.action_space.n == 3
+    assert env.observation_space.shape == (8,) and env.observation_space.dtype == np.float32
+    assert KheperaEnv(scenario=default_scenario_path()).scenario == env.scenario
+
+
+def test_reward_defaults_equal_the_config_file():
+    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+    assert RewardConfig().to_dict() == config["reward"]
+
+
+@pytest.mark.parametrize("section", ["robot", "camera", "reward"])
+def test_unknown_keys_are_named(section):
+    with pytest.raises(ValueError, match=f"{section}: unknown key 'bogus'"):
+        KheperaEnv(**{section: {"bogus": 1}})
+
+
+def test_start_sets_pose_and_goal_and_ends_at_the_goal_line():
+    env = KheperaEnv(corridor(), reward=REWARD)
+    obs, info = env.reset(seed=0, options={"start": "left"})
+    np.testing.assert_allclose(info["pose"], (0.1, 0.4, 0.0))
+    assert env.observation_space.contains(obs)
+    steps_needed = math.ceil((1.0 - 0.1) / env.robot_config.step_length - 1e-9)
+    for step in range(1, steps_needed + 1):
+        obs, reward, terminated, truncated, info = env.step(STRAIGHT)
+        assert reward == 1.0 and not truncated and not info["collision"]
+        assert terminated == info["goal_reached"] == (step == steps_needed)
+
+
+def test_pose_option_keeps_the_start_goal():
+    env = KheperaEnv(corridor())
+    _, info = env.reset(seed=0, options={"start": "right", "pose": (0.21, 0.4, math.pi)})
+    assert not info["goal_reached"]
+    *_, info = env.step(STRAIGHT)
+    assert info["goal_reached"]
+    _, info = env.reset(options={"pose": (0.5, 0.5, 1.0)})  # no start: no goal
+    np.testing.assert_allclose(info["pose"], (0.5, 0.5, 1.0))
+    with pytest.raises(ValueError, match="overlaps"):
+        env.reset(options={"pose": (0.01, 0.4, 0.0)})
+    with pytest.raises(ValueError, match="unknown start 'middle'"):
+        env.reset(options={"start": "middle"})
+
+
+def test_rewards_and_collision_termination():
+    env = KheperaEnv(corridor(), reward=REWARD)
+    env.reset(seed=1, options={"pose": (0.6, 0.4, 0.0)})
+    assert env.step(LEFT)[1] == 0.25 and env.step(RIGHT)[1] == 0.25
+    near_wall = (1.2 - env.robot_config.radius - 0.005, 0.4, 0.0)
+    env.reset(options={"pose": near_wall})
+    _, reward, terminated, _, info = env.step(STRAIGHT)
+    assert (reward, terminated, info["collision"]) == (-2.0, True, True)
+
+    lenient = KheperaEnv(corridor(), reward=REWARD, terminate_on_collision=False)
+    lenient.reset(options={"pose": near_wall})
+    _, reward, terminated, _, info = lenient.step(STRAIGHT)
+    assert (reward, terminated, info["collision"]) == (-2.0, False, True)
+    np.testing.assert_allclose(info["pose"], near_wall)
+
+
+def test_random_reset_is_free_and_seeded():
+    env = KheperaEnv()
+    poses = []
+    for seed in range(10):
+        _, info = env.reset(seed=seed)
+        assert not env.robot.colliding()
+        assert info["pose"].dtype == np.float64 and info["pose"].shape == (3,)
+        poses.append(info["pose"])
+    _, info = env.reset(seed=3)
+    np.testing.assert_array_equal(info["pose"], poses[3])
+    assert len({tuple(p) for p in poses}) == 10
+
+
+def rollout(seed: int, n: int = 30) -> bytes:
+    env = KheperaEnv(terminate_on_collision=False)
+    obs, _ = env.reset(seed=seed)
+    chunks = [obs.tobytes()]
+    actions = np.random.default_rng(99).integers(0, 3, n)
+    for a in actions:
+        obs, reward, _, _, info = env.step(int(a))
+        chunks += [obs.tobytes(), np.float64(reward).tobytes(), info["pose"].tobytes()]
+    return b"".join(chunks)
+
+
+def test_same_seed_same_observations_byte_for_byte():
+    assert rollout(7) == rollout(7)
+    assert rollout(7) != rollout(8)
+
+
+def test_render_rgb_array():
+    env = KheperaEnv(render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.shape == (96, 96, 3)
+    assert KheperaEnv().render() is None

@@ -1,0 +1,121 @@
+"""Scenario loading and validation: the packaged arena, analytic geometry, refused files."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mcng.scenario import (
+    Obstacle,
+    Scenario,
+    ScenarioError,
+    default_scenario_path,
+    load_scenario,
+    scenario_from_dict,
+)
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def raw_default() -> dict:
+    return yaml.safe_load(default_scenario_path().read_text())
+
+
+def load_modified(tmp_path: Path, edit) -> Scenario:
+    raw = copy.deepcopy(raw_default())
+    edit(raw)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    return load_scenario(path)
+
+
+def test_packaged_scenario_is_the_committed_file():
+    assert default_scenario_path().read_text() == (
+        REPO / "data" / "scenarios" / "obstacles.yaml").read_text()
+
+
+def test_default_scenario_has_both_runs():
+    sc = load_scenario(default_scenario_path())
+    assert set(sc.starts) == {"left", "right"} == set(sc.goals)
+    assert sc.direction("left") == 1 and sc.direction("right") == -1
+    assert sc.goal_for("left") > sc.starts["left"][0]
+    assert not sc.goal_reached("left", sc.starts["left"][0])
+    assert sc.goal_reached("left", sc.goal_for("left") + 1e-9)
+    assert sc.goal_reached("right", sc.goal_for("right") - 1e-9)
+    assert {ob.shape for ob in sc.obstacles} == {"box", "cylinder"}
+
+
+def test_straight_runs_from_both_starts_meet_an_obstacle():
+    """The arena makes both runs avoid something: driving straight ahead hits an obstacle."""
+    sc = load_scenario(default_scenario_path())
+    for name, (x, y, heading) in sc.starts.items():
+        assert math.cos(heading) == pytest.approx(sc.direction(name))  # headed along the run
+        first_hit = None
+        while first_hit is None and sc.direction(name) * (x - sc.goal_for(name)) < 0:
+            gap, what = sc.clearance(x, y)
+            if gap < sc.start_clearance:
+                first_hit = what
+            x += 1e-3 * sc.direction(name)
+        assert first_hit is not None and first_hit.startswith("obstacle"), name
+
+
+def test_box_geometry_is_analytic():
+    box = Obstacle("B", "box", (0.5, 0.5), 0.1, size=(0.2, 0.1), angle=0.0)
+    assert box.distance_to(0.7, 0.5) == pytest.approx(0.1)
+    assert box.distance_to(0.5, 0.5) == pytest.approx(-0.05)
+    assert box.distance_to(0.6 + 0.03, 0.55 + 0.04) == pytest.approx(0.05)  # corner: 3-4-5
+    turned = Obstacle("B", "box", (0.5, 0.5), 0.1, size=(0.2, 0.1), angle=math.pi / 2)
+    xmin, ymin, xmax, ymax = turned.bounds()
+    assert (xmax - xmin, ymax - ymin) == (pytest.approx(0.1), pytest.approx(0.2))
+    cyl = Obstacle("C", "cylinder", (0.2, 0.3), 0.1, radius=0.05)
+    assert cyl.distance_to(0.2, 0.4) == pytest.approx(0.05)
+
+
+def test_hand_built_scenarios_are_validated_too():
+    outside = Obstacle("far", "cylinder", (1.19, 0.4), 0.1, radius=0.05)
+    with pytest.raises(ScenarioError, match=r"obstacles\[0\] \(cylinder 'far'\): extends outside"):
+        Scenario(1.2, 0.8, 0.08, (outside,), {}, {})
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda r: r["obstacles"][2].update(center=[0.62, 0.75]),
+     r"obstacles\[2\] \(box 'B2'\): extends outside the arena \[0, 1.2\] x \[0, 0.8\]"),
+    (lambda r: r["obstacles"][0].update(shape="sphere"),
+     r"obstacles\[0\] \(sphere 'C1'\): unknown shape 'sphere'"),
+    (lambda r: r["obstacles"][1].pop("height"),
+     r"obstacles\[1\] \(box 'B1'\): missing key 'height'"),
+    (lambda r: r["obstacles"][3].update(hieght=0.1),
+     r"obstacles\[3\] \(cylinder 'C2'\): unknown key 'hieght'"),
+    (lambda r: r["obstacles"][3].update(radius=-0.01),
+     r"obstacles\[3\] \(cylinder 'C2'\): radius must be positive"),
+    (lambda r: r["starts"]["left"].update(x=0.34, y=0.42),
+     r"starts\['left'\]: the robot .* inside or touches obstacle cylinder 'C1'"),
+    (lambda r: r["starts"]["right"].update(x=1.19),
+     r"starts\['right'\]: .* inside or touches the right wall"),
+    (lambda r: r["starts"]["left"].pop("heading"), r"starts\['left'\]: missing key 'heading'"),
+    (lambda r: r.pop("goals"), r"scenario: missing key 'goals'"),
+    (lambda r: r["goals"].update(middle=0.5), r"goals\['middle'\]: no start of that name"),
+    (lambda r: r["goals"].pop("right"), r"starts\['right'\]: no goal line"),
+    (lambda r: r["goals"].update(left=1.5), r"goals\['left'\]: goal line x = 1.5 is outside"),
+    (lambda r: r["arena"].update(width="wide"), r"arena.width: expected a number"),
+])
+def test_bad_scenarios_are_refused_naming_the_item(tmp_path, edit, message):
+    with pytest.raises(ScenarioError, match=message):
+        load_modified(tmp_path, edit)
+
+
+def test_error_names_the_file(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("arena: [1, 2]\n")
+    with pytest.raises(ScenarioError, match=r"broken.yaml: scenario: missing key"):
+        load_scenario(path)
+    with pytest.raises(ScenarioError, match="cannot read"):
+        load_scenario(tmp_path / "absent.yaml")
+
+
+def test_from_dict_matches_file():
+    assert scenario_from_dict(raw_default()) == load_scenario(default_scenario_path())
