@@ -17,9 +17,9 @@ Protocol, and why.  The theory describes the stationary state of the gas with an
 neighbourhood: the local learning rate acts through the neighbourhood (eq. 4.4).  As λ → 0
 only the winner moves; a rate that is constant over a neuron's cell cannot shift its fixed
 point (the cell's centroid), so the map slowly relaxes towards the uncontrolled exponent.
-With the robot nets' λ_f = 0.01, α' for m = 2 in 1-D (N = 30) falls from ≈ 0.93 after
-2·10⁵ steps to ≈ 0.80 after 5·10⁵; with λ_f = 0.5 it is ≈ 1.00 after 10⁶ steps but still
-drifts (≈ 0.95 after 3·10⁶).  At λ_f = 1 the result no longer depends on the number of
+With the robot nets' schedule (λ_f = 0.01), α' for m = 2 in 1-D (N = 30, 3 seeds) is
+0.99 after 117 210 steps but 0.81 after 390 700; with λ_f = 0.5 it is ≈ 1.00 after 10⁶ steps
+and still drifts (≈ 0.95 after 3·10⁶).  At λ_f = 1 the result no longer depends on the number of
 steps; what remains is a finite-size bias that vanishes as N grows (1-D, m = 2: ≈ 1.07 at
 N = 30, ≈ 1.01 at N = 100; m = 0: 0.35 and 0.33).  The measurement therefore ends the
 schedule at λ_f = 1 (``MEASUREMENT_LAMBDA_FINAL``) and trains ``STEPS_PER_UNIT`` steps per

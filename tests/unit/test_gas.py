@@ -167,3 +167,23 @@ def test_winner_entropy_function():
         winner_entropy(np.array([0, 30]), n)
     with pytest.raises(ValueError):
         winner_entropy(np.zeros(n), n, kind="counts")
+
+
+def test_figures_draw(robot):
+    import pandas as pd
+    from matplotlib.figure import Figure
+
+    from mcng.figures.gas import figure_entropy_traces, figure_magnification, figure_prototypes
+
+    gas = NeuralGas(n_units=30, steps=3000, entropy_checkpoints=3, random_state=0).fit(robot)
+    azimuths = [22.5, 7.5, -7.5, -22.5, -67.5, -142.5, 142.5, 67.5]
+    widths = [15.0] * 4 + [75.0] * 4
+    fig = figure_prototypes({"ng": gas.prototypes_, "mcng1": gas.prototypes_}, azimuths,
+                            widths, scenario_axes_fn=lambda ax: ax.plot([0, 1], [0, 1]))
+    assert isinstance(fig, Figure) and len(fig.axes) == 4
+    assert len(fig.axes[1].texts) == 30  # one number per unit
+    fig = figure_entropy_traces({"ng": gas.entropy_trace_}, 30)
+    assert len(fig.axes[0].lines) == 2  # the trace and H_max
+    table = pd.DataFrame({"dim": [1, 1, 2], "m": [0.0, 2.0, 1.0],
+                          "alpha_measured": [0.34, 1.0, 1.0], "alpha_std": [0.01] * 3})
+    assert len(figure_magnification(table).axes) == 2
