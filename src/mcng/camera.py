@@ -35,7 +35,7 @@ the field at nominal lighting.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -330,9 +330,3 @@ class OmniCamera:
             out.append([(int(a), int(b)) for a, b in zip(starts, stops, strict=True)])
         return out
 
-
-def sensory_values(scenario: Scenario, pose: Sequence[float],
-                   config: CameraConfig | Mapping[str, Any] | None = None,
-                   rng: np.random.Generator | None = None) -> np.ndarray:
-    """One sensory vector at ``pose`` (convenience; builds a camera each call)."""
-    return OmniCamera(scenario, config).observe(np.asarray(pose, dtype=float), rng)

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import MISSING, asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields
 from typing import Any, TypeVar
 
 import numpy as np
@@ -67,15 +67,6 @@ def config_from_dict(cls: type[C], values: Mapping[str, Any] | C | None, section
         raise ValueError(f"{section}: unknown key {unknown[0]!r} (expected some of "
                          f"{sorted(known)})")
     return cls(**values)
-
-
-def config_defaults(cls: type) -> dict[str, Any]:
-    """The default values of a config dataclass as a plain dict (the config file's shape)."""
-    out = {}
-    for f in fields(cls):
-        value = f.default if f.default is not MISSING else f.default_factory()
-        out[f.name] = value
-    return out
 
 
 @dataclass(frozen=True)
