@@ -45,6 +45,9 @@ reward:                      # the evaluation signal
 
 collect:
   transitions: 19535         # random motor commands per seed (the paper's 19 535)
+  respawn_after: 3           # consecutive collisions after which the robot is put at a fresh
+                             # random free pose (an experimenter lifting it off a wall); null:
+                             # never, and a random walk then spends most steps against walls
 
 dimension:                   # Grassberger-Procaccia correlation dimension of the sensory vectors
   max_points: 5000           # random subsample for the pair distances
@@ -78,12 +81,12 @@ trials:
     heading_std_deg: 5.0
 
 magnification:               # the theory check on inputs of known density (no robot data)
-  n_units: 30
-  steps: 200000
   replicates: 3              # seeds per case, for the spread
-  cases:                     # input dimension and control exponent m (0 = plain NG)
-    - {dim: 1, m: 0.0}
-    - {dim: 1, m: 1.0}
-    - {dim: 1, m: 2.0}
-    - {dim: 2, m: 0.0}
-    - {dim: 2, m: 1.0}
+  lambda_final: 1.0          # end of the neighbourhood schedule for this measurement: with
+                             # lambda -> 0 late training drifts back toward the plain exponent
+  cases:                     # input dimension, control exponent m (0 = plain NG), size, steps
+    - {dim: 1, m: 0.0, n_units: 30, steps: 900000}
+    - {dim: 1, m: 1.0, n_units: 30, steps: 900000}
+    - {dim: 1, m: 2.0, n_units: 30, steps: 900000}
+    - {dim: 2, m: 0.0, n_units: 60, steps: 600000}
+    - {dim: 2, m: 1.0, n_units: 60, steps: 600000}

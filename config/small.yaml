@@ -23,5 +23,7 @@ trials:
     per_side: 3
 
 magnification:
-  steps: 50000
   replicates: 1
+  cases:
+    - {dim: 1, m: 0.0, n_units: 30, steps: 100000}
+    - {dim: 1, m: 2.0, n_units: 30, steps: 100000}

@@ -225,6 +225,13 @@ def _winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
     return out
 
 
+def information_optimal_exponent(d_eff: float) -> float:
+    """The control exponent m = 2 / d_eff that makes α' = α(m+1) = 1 (maximal winner entropy)."""
+    if not np.isfinite(d_eff) or d_eff <= 0:
+        raise ValueError(f"d_eff must be a positive finite dimension, got {d_eff!r}")
+    return 2.0 / float(d_eff)
+
+
 def winner_entropy(
     labels_or_counts: np.ndarray,
     n_units: int,
@@ -413,6 +420,17 @@ class NeuralGas:
         return self
 
     # -- use --------------------------------------------------------------------------------
+
+    @classmethod
+    def from_prototypes(cls, prototypes: np.ndarray, **params: object) -> NeuralGas:
+        """A fitted gas restored from saved prototypes (for classifying, not for training)."""
+        W = np.array(prototypes, dtype=np.float64)
+        if W.ndim != 2 or W.shape[0] < 1 or not np.all(np.isfinite(W)):
+            raise ValueError(f"prototypes must be a finite 2-D array, got shape {W.shape}")
+        gas = cls(n_units=W.shape[0], **params)
+        gas.prototypes_ = W
+        gas.n_features_in_ = W.shape[1]
+        return gas
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         """Index of the winning (nearest) prototype for every row of ``X``."""

@@ -136,3 +136,68 @@ def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
         "curvature": heading_change / path_length if path_length > 0 else np.nan,
         "cumulative_evaluation": float(np.nansum(moves["reward"].to_numpy(float))),
     }
+
+
+# Redraws allowed per jittered start before the jitter is judged impossible in this arena.
+_MAX_START_DRAWS = 1000
+
+
+def trial_starts(
+    scenario: Any,
+    side: str,
+    n_jitter: int,
+    position_std: float,
+    heading_std_deg: float,
+    min_clearance: float,
+    rng: np.random.Generator,
+) -> np.ndarray:
+    """The nominal start of ``side`` and ``n_jitter`` jittered ones, shape (1 + n_jitter, 3).
+
+    A jittered pose closer than ``min_clearance`` (the robot's radius) to a wall or obstacle is
+    drawn again, so that every start is a valid pose.
+    """
+    nominal = np.asarray(scenario.starts[side], dtype=float)
+    starts = [nominal]
+    for index in range(n_jitter):
+        for _ in range(_MAX_START_DRAWS):
+            pose = jittered_starts(nominal, 1, position_std, heading_std_deg, rng)[0]
+            if scenario.clearance(pose[0], pose[1])[0] > min_clearance:
+                starts.append(pose)
+                break
+        else:
+            raise ValueError(f"jittered start {index} of {side!r}: no free pose in "
+                             f"{_MAX_START_DRAWS} draws (position_std {position_std} m)")
+    return np.array(starts)
+
+
+def run_trial_set(
+    env: Any,
+    architecture: SensorimotorArchitecture,
+    classify: Callable[[np.ndarray], int],
+    starts_by_side: Mapping[str, np.ndarray],
+    max_steps: int,
+    depth: int = 1,
+    seed: int = 0,
+    progress: Any = None,
+) -> pd.DataFrame:
+    """Every trial from every start, in one long frame with ``side`` and ``start`` columns.
+
+    ``start`` 0 is the nominal start of the side (the paper's trial), 1... the jittered ones.
+    Trial ``k`` resets the environment with seed ``seed + k`` so that its sensor noise does not
+    depend on how long the trials before it ran.
+    """
+    frames = []
+    done = 0
+    for side, starts in starts_by_side.items():
+        for start, pose in enumerate(starts):
+            options = {"start": side, "pose": tuple(float(v) for v in pose)}
+            frame = run_trial(env, architecture, classify, options, max_steps, depth,
+                              seed=seed + done)
+            frames.append(frame.assign(side=side, start=start))
+            done += 1
+            if progress is not None:
+                progress.update(done)
+    if progress is not None:
+        progress.close()
+    columns = ["side", "start", *TRIAL_COLUMNS]
+    return pd.concat(frames, ignore_index=True)[columns]

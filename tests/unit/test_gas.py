@@ -187,3 +187,23 @@ def test_figures_draw(robot):
     table = pd.DataFrame({"dim": [1, 1, 2], "m": [0.0, 2.0, 1.0],
                           "alpha_measured": [0.34, 1.0, 1.0], "alpha_std": [0.01] * 3})
     assert len(figure_magnification(table).axes) == 2
+
+
+def test_information_optimal_exponent_gives_alpha_one():
+    from mcng.gas import information_optimal_exponent
+    from mcng.magnification import alpha_theory
+
+    for d in (1.0, 2.0, 3.3, 8.0):
+        assert alpha_theory(d, information_optimal_exponent(d)) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="d_eff"):
+        information_optimal_exponent(0.0)
+
+
+def test_from_prototypes_classifies_like_the_fitted_gas():
+    rng = np.random.default_rng(0)
+    X = rng.random((500, 3))
+    gas = NeuralGas(n_units=6, steps=2000, random_state=1).fit(X)
+    restored = NeuralGas.from_prototypes(gas.prototypes_)
+    np.testing.assert_array_equal(restored.predict(X), gas.predict(X))
+    with pytest.raises(ValueError, match="prototypes"):
+        NeuralGas.from_prototypes(np.full((3, 2), np.nan))

@@ -9,7 +9,7 @@ rule collect:
         RANDOM_WALK,
     params:
         world=world_params(),
-        transitions=config["collect"]["transitions"],
+        settings=config["collect"],
     log:
         "logs/collect/seed{seed}.log",
     benchmark:

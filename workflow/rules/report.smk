@@ -9,8 +9,8 @@ rule magnification_check:
         figure="reports/figures/magnification.png",
     params:
         settings=config["magnification"],
-        gas={key: config["gas"][key] for key in ("lambda_initial", "lambda_final",
-                                                 "eps_initial", "eps_final", "eps_max")},
+        gas={key: config["gas"][key] for key in ("lambda_initial", "eps_initial",
+                                                 "eps_final", "eps_max")},
     log:
         "logs/magnification_check.log",
     benchmark:
@@ -88,6 +88,7 @@ rule behaviour_figures:
     params:
         nets=NETS,
         seed=FIGURE_SEED,
+        body_diameter=config["robot"]["body_diameter"],
     log:
         "logs/behaviour_figures.log",
     script:

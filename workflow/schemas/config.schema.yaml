@@ -75,9 +75,10 @@ properties:
   collect:
     type: object
     additionalProperties: false
-    required: [transitions]
+    required: [transitions, respawn_after]
     properties:
       transitions: {type: integer, minimum: 100, maximum: 10000000}
+      respawn_after: {type: [integer, "null"], minimum: 1}
 
   dimension:
     type: object
@@ -149,18 +150,19 @@ properties:
     description: the check of the magnification theory on inputs of known density
     type: object
     additionalProperties: false
-    required: [n_units, steps, replicates, cases]
+    required: [replicates, lambda_final, cases]
     properties:
-      n_units: {type: integer, minimum: 5, maximum: 1000}
-      steps: {type: integer, minimum: 1000, maximum: 100000000}
       replicates: {type: integer, minimum: 1, maximum: 100}
+      lambda_final: {$ref: "#/$defs/positive_number"}
       cases:
         type: array
         minItems: 1
         items:
           type: object
           additionalProperties: false
-          required: [dim, m]
+          required: [dim, m, n_units, steps]
           properties:
             dim: {enum: [1, 2]}
             m: {type: number, exclusiveMinimum: -1, maximum: 10}
+            n_units: {type: integer, minimum: 5, maximum: 1000}
+            steps: {type: integer, minimum: 1000, maximum: 100000000}

@@ -3,13 +3,16 @@
 from mcng.collect import collect_random_walk
 from mcng.io import save_npz
 from mcng.progress import Progress
+from mcng.seeding import stream_int
 
 seed = int(snakemake.wildcards.seed)
-n_transitions = snakemake.params.transitions
+n_transitions = snakemake.params.settings["transitions"]
 with open(snakemake.log[0], "w", encoding="utf-8") as log:
     progress = Progress(n_transitions, f"collect seed {seed}", stream=log)
-    walk = collect_random_walk(n_transitions, seed=seed, scenario=snakemake.input.scenario,
-                               progress=progress, **snakemake.params.world)
+    walk = collect_random_walk(n_transitions, seed=stream_int(seed, "collect"),
+                               scenario=snakemake.input.scenario, progress=progress,
+                               respawn_after=snakemake.params.settings["respawn_after"],
+                               **snakemake.params.world)
     save_npz(snakemake.output[0], walk)
     log.write(f"wrote {snakemake.output[0]}: {n_transitions} transitions, "
               f"{int(walk['collisions'].sum())} collisions\n")

@@ -1,0 +1,232 @@
+"""The workflow's guarantees, on the small config.
+
+One full run (the ``small_run`` fixture, -j2) is shared; tests that rerun or change things work
+on private copies of it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import signal
+import time
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from bad_configs import BAD_EDITS, BAD_IDS
+from conftest import make_workspace, snakemake, snakemake_popen
+
+from mcng.checks import result_checks, table_problems
+from mcng.config import load_config
+from mcng.io import load_npz
+
+pytestmark = pytest.mark.workflow
+
+TABLES = ["entropy.csv", "entropy_by_seed.csv", "magnification.csv", "behaviour.csv",
+          "claims.csv", "trial_metrics.csv"]
+
+
+def output_digests(workspace: Path) -> dict[str, tuple[float, str]]:
+    """Modification time and content hash of every generated file."""
+    digests = {}
+    for top in ("data/raw", "data/interim", "data/processed", "reports"):
+        for path in sorted((workspace / top).rglob("*")):
+            if path.is_file():
+                digests[str(path.relative_to(workspace))] = (
+                    path.stat().st_mtime, hashlib.sha256(path.read_bytes()).hexdigest())
+    return digests
+
+
+def planned_jobs(workspace: Path, *args: str) -> list[tuple[str, str]]:
+    """(rule, wildcards) of every job a dry run plans."""
+    output = snakemake(workspace, "-n", *args).stdout
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        match = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if match:
+            wildcards = re.search(r"wildcards: (.*)", block)
+            jobs.append((match.group(1), wildcards.group(1).strip() if wildcards else ""))
+    return sorted(jobs)
+
+
+def test_random_walk_has_the_documented_shapes_and_ranges(small_run):
+    config = load_config([small_run / "config/config.yaml", small_run / "config/small.yaml"])
+    n = config["collect"]["transitions"]
+    for seed in config["seeds"]:
+        walk = load_npz(small_run / f"data/raw/seed{seed}/random_walk.npz")
+        expected = {"observations": ((n, 8), np.float32), "next_observations": ((n, 8),
+                    np.float32), "actions": ((n,), np.int8), "rewards": ((n,), np.float32),
+                    "collisions": ((n,), np.bool_), "poses": ((n, 3), np.float64),
+                    "next_poses": ((n, 3), np.float64)}
+        assert {k: (v.shape, v.dtype) for k, v in walk.items()} == expected
+        for key in ("observations", "next_observations"):
+            assert walk[key].min() >= 0.0 and walk[key].max() <= 1.0
+            assert walk[key].std(axis=0).min() > 0.0  # every field sees obstacles sometimes
+        assert set(np.unique(walk["actions"])) == {0, 1, 2}
+        assert 0 < walk["collisions"].sum() < n
+        np.testing.assert_array_equal(walk["observations"][1:], walk["next_observations"][:-1])
+
+
+def test_tables_have_declared_columns_and_hold_the_invariants(small_run):
+    tables = small_run / "reports/tables"
+    assert table_problems(tables, small_run / "workflow/schemas/tables.yaml") == []
+
+
+def test_magnification_control_raises_the_entropy_for_every_seed(small_run):
+    import pandas as pd
+
+    lines = result_checks({"entropy": pd.read_csv(small_run / "reports/tables/entropy.csv")})
+    assert lines and all(line.startswith("PASS") for line in lines), lines
+
+
+class _TableParser(HTMLParser):
+    """Collects tables marked with data-source and every external reference."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tables: dict[str, list[list[str]]] = {}
+        self.references: list[str] = []
+        self._table: list[list[str]] | None = None
+        self._cell: list[str] | None = None
+
+    def handle_starttag(self, tag, attrs):
+        attributes = dict(attrs)
+        for key in ("src", "href"):
+            if key in attributes:
+                self.references.append(attributes[key] or "")
+        if tag == "table" and "data-source" in attributes:
+            self._table = self.tables.setdefault(attributes["data-source"], [])
+        elif tag == "tr" and self._table is not None:
+            self._table.append([])
+        elif tag in ("td", "th") and self._table is not None:
+            self._cell = []
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th") and self._cell is not None and self._table is not None:
+            self._table[-1].append("".join(self._cell))
+            self._cell = None
+        elif tag == "table":
+            self._table = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell.append(data)
+
+
+def test_report_is_self_contained_and_its_tables_match_the_csv_files(small_run):
+    import csv
+
+    page = (small_run / "reports/report.html").read_text(encoding="utf-8")
+    parser = _TableParser()
+    parser.feed(page)
+    assert parser.references, "the report embeds its figures"
+    assert all(ref.startswith("data:image/png;base64,") or ref.startswith("#")
+               for ref in parser.references), [r[:60] for r in parser.references]
+    assert "url(" not in page and "@import" not in page
+    for name in ("entropy.csv", "entropy_by_seed.csv", "magnification.csv", "behaviour.csv",
+                 "claims.csv"):
+        with open(small_run / "reports/tables" / name, encoding="utf-8", newline="") as handle:
+            assert parser.tables[name] == list(csv.reader(handle)), name
+    for section in ("Summary", "Table 1", "Correlation dimension", "magnification theory",
+                    "Figure 2", "Figure 3", "camera", "Provenance", "Package versions",
+                    "Stage run times", "Configuration"):
+        assert section in page, section
+
+
+def test_a_finished_run_has_nothing_to_do(copy_of_small_run):
+    assert planned_jobs(copy_of_small_run) == []
+
+
+def edit_overlay(workspace: Path, edit: dict) -> str:
+    path = workspace / "config" / "edit.yaml"
+    path.write_text(yaml.safe_dump(edit))
+    return str(path.relative_to(workspace))
+
+
+PER_NET_STAGES = ["train_gas", "train_sensorimotor", "trials"]
+TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
+                "report", "all"]
+SEEDS = (0, 1)
+
+
+def jobs(rule: str, nets=None, seeds=SEEDS) -> list[tuple[str, str]]:
+    if nets is None:
+        return [(rule, f"seed={s}") for s in seeds]
+    return [(rule, f"seed={s}, net={n}") for s in seeds for n in nets]
+
+
+RERUNS = {
+    "mcNG2's steps": (
+        {"nets": {"mcng2": {"steps": 30000}}},
+        [j for r in PER_NET_STAGES for j in jobs(r, ["mcng2"])]
+        + [(r, "") for r in TABLE_STAGES]),
+    "the dimension's radii": (
+        {"dimension": {"n_radii": 30}},
+        jobs("dimension") + [j for r in PER_NET_STAGES for j in jobs(r, ["mcng1", "mcng2"])]
+        + [(r, "") for r in TABLE_STAGES]),
+    "the trials' step limit": (
+        {"trials": {"max_steps": 70}},
+        jobs("trials", ["mcng1", "mcng2", "ng"])
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "report", "all")]),
+    "the magnification check": (
+        {"magnification": {"steps": 40000}},
+        [("magnification_check", ""), ("report", ""), ("all", "")]),
+    "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
+}
+
+
+@pytest.mark.parametrize("edit", list(RERUNS), ids=list(RERUNS))
+def test_a_config_edit_reruns_exactly_what_depends_on_it(copy_of_small_run, edit):
+    overlay, expected = RERUNS[edit]
+    planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
+                           edit_overlay(copy_of_small_run, overlay))
+    assert planned == sorted(expected)
+
+
+@pytest.mark.parametrize(("kind", "edit", "key"), BAD_EDITS, ids=BAD_IDS)
+def test_a_bad_config_is_refused_before_any_job_and_touches_nothing(copy_of_small_run, kind,
+                                                                     edit, key):
+    workspace = copy_of_small_run
+    config = load_config([workspace / "config/config.yaml", workspace / "config/small.yaml"])
+    edit(config)
+    (workspace / "config/bad.yaml").write_text(yaml.safe_dump(config))
+    before = output_digests(workspace)
+    result = snakemake(workspace, "-j2", "--replace-workflow-config", "--configfile",
+                       "config/bad.yaml", check=False, timeout=120)
+    assert result.returncode != 0
+    message = result.stdout + result.stderr
+    assert "invalid configuration" in message and key in message, message[-2000:]
+    assert "Job " not in message and "rule " not in message
+    assert output_digests(workspace) == before
+
+
+def table_bytes(workspace: Path) -> dict[str, bytes]:
+    return {name: (workspace / "reports/tables" / name).read_bytes() for name in TABLES}
+
+
+def test_same_tables_with_one_job_at_a_time(small_run, tmp_path):
+    workspace = make_workspace(tmp_path / "j1")
+    snakemake(workspace, "-j1")
+    assert table_bytes(workspace) == table_bytes(small_run)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_an_interrupted_run_resumes_to_the_same_tables(small_run, tmp_path, signum):
+    workspace = make_workspace(tmp_path / "interrupted")
+    process = snakemake_popen(workspace, "-j2")
+    # Interrupt in the middle of a stage: once a gas is being trained.
+    deadline = time.monotonic() + 300
+    while not list((workspace / "logs/train_gas").rglob("*.log")):
+        assert process.poll() is None, process.stdout.read()
+        assert time.monotonic() < deadline, "no gas training started"
+        time.sleep(0.05)
+    process.send_signal(signum)
+    output, _ = process.communicate(timeout=120)
+    assert process.returncode != 0, output[-3000:]
+    assert not (workspace / "reports/report.html").exists()
+    assert not list(workspace.rglob(".*.tmp")), "a partial output was left behind"
+    snakemake(workspace, "-j2")
+    assert table_bytes(workspace) == table_bytes(small_run)

@@ -1,0 +1,21 @@
+"""Stage behaviour_figures: Figure 3 for one seed, and the collision statistics."""
+
+import pandas as pd
+
+from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
+from mcng.io import save_figure
+from mcng.scenario import load_scenario
+
+trials_by_net = {}
+for net, path in zip(snakemake.params.nets, snakemake.input.trials, strict=True):
+    trials = pd.read_csv(path)
+    nominal = trials[trials["start"] == 0]
+    trials_by_net[net] = {side: frame.drop(columns=["side", "start"])
+                          for side, frame in nominal.groupby("side", sort=False)}
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    scenario = load_scenario(snakemake.input.scenario)
+    save_figure(snakemake.output.trials, figure_trials(trials_by_net, scenario,
+                                                      snakemake.params.body_diameter))
+    save_figure(snakemake.output.stats,
+                figure_behaviour_stats(pd.read_csv(snakemake.input.table)))
+    log.write(f"Figure 3 from seed {snakemake.params.seed}\n")

@@ -1,0 +1,23 @@
+"""Stage behaviour_table: behaviour statistics over all seeds and starts, and claim verdicts."""
+
+import itertools
+
+import pandas as pd
+
+from mcng.behaviour import behaviour_table, claim_verdicts, load_claims, trial_metrics_frame
+from mcng.io import write_csv
+
+seeds_and_nets = itertools.product(snakemake.params.seeds, snakemake.params.nets)
+trials = pd.concat(
+    [pd.read_csv(path).assign(seed=seed, net=net)
+     for (seed, net), path in zip(seeds_and_nets, snakemake.input.trials, strict=True)],
+    ignore_index=True)
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    metrics = trial_metrics_frame(trials)
+    table = behaviour_table(metrics)
+    verdicts = claim_verdicts(table, metrics, load_claims(snakemake.input.claims))
+    write_csv(snakemake.output.metrics, metrics)
+    write_csv(snakemake.output.table, table)
+    write_csv(snakemake.output.claims, verdicts)
+    log.write(f"{len(metrics)} trials\n{table.to_string()}\n"
+              f"{verdicts[['id', 'verdict']].to_string()}\n")

@@ -1,0 +1,26 @@
+"""Stage report: the self-contained HTML page (see mcng.report)."""
+
+import json
+from pathlib import Path
+
+from mcng.io import write_text
+from mcng.report import ReportInputs, render_report
+
+inputs = snakemake.input
+tables = {Path(path).stem: Path(path) for path in inputs.tables}
+figures = {Path(path).stem: Path(path) for path in inputs.figures}
+figures["correlation_sum"] = Path(inputs.correlation_sum)
+dimensions = []
+for path in inputs.dimensions:
+    with open(path, encoding="utf-8") as handle:
+        dimensions.append(json.load(handle))
+
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    page = render_report(ReportInputs(
+        tables=tables, figures=figures, dimensions=dimensions,
+        seeds=list(snakemake.params.config["seeds"]), figure_seed=snakemake.params.seed,
+        config=snakemake.params.config, benchmarks=Path(snakemake.params.benchmarks),
+        repository=Path(snakemake.scriptdir).parent.parent,
+    ))
+    write_text(snakemake.output[0], page)
+    log.write(f"wrote {snakemake.output[0]} ({len(page) / 1e6:.2f} MB)\n")

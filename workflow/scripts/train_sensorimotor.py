@@ -1,0 +1,38 @@
+"""Stage train_sensorimotor: competence and evaluation weights of one net's assemblies.
+
+First the random transitions of the world stage, then further steps in the simulator with the
+configured policy, learning as it goes (see mcng.sensorimotor).
+"""
+
+from mcng.env import KheperaEnv
+from mcng.gas import NeuralGas
+from mcng.io import load_npz, save_npz
+from mcng.progress import Progress
+from mcng.seeding import stream_int
+from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
+
+seed = int(snakemake.wildcards.seed)
+net = snakemake.wildcards.net
+settings = snakemake.params.settings
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    walk = load_npz(snakemake.input.walk)
+    gas = NeuralGas.from_prototypes(load_npz(snakemake.input.gas)["prototypes"])
+    architecture = SensorimotorArchitecture(
+        gas.n_units, discount=settings["discount"],
+        random_state=stream_int(seed, "sensorimotor", net))
+    architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
+                             gas.predict(walk["next_observations"]), walk["rewards"],
+                             terminals=walk["collisions"])
+    log.write(f"{net}, seed {seed}: learned {len(walk['actions'])} random transitions\n")
+    env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
+                     **snakemake.params.world)
+    steps = settings["online_steps"]
+    online = train_online(architecture, env, classifier_from_gas(gas), steps,
+                          settings["policy"], seed=stream_int(seed, "online", net),
+                          depth=settings["depth"],
+                          progress=Progress(steps, f"{net} seed {seed} online", stream=log))
+    save_npz(snakemake.output[0], {**architecture.to_arrays(),
+                                   **{f"online_{key}": value for key, value in online.items()}})
+    if steps:
+        log.write(f"online: {steps} steps ({settings['policy']}), "
+                  f"{int(online['collision'].sum())} collisions\n")

@@ -1,0 +1,34 @@
+"""Stage trials: one net's trials from the left and right starts and from jittered starts."""
+
+from mcng.env import KheperaEnv
+from mcng.gas import NeuralGas
+from mcng.io import load_npz, write_csv
+from mcng.progress import Progress
+from mcng.seeding import stream_int, stream_rng
+from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas
+from mcng.trials import run_trial_set, trial_starts
+
+seed = int(snakemake.wildcards.seed)
+net = snakemake.wildcards.net
+settings = snakemake.params.settings
+jitter = settings["jitter"]
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    gas = NeuralGas.from_prototypes(load_npz(snakemake.input.gas)["prototypes"])
+    architecture = SensorimotorArchitecture.from_arrays(
+        load_npz(snakemake.input.sensorimotor), random_state=stream_int(seed, "choices", net))
+    env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
+                     **snakemake.params.world)
+    # The starts depend on the seed only, so every net is tried from the same poses.
+    rng = stream_rng(seed, "trial starts")
+    starts = {side: trial_starts(env.scenario, side, jitter["per_side"], jitter["position_std"],
+                                 jitter["heading_std_deg"], env.robot_config.radius, rng)
+              for side in ("left", "right")}
+    n_trials = sum(len(poses) for poses in starts.values())
+    trials = run_trial_set(env, architecture, classifier_from_gas(gas), starts,
+                           settings["max_steps"], depth=snakemake.params.depth,
+                           seed=stream_int(seed, "trials"),
+                           progress=Progress(n_trials, f"{net} seed {seed} trials", stream=log))
+    write_csv(snakemake.output[0], trials)
+    ends = trials.groupby(["side", "start"])[["collision", "goal_reached"]].any()
+    log.write(f"{n_trials} trials: {int(ends['collision'].sum())} collided, "
+              f"{int(ends['goal_reached'].sum())} reached the goal\n")
