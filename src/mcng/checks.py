@@ -124,8 +124,14 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
         rates = [c for c in frame.columns if c.endswith("_rate") or c.endswith("_low")
                  or c.endswith("_high")]
         problems += _in_unit_interval(frame, "behaviour", rates)
-        problems += _ordered(frame, "behaviour", "collision_rate_low", "collision_rate",
-                             "collision_rate_high")
+        for prefix in ("collision", "goal"):
+            problems += _ordered(frame, "behaviour", f"{prefix}_low", f"{prefix}_rate",
+                                 f"{prefix}_high")
+    if "claims" in tables:
+        problems += _in_unit_interval(tables["claims"], "claims", ["p_value"])
+    if "trial_metrics" in tables:
+        problems += _in_unit_interval(tables["trial_metrics"], "trial_metrics",
+                                      ["turn_fraction"])
     return problems
 
 

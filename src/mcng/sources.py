@@ -44,9 +44,23 @@ def _imported_modules(module: str, path: Path) -> set[str]:
     return {name for name in found if name == PACKAGE or name.startswith(PACKAGE + ".")}
 
 
+def file_sources(path: str | Path) -> tuple[Path, ...]:
+    """``path`` itself (a script outside the package) and every ``mcng`` file it runs."""
+    path = Path(path)
+    modules = _imported_modules("__main__", path)
+    sources = {path.resolve()}
+    for module in modules:
+        sources.update(_closure(module, required=False))
+    return tuple(sorted(sources))
+
+
 @cache
 def module_sources(module: str) -> tuple[Path, ...]:
     """The files of ``module`` and of every ``mcng`` module it imports, transitively, sorted."""
+    return _closure(module, required=True)
+
+
+def _closure(module: str, required: bool) -> tuple[Path, ...]:
     seen: dict[str, Path] = {}
     pending = [module]
     while pending:
@@ -55,7 +69,7 @@ def module_sources(module: str) -> tuple[Path, ...]:
             continue
         path = _module_file(name)
         if path is None:
-            if name == module:
+            if name == module and required:
                 raise ValueError(f"no source file for module {module!r}")
             continue
         seen[name] = path

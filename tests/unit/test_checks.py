@@ -56,10 +56,12 @@ def test_invariants():
     frame = good_frame()
     frame.loc[1, "entropy"] = 3.5  # above ln 30
     assert any("outside [0, ln N]" in p for p in invariant_problems({"entropy_by_seed": frame}))
-    behaviour = pd.DataFrame({"collision_rate": [0.5, 1.2], "collision_rate_low": [0.2, 0.9],
-                              "collision_rate_high": [0.4, 1.0]})
+    behaviour = pd.DataFrame({"collision_rate": [0.5, 1.2], "collision_low": [0.2, 0.9],
+                              "collision_high": [0.4, 1.0], "goal_rate": [0.1, 0.0],
+                              "goal_low": [0.0, 0.0], "goal_high": [0.3, 0.2]})
     problems = "\n".join(invariant_problems({"behaviour": behaviour}))
-    assert "outside [0, 1]" in problems and "collision_rate_low <= collision_rate" in problems
+    assert "outside [0, 1]" in problems and "collision_low <= collision_rate" in problems
+    assert "goal_low" not in problems
 
 
 def test_result_checks_report_each_controlled_net():

@@ -14,12 +14,15 @@ def digest(path):
 
 
 def test_npz_round_trip_and_identical_bytes(tmp_path):
-    arrays = {"b": np.arange(5, dtype=np.int8), "a": np.linspace(0, 1, 7).reshape(7, 1)}
+    arrays = {"b": np.arange(5, dtype=np.int8), "a": np.linspace(0, 1, 7).reshape(7, 1),
+              "scalar": np.float64(0.9), "strided": np.arange(12).reshape(3, 4)[:, ::2]}
     save_npz(tmp_path / "one.npz", arrays)
     save_npz(tmp_path / "two.npz", dict(reversed(list(arrays.items()))))
     loaded = load_npz(tmp_path / "one.npz")
-    assert set(loaded) == {"a", "b"}
-    np.testing.assert_array_equal(loaded["a"], arrays["a"])
+    assert set(loaded) == set(arrays)
+    for name, array in arrays.items():
+        np.testing.assert_array_equal(loaded[name], array)
+        assert loaded[name].shape == np.shape(array)
     assert loaded["b"].dtype == np.int8
     assert digest(tmp_path / "one.npz") == digest(tmp_path / "two.npz")
 
@@ -40,3 +43,12 @@ def test_csv_and_json_are_deterministic(tmp_path):
     assert (tmp_path / "t.csv").read_text() == "x,name\n0.333333,a\n2,b\n"
     write_json(tmp_path / "d.json", {"b": np.float64(1.5), "a": np.arange(2)})
     assert (tmp_path / "d.json").read_text() == '{\n  "a": [\n    0,\n    1\n  ],\n  "b": 1.5\n}\n'
+
+
+def test_written_files_get_the_usual_permissions(tmp_path):
+    import os
+
+    write_json(tmp_path / "d.json", {})
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (tmp_path / "d.json").stat().st_mode & 0o777 == 0o666 & ~mask

@@ -27,3 +27,12 @@ def test_module_sources_follow_imports_transitively():
     figure = {path.as_posix() for path in module_sources("mcng.figures.octagon")}
     assert any(p.endswith("mcng/figures/__init__.py") for p in figure)
     assert not any(p.endswith("mcng/gas.py") for p in figure)
+
+
+def test_file_sources_include_the_script_and_what_it_imports(tmp_path):
+    from mcng.sources import file_sources
+
+    script = tmp_path / "stage.py"
+    script.write_text("import json\nfrom mcng.tables import entropy_table\nfrom mcng import io\n")
+    names = {path.name for path in file_sources(script)}
+    assert names == {"stage.py", "__init__.py", "tables.py", "io.py"}

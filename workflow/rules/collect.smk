@@ -4,7 +4,7 @@
 rule collect:
     input:
         scenario=config["scenario"],
-        code=code("mcng.collect"),
+        code=code("collect"),
     output:
         RANDOM_WALK,
     params:
@@ -24,7 +24,7 @@ rule collect:
 rule world_figures:
     input:
         scenario=config["scenario"],
-        code=code("mcng.figures.world"),
+        code=code("world_figures"),
     output:
         scenario="reports/figures/scenario.png",
         camera="reports/figures/camera_pipeline.png",

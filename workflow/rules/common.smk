@@ -7,7 +7,7 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from snakemake.exceptions import WorkflowError
 
 from mcng.config import ConfigError, net_settings, validate_config
-from mcng.sources import module_sources
+from mcng.sources import file_sources
 
 try:
     validate_config(config, os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml"))
@@ -25,10 +25,14 @@ wildcard_constraints:
     net="|".join(NETS),
 
 
-def code(*modules):
-    """The library files the given mcng modules run (so code edits rerun the stage)."""
-    files = {os.path.relpath(path) for module in modules for path in module_sources(module)}
-    return sorted(files)
+def code(script):
+    """A stage's script and every library file it imports, transitively.
+
+    Listed under input:, they make an edit of the stage's code rerun the stage (Snakemake
+    itself tracks a script: file by modification time only, and library files not at all).
+    """
+    path = os.path.join(workflow.basedir, "workflow", "scripts", f"{script}.py")
+    return sorted(os.path.relpath(source) for source in file_sources(path))
 
 
 def world_params():

@@ -4,7 +4,7 @@
 rule dimension:
     input:
         walk=RANDOM_WALK,
-        code=code("mcng.dimension", "mcng.figures.dimension"),
+        code=code("dimension"),
     output:
         result=DIMENSION,
         figure="reports/figures/seed{seed}/correlation_sum.png",

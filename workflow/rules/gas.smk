@@ -5,7 +5,7 @@ rule train_gas:
     input:
         walk=RANDOM_WALK,
         dimension=dimension_input,
-        code=code("mcng.gas"),
+        code=code("train_gas"),
     output:
         GAS,
     params:

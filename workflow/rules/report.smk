@@ -3,7 +3,7 @@
 
 rule magnification_check:
     input:
-        code=code("mcng.magnification", "mcng.figures.gas"),
+        code=code("magnification_check"),
     output:
         table="reports/tables/magnification.csv",
         figure="reports/figures/magnification.png",
@@ -26,7 +26,7 @@ rule entropy_table:
     input:
         gases=expand(GAS, seed=SEEDS, net=NETS),
         paper="data/paper/table1.csv",
-        code=code("mcng.tables"),
+        code=code("entropy_table"),
     output:
         table="reports/tables/entropy.csv",
         by_seed="reports/tables/entropy_by_seed.csv",
@@ -44,7 +44,7 @@ rule gas_figures:
         gases=expand(GAS, seed=FIGURE_SEED, net=NETS),
         by_seed="reports/tables/entropy_by_seed.csv",
         scenario=config["scenario"],
-        code=code("mcng.figures.gas", "mcng.figures.world"),
+        code=code("gas_figures"),
     output:
         prototypes="reports/figures/prototypes.png",
         entropy="reports/figures/entropy_traces.png",
@@ -62,7 +62,7 @@ rule behaviour_table:
     input:
         trials=expand(TRIALS, seed=SEEDS, net=NETS),
         claims="data/paper/behaviour_claims.yaml",
-        code=code("mcng.behaviour", "mcng.trials"),
+        code=code("behaviour_table"),
     output:
         metrics="reports/tables/trial_metrics.csv",
         table="reports/tables/behaviour.csv",
@@ -81,7 +81,7 @@ rule behaviour_figures:
         trials=expand(TRIALS, seed=FIGURE_SEED, net=NETS),
         table="reports/tables/behaviour.csv",
         scenario=config["scenario"],
-        code=code("mcng.figures.behaviour", "mcng.figures.world"),
+        code=code("behaviour_figures"),
     output:
         trials="reports/figures/trials.png",
         stats="reports/figures/behaviour_stats.png",
@@ -104,7 +104,7 @@ rule report:
                          "prototypes.png", "entropy_traces.png", "magnification.png",
                          "trials.png", "behaviour_stats.png"),
         correlation_sum=f"reports/figures/seed{FIGURE_SEED}/correlation_sum.png",
-        code=code("mcng.report"),
+        code=code("report"),
     output:
         "reports/report.html",
     params:

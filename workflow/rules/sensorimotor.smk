@@ -6,7 +6,7 @@ rule train_sensorimotor:
         walk=RANDOM_WALK,
         gas=GAS,
         scenario=config["scenario"],
-        code=code("mcng.sensorimotor", "mcng.env", "mcng.gas"),
+        code=code("train_sensorimotor"),
     output:
         SENSORIMOTOR,
     params:

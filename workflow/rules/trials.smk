@@ -6,7 +6,7 @@ rule trials:
         gas=GAS,
         sensorimotor=SENSORIMOTOR,
         scenario=config["scenario"],
-        code=code("mcng.trials", "mcng.env", "mcng.gas", "mcng.sensorimotor"),
+        code=code("trials"),
     output:
         TRIALS,
     params:

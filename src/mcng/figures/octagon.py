@@ -1,8 +1,8 @@
 """The paper's octagon glyph for an 8-D sensory vector (its Figure 2).
 
-One triangle per receptive field, pointing from the centre in the field's direction (the
-robot's front points up, its left to the left), its size coding the field's angular width and
-its grey value the field's value: dark means a yellow obstacle fills the field, light means
+One triangle per receptive field, in the field's direction (the robot's front points up, its
+left to the left), its size coding the field's angular width and its grey value the field's
+value: dark means a yellow obstacle fills the field, light means
 free space.
 """
 
@@ -23,8 +23,10 @@ def octagon_triangles(
 ) -> list[np.ndarray]:
     """Vertices (3, 2) of each field's triangle, in the order the fields are given.
 
-    Each triangle spans one eighth of the circle around the field's azimuth (counterclockwise,
-    0 = straight ahead); its radial extent is ``radius * sqrt(width / max width)`` (area
+    The fields, ordered by azimuth (counterclockwise, 0 = straight ahead), take the octagon's
+    sectors in the same order, with the robot's front between the two middle ones, so that
+    each field keeps its side (front, left, back, right) while every triangle has its own
+    sector.  A triangle's radial extent is ``radius * sqrt(width / max width)`` (area
     proportional to width), at least 40 % of ``radius`` so the smallest field's grey stays
     visible.
     """
@@ -32,13 +34,18 @@ def octagon_triangles(
     widths = np.asarray(field_widths_deg, dtype=float)
     if azimuths.shape != widths.shape or azimuths.ndim != 1:
         raise ValueError("field_azimuths_deg and field_widths_deg must be 1-D and of equal length")
-    half_sector = np.pi / azimuths.size
+    n_fields = azimuths.size
+    sector = 2.0 * np.pi / n_fields
+    # Rank of each field by azimuth in (-180, 180]: rank 0 is the back-right-most field.
+    ranks = np.empty(n_fields, dtype=int)
+    ranks[np.argsort(np.mod(azimuths + 180.0, 360.0), kind="stable")] = np.arange(n_fields)
     extents = np.maximum(np.sqrt(widths / widths.max()), 0.4) * radius
     triangles = []
-    for azimuth, extent in zip(azimuths, extents, strict=True):
-        mid = np.pi / 2 + np.deg2rad(azimuth)
+    for rank, extent in zip(ranks, extents, strict=True):
+        # Sector centres run counterclockwise from the back; +pi/2 puts the front up.
+        mid = np.pi / 2 - np.pi + sector * (rank + 0.5)
         corners = [(center[0] + extent * np.cos(a), center[1] + extent * np.sin(a))
-                   for a in (mid - half_sector, mid + half_sector)]
+                   for a in (mid - sector / 2, mid + sector / 2)]
         triangles.append(np.array([center, *corners]))
     return triangles
 

@@ -1,0 +1,99 @@
+# The declared schema of the output tables under reports/tables/, checked by mcng.checks
+# (`python -m mcng.checks reports/tables workflow/schemas/tables.yaml`) in the tests and CI.
+# Types: int, float, bool, str; a trailing ? allows empty cells (NaN).
+tables:
+  entropy:            # Table 1, one row per controlled net
+    columns:
+      n_units: int
+      steps: int
+      net_ng: str?
+      entropy_ng_mean: float?
+      entropy_ng_sd: float?
+      net_controlled: str
+      m_mean: float
+      entropy_controlled_mean: float
+      entropy_controlled_sd: float?
+      entropy_controlled_min: float
+      entropy_controlled_max: float
+      h_max: float
+      paper_entropy_ng: float?
+      paper_entropy_controlled: float?
+      n_seeds: int
+      compared_with: str?
+      seeds_controlled_above: int
+  entropy_by_seed:
+    columns:
+      seed: int
+      net: str
+      n_units: int
+      steps: int
+      magnification_control: bool
+      m: float
+      d_gp: float?
+      entropy: float
+      h_max: float
+  magnification:
+    columns:
+      dim: int
+      m: float
+      n_units: int
+      steps: int
+      lambda_final: float
+      alpha_theory: float
+      alpha_measured: float
+      alpha_std: float
+      entropy: float
+      entropy_max: float
+      replicates: int
+      capped_fraction: float
+      units_fitted: float
+  behaviour:          # one row per net and start side, over all seeds and starts
+    columns:
+      net: str
+      side: str
+      n_trials: int
+      collisions: int
+      collision_rate: float
+      collision_low: float
+      collision_high: float
+      goals: int
+      goal_rate: float
+      goal_low: float
+      goal_high: float
+      median_first_avoidance_step: float?
+      n_never_avoided: int
+      mean_n_turns: float
+      mean_curvature: float?
+      mean_cumulative_evaluation: float
+  claims:             # the paper's behavioural claims with their verdicts
+    columns:
+      id: str
+      section: str
+      claim: str
+      paper: str
+      test: str
+      group: str
+      reference: str?
+      observed: str
+      effect: float?
+      effect_low: float?
+      effect_high: float?
+      p_value: float?
+      verdict: str
+      n_group: int?
+      n_reference: int?
+  trial_metrics:      # one row per trial
+    columns:
+      net: str
+      side: str
+      seed: int
+      start: int
+      collided: bool
+      reached_goal: bool
+      steps: int
+      first_avoidance_step: float?
+      n_turns: int
+      turn_fraction: float?
+      path_length: float
+      curvature: float?
+      cumulative_evaluation: float
