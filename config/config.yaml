@@ -70,7 +70,9 @@ nets:                        # the paper's three clusterers (Table 1, Figures 2 
 sensorimotor:
   online_steps: 6000         # steps in the simulator after the random transitions
   policy: exploration        # exploration (least-tried command) or reactive
-  depth: 1                   # anticipation depth for reactive selection (1 = the paper's rule)
+  depth: 5                   # anticipation depth: hypothetical sequences of this many steps are
+                             # cumulated (1 = the one-step reactive rule of the paper's footnote).
+                             # 5 turns of 12 degrees take the heading 60 degrees off an obstacle.
   discount: 0.9              # weight of later steps in a hypothetical sequence
 
 trials:

@@ -67,7 +67,11 @@ def test_random_walk_has_the_documented_shapes_and_ranges(small_run):
             assert walk[key].std(axis=0).min() > 0.0  # every field sees obstacles sometimes
         assert set(np.unique(walk["actions"])) == {0, 1, 2}
         assert 0 < walk["collisions"].sum() < n
-        np.testing.assert_array_equal(walk["observations"][1:], walk["next_observations"][:-1])
+        # A walk: each step starts where the last one ended, except after a respawn.
+        continued = (walk["poses"][1:] == walk["next_poses"][:-1]).all(axis=1)
+        assert continued.mean() > 0.8
+        np.testing.assert_array_equal(walk["observations"][1:][continued],
+                                      walk["next_observations"][:-1][continued])
 
 
 def test_tables_have_declared_columns_and_hold_the_invariants(small_run):
@@ -172,7 +176,7 @@ RERUNS = {
         jobs("trials", ["mcng1", "mcng2", "ng"])
         + [(r, "") for r in ("behaviour_table", "behaviour_figures", "report", "all")]),
     "the magnification check": (
-        {"magnification": {"steps": 40000}},
+        {"magnification": {"replicates": 2}},
         [("magnification_check", ""), ("report", ""), ("all", "")]),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
 }
