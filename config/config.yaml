@@ -92,3 +92,6 @@ magnification:               # the theory check on inputs of known density (no r
     - {dim: 1, m: 2.0, n_units: 30, steps: 900000}
     - {dim: 2, m: 0.0, n_units: 60, steps: 600000}
     - {dim: 2, m: 1.0, n_units: 60, steps: 600000}
+
+sweep:                       # the neuron-count sweep (config/sweep-neurons.yaml sets it)
+  n_units: []                # e.g. [10, 20, 50, 80]: each net is also trained with these sizes

@@ -119,6 +119,13 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
         if bad.any():
             problems.append(f"magnification.entropy: outside [0, entropy_max] in rows "
                             f"{frame.index[bad].tolist()}")
+    if "sweep" in tables:
+        frame = tables["sweep"]
+        problems += _entropy_bounds(frame, "sweep",
+                                    ["entropy_mean"])
+        problems += _in_unit_interval(frame, "sweep", ["entropy_fraction", "collision_rate",
+                                                       "goal_rate"])
+        problems += _ordered(frame, "sweep", "collision_low", "collision_rate", "collision_high")
     if "behaviour" in tables:
         frame = tables["behaviour"]
         rates = [c for c in frame.columns if c.endswith("_rate") or c.endswith("_low")
@@ -163,8 +170,8 @@ def table_problems(directory: str | Path, schema_path: str | Path,
     with open(schema_path, encoding="utf-8") as handle:
         schema = yaml.safe_load(handle)
     tables = load_tables(directory, schema)
-    problems = [f"{name}: table missing" for name in schema["tables"]
-                if required and name not in tables]
+    problems = [f"{name}: table missing" for name, spec in schema["tables"].items()
+                if required and name not in tables and not spec.get("optional", False)]
     for name, frame in tables.items():
         problems += _column_problems(name, frame, schema["tables"][name])
     if not problems:

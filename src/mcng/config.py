@@ -105,9 +105,34 @@ def validate_config(
         raise ConfigError(f"invalid configuration ({len(problems)} problem(s)):\n{listing}")
 
 
+def sweep_nets(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """Every net the run trains: the configured ones, and their copies for the neuron sweep.
+
+    A net keeps its name at its configured size; ``sweep.n_units`` adds a copy ``{net}_n{N}``
+    for every other size N, so the paper's three nets stay what the claims and figures name.
+    """
+    nets = {name: dict(settings) for name, settings in config["nets"].items()}
+    for name, settings in config["nets"].items():
+        for n_units in config.get("sweep", {}).get("n_units", []):
+            if n_units != settings["n_units"]:
+                nets[f"{name}_n{n_units}"] = {**settings, "n_units": n_units}
+    return nets
+
+
+def base_net(config: Mapping[str, Any], net: str) -> str:
+    """The configured net that ``net`` (a configured net or a sweep copy) derives from."""
+    if net in config["nets"]:
+        return net
+    name, _, size = net.rpartition("_n")
+    if name in config["nets"] and size.isdigit():
+        return name
+    raise ConfigError(f"nets.{net}: no such net (configured: {', '.join(config['nets'])})")
+
+
 def net_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
     """One net's complete settings: the shared ``gas`` section overridden by the net's own."""
-    if net not in config["nets"]:
-        raise ConfigError(f"nets.{net}: no such net (configured: {', '.join(config['nets'])})")
+    nets = sweep_nets(config)
+    if net not in nets:
+        raise ConfigError(f"nets.{net}: no such net (configured: {', '.join(nets)})")
     shared = {key: config["gas"][key] for key in GAS_SETTINGS}
-    return merge(shared, config["nets"][net])
+    return merge(shared, nets[net])

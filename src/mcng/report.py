@@ -23,6 +23,8 @@ from typing import Any
 import pandas as pd
 import yaml
 
+from mcng.sweep import sweep_answer
+
 PACKAGES = ("numpy", "scipy", "pymunk", "opencv-python-headless", "pandas", "matplotlib",
             "numba", "gymnasium", "snakemake", "mcng")
 
@@ -167,6 +169,34 @@ def behaviour_claims(claims: pd.DataFrame) -> list[Claim]:
     return out
 
 
+def sweep_claim(sweep: pd.DataFrame) -> Claim:
+    """The paper's explanation of mcNG2's collisions, "too few neurons", put to the sweep."""
+    answer = sweep_answer(sweep)
+    verdict = ("supported" if answer.startswith("Yes") else
+               "not supported" if answer.startswith("No") else "not decidable at this "
+               "sample size")
+    return Claim(claim="mcNG2's collisions are caused by too few neurons (5.2): with more "
+                       "neurons it should collide less.", verdict=verdict, evidence=answer)
+
+
+def sweep_section(inputs: ReportInputs) -> list[str]:
+    """The neuron-count sweep, when the run had one."""
+    if "sweep" not in inputs.tables:
+        return []
+    sweep = pd.read_csv(inputs.tables["sweep"])
+    return [
+        "<h2>Sweep: the number of neurons</h2>",
+        "<p>The paper blames mcNG2's collisions on too few neurons. Every net trained with "
+        f"{', '.join(str(n) for n in sorted(sweep['n_units'].unique()))} neurons, through the "
+        "sensorimotor stage and the trials: entropy over seeds, collision rate over all "
+        "trials.</p>",
+        f"<p><strong>Answer.</strong> {html.escape(sweep_answer(sweep))}</p>",
+        csv_table_html(inputs.tables["sweep"], "reports/tables/sweep.csv"),
+        figure_html(inputs.figures["sweep"], "Winner entropy relative to ln N and collision "
+                    "rate (Wilson 95 %) against the number of neurons."),
+    ]
+
+
 def _fmt(value: Any, digits: int = 4) -> str:
     try:
         number = float(value)
@@ -265,6 +295,8 @@ def render_report(inputs: ReportInputs) -> str:
               + magnification_claims(pd.read_csv(t["magnification"]))
               + behaviour_claims(pd.read_csv(t["claims"]))
               + list(inputs.extra_claims))
+    if "sweep" in t:
+        claims.append(sweep_claim(pd.read_csv(t["sweep"])))
     n_seeds = len(inputs.seeds)
     seed = inputs.figure_seed
     sections = [
@@ -315,6 +347,7 @@ def render_report(inputs: ReportInputs) -> str:
                     "and start side."),
         "<h3>The behavioural claims in detail</h3>",
         csv_table_html(t["claims"], "reports/tables/claims.csv"),
+        *sweep_section(inputs),
         "<h2>The world and the camera</h2>",
         figure_html(f["scenario"], "The scenario from above, with the start poses."),
         figure_html(f["camera_pipeline"], "The camera pipeline for one pose: omnidirectional "

@@ -234,3 +234,14 @@ def test_an_interrupted_run_resumes_to_the_same_tables(small_run, tmp_path, sign
     assert not list(workspace.rglob(".*.tmp")), "a partial output was left behind"
     snakemake(workspace, "-j2")
     assert table_bytes(workspace) == table_bytes(small_run)
+
+
+def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
+    planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
+                           "config/sweep-neurons.yaml")
+    new_nets = [f"{net}_n{n}" for net in ("ng", "mcng1", "mcng2") for n in (10, 20, 50, 80)]
+    expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)]
+    expected += [(r, "") for r in TABLE_STAGES if r not in ("gas_figures", "behaviour_figures")]
+    # The figures show the paper's three nets; they rerun only because their tables change.
+    expected += [("gas_figures", ""), ("behaviour_figures", ""), ("sweep_table", "")]
+    assert planned == sorted(expected)

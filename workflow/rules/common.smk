@@ -6,7 +6,7 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 
 from snakemake.exceptions import WorkflowError
 
-from mcng.config import ConfigError, net_settings, validate_config
+from mcng.config import ConfigError, base_net, net_settings, sweep_nets, validate_config
 from mcng.sources import file_sources
 
 try:
@@ -16,7 +16,10 @@ except ConfigError as error:
     raise WorkflowError(str(error)) from None
 
 SEEDS = [int(seed) for seed in config["seeds"]]
-NETS = list(config["nets"])
+# Every trained net (with the sweep's size variants); the figures show the configured ones.
+NETS = list(sweep_nets(config))
+FIGURE_NETS = list(config["nets"])
+SWEEP = bool(config["sweep"]["n_units"])
 FIGURE_SEED = SEEDS[0]
 
 

@@ -32,7 +32,7 @@ rule entropy_table:
         by_seed="reports/tables/entropy_by_seed.csv",
     params:
         seeds=SEEDS,
-        nets={net: config["nets"][net]["magnification_control"] for net in NETS},
+        nets={net: net_settings(config, net)["magnification_control"] for net in NETS},
     log:
         "logs/entropy_table.log",
     script:
@@ -41,7 +41,7 @@ rule entropy_table:
 
 rule gas_figures:
     input:
-        gases=expand(GAS, seed=FIGURE_SEED, net=NETS),
+        gases=expand(GAS, seed=FIGURE_SEED, net=FIGURE_NETS),
         by_seed="reports/tables/entropy_by_seed.csv",
         scenario=config["scenario"],
         code=code("gas_figures"),
@@ -49,7 +49,7 @@ rule gas_figures:
         prototypes="reports/figures/prototypes.png",
         entropy="reports/figures/entropy_traces.png",
     params:
-        nets=NETS,
+        nets=FIGURE_NETS,
         seed=FIGURE_SEED,
         fields=config["camera"]["receptive_fields"],
     log:
@@ -78,7 +78,7 @@ rule behaviour_table:
 
 rule behaviour_figures:
     input:
-        trials=expand(TRIALS, seed=FIGURE_SEED, net=NETS),
+        trials=expand(TRIALS, seed=FIGURE_SEED, net=FIGURE_NETS),
         table="reports/tables/behaviour.csv",
         scenario=config["scenario"],
         code=code("behaviour_figures"),
@@ -86,7 +86,7 @@ rule behaviour_figures:
         trials="reports/figures/trials.png",
         stats="reports/figures/behaviour_stats.png",
     params:
-        nets=NETS,
+        nets=FIGURE_NETS,
         seed=FIGURE_SEED,
         body_diameter=config["robot"]["body_diameter"],
     log:
@@ -95,8 +95,25 @@ rule behaviour_figures:
         "../scripts/behaviour_figures.py"
 
 
+rule sweep_table:
+    input:
+        by_seed="reports/tables/entropy_by_seed.csv",
+        metrics="reports/tables/trial_metrics.csv",
+        code=code("sweep_table"),
+    output:
+        table="reports/tables/sweep.csv",
+        figure="reports/figures/sweep.png",
+    params:
+        base_nets={net: base_net(config, net) for net in NETS},
+    log:
+        "logs/sweep_table.log",
+    script:
+        "../scripts/sweep_table.py"
+
+
 rule report:
     input:
+        sweep=["reports/tables/sweep.csv", "reports/figures/sweep.png"] if SWEEP else [],
         tables=multiext("reports/tables/", "entropy.csv", "entropy_by_seed.csv",
                         "magnification.csv", "behaviour.csv", "claims.csv"),
         dimensions=expand(DIMENSION, seed=SEEDS),

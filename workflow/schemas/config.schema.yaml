@@ -7,7 +7,7 @@ description: >
 type: object
 additionalProperties: false
 required: [seeds, scenario, robot, camera, reward, collect, dimension, gas, nets, sensorimotor, trials,
-           magnification]
+           magnification, sweep]
 
 $defs:
   positive_number: {type: number, exclusiveMinimum: 0}
@@ -166,3 +166,16 @@ properties:
             m: {type: number, exclusiveMinimum: -1, maximum: 10}
             n_units: {type: integer, minimum: 5, maximum: 1000}
             steps: {type: integer, minimum: 1000, maximum: 100000000}
+
+  sweep:
+    description: >
+      the neuron-count sweep; every net is also trained with each of these numbers of neurons
+      (as {net}_n{N}); an empty list runs the configured nets only
+    type: object
+    additionalProperties: false
+    required: [n_units]
+    properties:
+      n_units:
+        type: array
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 1000}

@@ -97,3 +97,20 @@ tables:
       path_length: float
       curvature: float?
       cumulative_evaluation: float
+  sweep:              # the neuron-count sweep (only in runs with sweep.n_units set)
+    optional: true
+    columns:
+      net: str
+      n_units: int
+      sweep_net: str
+      n_seeds: int
+      entropy_mean: float
+      entropy_sd: float?
+      h_max: float
+      entropy_fraction: float
+      n_trials: int
+      collisions: int
+      collision_rate: float
+      collision_low: float
+      collision_high: float
+      goal_rate: float

@@ -10,6 +10,8 @@ inputs = snakemake.input
 tables = {Path(path).stem: Path(path) for path in inputs.tables}
 figures = {Path(path).stem: Path(path) for path in inputs.figures}
 figures["correlation_sum"] = Path(inputs.correlation_sum)
+for path in map(Path, inputs.sweep):
+    (tables if path.suffix == ".csv" else figures)["sweep"] = path
 dimensions = []
 for path in inputs.dimensions:
     with open(path, encoding="utf-8") as handle:
