@@ -1,10 +1,11 @@
 """Benchmark: our Grassberger–Procaccia estimate against scikit-dimension's ``CorrInt``.
 
-For each set of known correlation dimension, prints the truth, our estimate, error and time,
-and ``skdim.id.CorrInt`` (defaults k1=10, k2=20: the slope of log C between the median 10th-
-and 20th-neighbour distances) on the same points.  CorrInt has no Theiler window, so it sees
-the flows' temporal neighbours.  The last row is the workflow's case, timed only: an 8-D random
-walk in [0, 1] of 19 535 steps, subsampled to 5 000 points with a Theiler window of 10.
+For each set of known correlation dimension in ``mcng.known_sets.KNOWN_SETS``, prints the
+truth, our estimate, error and time, and ``skdim.id.CorrInt`` (defaults k1=10, k2=20: the
+slope of log C between the median 10th- and 20th-neighbour distances) on the same points.
+CorrInt has no Theiler window, so it sees the flows' temporal neighbours.  The last row is the
+workflow's case, timed only: an 8-D random walk in [0, 1] of 19 535 steps, subsampled to 5 000
+points with a Theiler window of 10.
 
 Run: ``.venv/bin/python benchmarks/bench_dimension.py [--points N] [--seed S]``
 """
@@ -18,10 +19,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.stats import special_ortho_group
 
 from mcng.dimension import correlation_dimension
+from mcng.known_sets import KNOWN_SETS
 
 
 @dataclass(frozen=True)
@@ -32,46 +32,6 @@ class Case:
     theiler_window: int = 0
 
 
-def embedded(points: np.ndarray, dim: int, rng: np.random.Generator) -> np.ndarray:
-    """Pad to ``dim`` coordinates and rotate at random."""
-    padded = np.zeros((len(points), dim))
-    padded[:, :points.shape[1]] = points
-    return padded @ special_ortho_group.rvs(dim, random_state=rng).T
-
-
-def circle(n: int, rng: np.random.Generator) -> np.ndarray:
-    angle = rng.uniform(0.0, 2 * np.pi, n)
-    return embedded(np.column_stack([np.cos(angle), np.sin(angle)]), 8, rng)
-
-
-def sphere(n: int, rng: np.random.Generator) -> np.ndarray:
-    directions = rng.standard_normal((n, 3))
-    return embedded(directions / np.linalg.norm(directions, axis=1, keepdims=True), 8, rng)
-
-
-def henon(n: int, rng: np.random.Generator, a: float = 1.4, b: float = 0.3) -> np.ndarray:
-    x, y = rng.uniform(-0.1, 0.1, 2)
-    for _ in range(1000):  # fall onto the attractor
-        x, y = 1.0 - a * x * x + y, b * x
-    orbit = np.empty((n, 2))
-    for i in range(n):
-        x, y = 1.0 - a * x * x + y, b * x
-        orbit[i] = x, y
-    return orbit
-
-
-def lorenz(n: int, rng: np.random.Generator, dt: float = 0.05) -> np.ndarray:
-    def field(_t: float, state: np.ndarray) -> list[float]:
-        x, y, z = state
-        return [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
-
-    times = 20.0 + dt * np.arange(n)  # 20 time units of transient discarded
-    start = np.array([1.0, 1.0, 20.0]) + rng.normal(0.0, 1.0, 3)
-    solution = solve_ivp(field, (0.0, times[-1]), start, t_eval=times, method="LSODA",
-                         rtol=1e-8, atol=1e-8)
-    return solution.y.T
-
-
 def random_walk_8d(n: int, rng: np.random.Generator, step: float = 0.02) -> np.ndarray:
     """A reflected random walk in [0, 1]^8, shaped like the robot's sensory series."""
     path = 0.5 + np.cumsum(rng.normal(0.0, step, (n, 8)), axis=0)
@@ -79,14 +39,11 @@ def random_walk_8d(n: int, rng: np.random.Generator, step: float = 0.02) -> np.n
 
 
 def cases(n: int, rng: np.random.Generator) -> list[Case]:
-    found = [Case(f"cube d={d}", float(d), rng.random((n, d))) for d in range(1, 6)]
-    found += [
-        Case("circle in 8-D", 1.0, circle(n, rng)),
-        Case("2-sphere in 8-D", 2.0, sphere(n, rng)),
-        Case("Henon map", 1.21, henon(n, rng)),
-        Case("Lorenz (w=10)", 2.05, lorenz(n, rng), theiler_window=10),
-        Case("8-D walk 19535 (w=10)", None, random_walk_8d(19_535, rng), theiler_window=10),
-    ]
+    found = [Case(known.name + (f" (w={known.theiler_window})" if known.theiler_window else ""),
+                  known.true_dimension, known.generate(n, rng), known.theiler_window)
+             for known in KNOWN_SETS]  # in order: every set draws from the same rng
+    found.append(
+        Case("8-D walk 19535 (w=10)", None, random_walk_8d(19_535, rng), theiler_window=10))
     return found
 
 

@@ -25,12 +25,11 @@ import json
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
-from scipy.integrate import solve_ivp
 from scipy.spatial.distance import pdist, squareform
-from scipy.stats import special_ortho_group
 
 from mcng.dimension import CorrelationDimension, correlation_dimension
 from mcng.figures.dimension import figure_correlation_sum
+from mcng.known_sets import circle, cube, henon, lorenz, sphere
 
 N_POINTS = 3000
 LOWER_BIAS = {1: 0.05, 2: 0.10, 3: 0.22, 4: 0.45, 5: 0.70}
@@ -39,63 +38,22 @@ HENON_D2, HENON_TOLERANCE = 1.21, 0.07
 LORENZ_D2, LORENZ_TOLERANCE = 2.05, 0.12
 
 
-def _embed(points: np.ndarray, dim: int, rng: np.random.Generator) -> np.ndarray:
-    """Pad to ``dim`` coordinates and rotate at random, so no axis is special."""
-    padded = np.zeros((len(points), dim))
-    padded[:, :points.shape[1]] = points
-    return padded @ special_ortho_group.rvs(dim, random_state=rng).T
-
-
-def _circle(n: int, rng: np.random.Generator) -> np.ndarray:
-    angle = rng.uniform(0.0, 2 * np.pi, n)
-    return _embed(np.column_stack([np.cos(angle), np.sin(angle)]), 8, rng)
-
-
-def _sphere(n: int, rng: np.random.Generator) -> np.ndarray:
-    directions = rng.standard_normal((n, 3))
-    return _embed(directions / np.linalg.norm(directions, axis=1, keepdims=True), 8, rng)
-
-
-def _henon(n: int, rng: np.random.Generator, a: float = 1.4, b: float = 0.3) -> np.ndarray:
-    x, y = rng.uniform(-0.1, 0.1, 2)
-    orbit = np.empty((n, 2))
-    for step in range(-1000 - n, 0):  # the first 1 000 steps fall onto the attractor
-        x, y = 1.0 - a * x * x + y, b * x
-        if step >= -n:
-            orbit[step + n] = x, y
-    return orbit
-
-
-def _lorenz(n: int, rng: np.random.Generator, dt: float = 0.05) -> np.ndarray:
-    def field(_t: float, state: np.ndarray) -> list[float]:
-        x, y, z = state
-        return [10.0 * (y - x), x * (28.0 - z) - y, x * y - 8.0 / 3.0 * z]
-
-    transient = 20.0  # time units, long enough to forget the start
-    times = transient + dt * np.arange(n)
-    start = np.array([1.0, 1.0, 20.0]) + rng.normal(0.0, 1.0, 3)
-    solution = solve_ivp(field, (0.0, times[-1]), start, t_eval=times, method="LSODA",
-                         rtol=1e-8, atol=1e-8)
-    assert solution.success
-    return solution.y.T
-
-
 # --- known dimensions ------------------------------------------------------------------------
 
 @pytest.mark.parametrize("d", [1, 2, 3, 4, 5])
 def test_uniform_cube_within_boundary_bias(d: int) -> None:
-    points = np.random.default_rng(d).random((N_POINTS, d))
+    points = cube(N_POINTS, np.random.default_rng(d), d)
     estimate = correlation_dimension(points).dimension
     assert d - LOWER_BIAS[d] <= estimate <= d + UPPER_TOLERANCE
 
 
 def test_cube_estimates_increase_with_dimension() -> None:
-    estimates = [correlation_dimension(np.random.default_rng(10 + d).random((N_POINTS, d)))
+    estimates = [correlation_dimension(cube(N_POINTS, np.random.default_rng(10 + d), d))
                  .dimension for d in range(1, 6)]
     assert np.all(np.diff(estimates) > 0.5)
 
 
-@pytest.mark.parametrize(("make", "true_dimension"), [(_circle, 1.0), (_sphere, 2.0)])
+@pytest.mark.parametrize(("make", "true_dimension"), [(circle, 1.0), (sphere, 2.0)])
 def test_manifold_embedded_in_8d(make, true_dimension: float) -> None:
     points = make(N_POINTS, np.random.default_rng(7))
     assert points.shape == (N_POINTS, 8)
@@ -104,12 +62,12 @@ def test_manifold_embedded_in_8d(make, true_dimension: float) -> None:
 
 
 def test_henon_map() -> None:
-    estimate = correlation_dimension(_henon(N_POINTS, np.random.default_rng(3))).dimension
+    estimate = correlation_dimension(henon(N_POINTS, np.random.default_rng(3))).dimension
     assert estimate == pytest.approx(HENON_D2, abs=HENON_TOLERANCE)
 
 
 def test_lorenz_attractor_with_theiler_window() -> None:
-    points = _lorenz(2500, np.random.default_rng(4))
+    points = lorenz(2500, np.random.default_rng(4))
     estimate = correlation_dimension(points, theiler_window=10).dimension
     assert estimate == pytest.approx(LORENZ_D2, abs=LORENZ_TOLERANCE)
 
@@ -119,7 +77,7 @@ def test_theiler_window_removes_flow_bias_on_oversampled_lorenz() -> None:
     # the slope toward the 1 of a single trajectory.  Only 20 time units of orbit: the
     # estimate itself varies a lot with the start (1.8–2.5), the gap from the window does not
     # (0.12–0.41 over 12 starts).
-    points = _lorenz(20_000, np.random.default_rng(5), dt=0.001)
+    points = lorenz(20_000, np.random.default_rng(5), dt=0.001)
     kwargs = {"max_points": 2500, "random_state": 0}
     without = correlation_dimension(points, theiler_window=0, **kwargs).dimension
     with_window = correlation_dimension(points, theiler_window=100, **kwargs).dimension
@@ -185,7 +143,7 @@ def test_no_subsampling_ignores_random_state() -> None:
 
 
 def test_invariant_to_scaling_and_translation() -> None:
-    points = _sphere(2000, np.random.default_rng(8))
+    points = sphere(2000, np.random.default_rng(8))
     base = correlation_dimension(points)
     moved = correlation_dimension(1000.0 * points + 5.0)
     assert moved.dimension == pytest.approx(base.dimension, rel=1e-9)
@@ -194,7 +152,7 @@ def test_invariant_to_scaling_and_translation() -> None:
 
 
 def test_result_fields_are_consistent_and_json_ready() -> None:
-    result = correlation_dimension(_circle(1000, np.random.default_rng(9)), n_radii=25)
+    result = correlation_dimension(circle(1000, np.random.default_rng(9)), n_radii=25)
     assert isinstance(result, CorrelationDimension)
     assert result.radii.shape == result.correlation_sums.shape == result.local_slopes.shape
     assert result.radii.size == 25
@@ -213,7 +171,7 @@ def test_result_fields_are_consistent_and_json_ready() -> None:
 
 
 def test_figure_shows_fit_and_slopes() -> None:
-    result = correlation_dimension(_sphere(1000, np.random.default_rng(10)))
+    result = correlation_dimension(sphere(1000, np.random.default_rng(10)))
     figure = figure_correlation_sum(result, title="sphere")
     assert isinstance(figure, Figure)
     upper, lower = figure.axes

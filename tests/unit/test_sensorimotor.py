@@ -5,6 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from architectures import trap_architecture
 
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
 
@@ -131,20 +132,6 @@ def test_reactive_depth_one_is_argmax_of_expected_evaluation():
                      [1.0, -1.0, 0.5, 0.4])
     np.testing.assert_allclose(arch.action_values(0, 1), [0.5, 0.0, 0.4])
     assert arch.select_reactive(0, depth=1) == LEFT
-
-
-def trap_architecture() -> SensorimotorArchitecture:
-    """Straight from 0 earns 1.0 but enters 1, where every command collides; left earns 0.5
-    and enters 2, free space where straight keeps earning 1.0."""
-    arch = SensorimotorArchitecture(4, discount=0.9, random_state=0)
-    arch.learn(0, STRAIGHT, 1, 1.0)
-    arch.learn(0, LEFT, 2, 0.5)
-    arch.learn(0, RIGHT, 2, 0.4)
-    for a in (LEFT, STRAIGHT, RIGHT):
-        arch.learn(1, a, 3, -1.0, terminal=True)
-        arch.learn(2, a, 2, 1.0 if a == STRAIGHT else 0.5)
-        arch.learn(3, a, 3, 0.5)
-    return arch
 
 
 def test_anticipation_avoids_a_trap_that_depth_one_walks_into():

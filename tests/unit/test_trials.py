@@ -6,6 +6,7 @@ import gymnasium as gym
 import numpy as np
 import pandas as pd
 import pytest
+from architectures import trap_architecture
 
 from mcng.sensorimotor import SensorimotorArchitecture
 from mcng.trials import jittered_starts, run_trial, trial_metrics
@@ -106,17 +107,6 @@ class TrapEnv(StripEnv):
         reward = -1.0 if collision else (1.0 if action == STRAIGHT else 0.5)
         info.update(collision=collision, goal_reached=False)
         return np.full(8, self.cell / 3, np.float32), reward, collision, False, info
-
-
-def trap_architecture() -> SensorimotorArchitecture:
-    arch = SensorimotorArchitecture(4, discount=0.9, random_state=0)
-    arch.learn(0, STRAIGHT, 1, 1.0)
-    arch.learn(0, LEFT, 2, 0.5)
-    arch.learn(0, RIGHT, 2, 0.4)
-    for a in (LEFT, STRAIGHT, RIGHT):
-        arch.learn(1, a, 3, -1.0, terminal=True)
-        arch.learn(2, a, 2, 1.0 if a == STRAIGHT else 0.5)
-    return arch
 
 
 def test_trial_uses_the_anticipation_depth():
