@@ -183,17 +183,23 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("tables", help="directory of the CSV tables (reports/tables)")
     parser.add_argument("schema", help="the declared table schema (workflow/schemas/tables.yaml)")
+    parser.add_argument("--strict", action="store_true",
+                        help="fail also when the headline result fails (controlled entropy not "
+                             "above plain in every seed)")
     args = parser.parse_args(argv)
     problems = table_problems(args.tables, args.schema)
     for problem in problems:
         print(f"PROBLEM: {problem}")
-    if not problems:
-        with open(args.schema, encoding="utf-8") as handle:
-            schema = yaml.safe_load(handle)
-        for line in result_checks(load_tables(args.tables, schema)):
-            print(line)
-        print(f"tables in {args.tables}: columns, types and invariants OK")
-    return 1 if problems else 0
+    if problems:
+        return 1
+    with open(args.schema, encoding="utf-8") as handle:
+        schema = yaml.safe_load(handle)
+    results = result_checks(load_tables(args.tables, schema))
+    for line in results:
+        print(line)
+    print(f"tables in {args.tables}: columns, types and invariants OK")
+    failed = [line for line in results if line.startswith("FAIL")]
+    return 1 if args.strict and failed else 0
 
 
 if __name__ == "__main__":

@@ -69,3 +69,25 @@ def test_result_checks_report_each_controlled_net():
                             "seeds_controlled_above": [3, 2], "n_seeds": [3, 3]})
     assert result_checks({"entropy": entropy}) == [
         "PASS: mc1 entropy above ng in 3/3 seeds", "FAIL: mc2 entropy above ng in 2/3 seeds"]
+
+
+def test_command_line_fails_on_problems_and_in_strict_mode_on_results(tmp_path, capsys):
+    from mcng.checks import main
+
+    schema = {"tables": {"entropy": {"columns": {
+        "net_controlled": "str", "compared_with": "str", "seeds_controlled_above": "int",
+        "n_seeds": "int", "n_units": "int", "h_max": "float", "entropy_ng_mean": "float",
+        "entropy_controlled_mean": "float", "entropy_controlled_min": "float",
+        "entropy_controlled_max": "float"}}}}
+    (tmp_path / "schema.yaml").write_text(yaml.safe_dump(schema))
+    row = {"net_controlled": "mc", "compared_with": "ng", "seeds_controlled_above": 1,
+           "n_seeds": 2, "n_units": 30, "h_max": np.log(30), "entropy_ng_mean": 3.0,
+           "entropy_controlled_mean": 3.1, "entropy_controlled_min": 3.0,
+           "entropy_controlled_max": 3.2}
+    write(tmp_path, pd.DataFrame([row]), "entropy")
+    args = [str(tmp_path), str(tmp_path / "schema.yaml")]
+    assert main(args) == 0
+    assert main([*args, "--strict"]) == 1
+    assert "FAIL: mc entropy above ng in 1/2 seeds" in capsys.readouterr().out
+    write(tmp_path, pd.DataFrame([{**row, "h_max": 9.0}]), "entropy")
+    assert main(args) == 1

@@ -35,6 +35,8 @@ rule entropy_table:
         nets={net: net_settings(config, net)["magnification_control"] for net in NETS},
     log:
         "logs/entropy_table.log",
+    benchmark:
+        "logs/benchmarks/entropy_table.tsv"
     script:
         "../scripts/entropy_table.py"
 
@@ -54,6 +56,8 @@ rule gas_figures:
         fields=config["camera"]["receptive_fields"],
     log:
         "logs/gas_figures.log",
+    benchmark:
+        "logs/benchmarks/gas_figures.tsv"
     script:
         "../scripts/gas_figures.py"
 
@@ -72,6 +76,8 @@ rule behaviour_table:
         nets=NETS,
     log:
         "logs/behaviour_table.log",
+    benchmark:
+        "logs/benchmarks/behaviour_table.tsv"
     script:
         "../scripts/behaviour_table.py"
 
@@ -91,6 +97,8 @@ rule behaviour_figures:
         body_diameter=config["robot"]["body_diameter"],
     log:
         "logs/behaviour_figures.log",
+    benchmark:
+        "logs/benchmarks/behaviour_figures.tsv"
     script:
         "../scripts/behaviour_figures.py"
 
@@ -107,6 +115,8 @@ rule sweep_table:
         base_nets={net: base_net(config, net) for net in NETS},
     log:
         "logs/sweep_table.log",
+    benchmark:
+        "logs/benchmarks/sweep_table.tsv"
     script:
         "../scripts/sweep_table.py"
 
@@ -130,5 +140,7 @@ rule report:
         benchmarks="logs/benchmarks",
     log:
         "logs/report.log",
+    benchmark:
+        "logs/benchmarks/report.tsv"
     script:
         "../scripts/report.py"
