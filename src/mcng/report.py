@@ -276,6 +276,29 @@ def provenance_html(inputs: ReportInputs) -> str:
     return "\n".join(parts)
 
 
+def table1_html(entropy: pd.DataFrame) -> str:
+    """Table 1 in the paper's layout: ours (mean ± sd over seeds) beside the paper's values."""
+
+    def cell(mean: Any, sd: Any, paper: Any) -> str:
+        ours = "" if pd.isna(mean) else f"{_fmt(mean)} ± {_fmt(sd)}"
+        theirs = "" if pd.isna(paper) else f"{float(paper):.4f}"
+        return f"<td>{ours}</td><td>{theirs}</td>"
+
+    rows = "".join(
+        f"<tr><td>{row.n_units}</td><td>{row.steps}</td>"
+        + cell(row.entropy_ng_mean, row.entropy_ng_sd, row.paper_entropy_ng)
+        + cell(row.entropy_controlled_mean, row.entropy_controlled_sd,
+               row.paper_entropy_controlled)
+        + f"<td>{_fmt(row.h_max)}</td><td>{row.seeds_controlled_above} / {row.n_seeds}</td></tr>"
+        for row in entropy.itertuples(index=False))
+    return ('<div class="table-wrap"><table class="table1"><thead>'
+            '<tr><th rowspan="2">N</th><th rowspan="2">training steps</th>'
+            '<th colspan="2">entropy, usual NG</th><th colspan="2">entropy, controlled NG</th>'
+            '<th rowspan="2">H_max = ln N</th><th rowspan="2">seeds controlled &gt; NG</th></tr>'
+            "<tr><th>ours</th><th>paper</th><th>ours</th><th>paper</th></tr></thead>"
+            f"<tbody>{rows}</tbody></table></div>")
+
+
 def dimension_html(inputs: ReportInputs) -> str:
     rows = "".join(
         f"<tr><td>{seed}</td><td>{_fmt(d['dimension'], 3)}</td>"
@@ -316,6 +339,8 @@ def render_report(inputs: ReportInputs) -> str:
         "sensory vectors of its seed's random walk</strong> (the set it was trained on). "
         f"Means and standard deviations over {n_seeds} seed(s); H_max = ln N; the paper's "
         "values beside ours.</p>",
+        table1_html(entropy),
+        "<h3>All columns</h3>",
         csv_table_html(t["entropy"], "reports/tables/entropy.csv"),
         "<h3>Per seed</h3>",
         csv_table_html(t["entropy_by_seed"], "reports/tables/entropy_by_seed.csv"),

@@ -1,0 +1,36 @@
+"""Pieces of the report page."""
+
+import numpy as np
+import pandas as pd
+
+from mcng.report import Claim, claims_html, csv_table_html, entropy_claims, table1_html
+
+
+def entropy_frame(above):
+    return pd.DataFrame([{
+        "n_units": 30, "steps": 117210, "net_ng": "ng", "entropy_ng_mean": 3.2,
+        "entropy_ng_sd": 0.01, "net_controlled": "mcng1", "m_mean": 0.47,
+        "entropy_controlled_mean": 3.3, "entropy_controlled_sd": 0.02, "h_max": np.log(30),
+        "paper_entropy_ng": 3.15502, "paper_entropy_controlled": 3.373282, "n_seeds": 5,
+        "compared_with": "ng", "seeds_controlled_above": above}])
+
+
+def test_csv_table_keeps_the_file_strings(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_text("a,b\n0.333333,x<y\n,2\n")
+    page = csv_table_html(path)
+    assert 'data-source="t.csv"' in page
+    assert "<td>0.333333</td>" in page and "x&lt;y" in page and "<td></td>" in page
+
+
+def test_table1_puts_ours_beside_the_papers():
+    page = table1_html(entropy_frame(5))
+    assert "3.2000 ± 0.0100" in page and "3.1550" in page and "3.3733" in page
+    assert "5 / 5" in page
+
+
+def test_entropy_verdicts_follow_the_seeds():
+    verdicts = [entropy_claims(entropy_frame(k))[0].verdict for k in (5, 3, 0)]
+    assert verdicts == ["supported", "partly supported", "not supported"]
+    page = claims_html([Claim("c", "not supported", "n")])
+    assert 'class="verdict not-supported"' in page
