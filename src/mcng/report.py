@@ -36,6 +36,7 @@ h1 { font-size: 1.6em; margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #cc
 table { border-collapse: collapse; margin: 0.6em 0 1.2em; font-size: 0.82em; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: right; }
 th { background: #f2f2f2; } td.text { text-align: left; }
+table[data-source="claims.csv"] td.text { min-width: 11em; max-width: 32em; }
 .table-wrap { overflow-x: auto; }
 figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 0.88em; color: #555; }
