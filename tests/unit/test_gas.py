@@ -60,7 +60,8 @@ def test_checkpoints_do_not_change_training(robot):
     assert trace[-1, 1] == pytest.approx(traced.winner_entropy(robot))
 
 
-@pytest.mark.parametrize("m", [-0.5, 0.0, 0.5, 1.0, 2.0, 4.0])
+# The extremes are those the config schema allows: m in (-1, 10].
+@pytest.mark.parametrize("m", [-0.99, -0.5, 0.0, 0.5, 1.0, 2.0, 4.0, 10.0])
 def test_no_divergence_on_robot_like_data(m, robot):
     gas = NeuralGas(n_units=30, steps=30_000, m=m, d_eff=3.0, random_state=0).fit(robot)
     W = gas.prototypes_
