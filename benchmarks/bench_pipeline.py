@@ -4,9 +4,10 @@
     python benchmarks/bench_pipeline.py --only full  # just the whole default run
 
 Each run starts from a fresh ``git clone`` of this repository's HEAD (so uncommitted edits are
-not measured) and runs ``snakemake -j2`` on the default config; the single-seed run overrides
-``seeds`` to ``[0]``.  Per stage it prints the number of jobs, the total and the largest job
-time and the largest peak memory, from the rules' ``benchmark:`` files, and then the figures
+not measured) and runs ``snakemake -j2`` on the default config; the single-seed run adds
+``config/single-seed.yaml`` (seeds: [0]).  Per stage it prints the number of jobs, the total
+and the largest job time and the largest peak memory, from the rules' ``benchmark:`` files,
+and then the figures
 against the goals (paper-scale single seed under 60 s, the whole default run under 5 minutes,
 no job above 1 GB).  It prints; it asserts nothing.
 """
@@ -25,7 +26,7 @@ import pandas as pd
 
 REPO = Path(__file__).resolve().parents[1]
 # name: (extra snakemake arguments, wall-time goal in seconds)
-RUNS = {"single": (["--config", "seeds=[0]"], 60.0), "full": ([], 300.0)}
+RUNS = {"single": (["--configfile", "config/single-seed.yaml"], 60.0), "full": ([], 300.0)}
 TITLES = {"single": "paper-scale single seed", "full": "whole default run"}
 MEMORY_GOAL_MB = 1000.0
 
@@ -37,11 +38,14 @@ def clean_checkout(destination: Path) -> Path:
 
 def run_pipeline(workspace: Path, extra: list[str]) -> float:
     """Wall time (s) of ``snakemake -j2`` in ``workspace``."""
-    command = [sys.executable, "-m", "snakemake", "-j2", "--quiet", "all", *extra]
+    command = [sys.executable, "-m", "snakemake", "-j2", *extra]
     start = time.perf_counter()
-    subprocess.run(command, cwd=workspace, check=True, stdout=subprocess.DEVNULL,
-                   env={**os.environ, "PYTHONPATH": str(workspace / "src")})
-    return time.perf_counter() - start
+    finished = subprocess.run(command, cwd=workspace, capture_output=True, text=True,
+                              env={**os.environ, "PYTHONPATH": str(workspace / "src")})
+    wall = time.perf_counter() - start
+    if finished.returncode != 0:
+        sys.exit(f"{' '.join(command)} failed:\n{finished.stderr[-3000:]}")
+    return wall
 
 
 def stage_table(workspace: Path) -> pd.DataFrame:
