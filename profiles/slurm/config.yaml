@@ -3,16 +3,22 @@
 #   snakemake --profile profiles/slurm            # from the repo root
 #
 # Made for the single-node test cluster of tests/slurm/slurm_up.sh (partition
-# "debug", accounting off); on a real cluster override slurm_partition and the
-# status options below. Needs `pip install snakemake-executor-plugin-slurm`
-# (the venv's snakemake 9 has no SLURM executor built in).
+# "debug", accounting off); on a real cluster set slurm_partition (and
+# slurm_account if your site wants one) under default-resources, raise jobs,
+# and relax the status options below (see tests/slurm/CLUSTER.md). Needs
+# `pip install -e ".[slurm]"` (snakemake-executor-plugin-slurm; Snakemake 8+
+# has no SLURM executor built in).
 #
 # Keys are snakemake's long command-line options without "--"; options of the
 # plugin carry the "slurm-" prefix (`snakemake --help | grep -A2 -- --slurm-`).
 
 executor: slurm
-# Jobs in SLURM at once. The test node has 2 cores; on a cluster raise this.
-jobs: 2
+# Jobs in SLURM at once (running or pending). More than the test node's 2 cores
+# on purpose: SLURM starts a pending job the moment a core frees up, while
+# Snakemake only notices finished jobs at its next status check (below), so a
+# queue of ready jobs keeps the node busy between checks. The small config has
+# 6 independent jobs per stage at most. On a cluster raise this (e.g. 100).
+jobs: 8
 
 # Give NFS-like shared file systems time to show a job's outputs to the
 # submitting host. Here the file system is local, so a few seconds suffice.
@@ -25,49 +31,85 @@ latency-wait: 10
 # plugin only honours squeue if MinJobAge >= 3 x the initial interval below,
 # otherwise it silently falls back to sacct.
 slurm-status-command: squeue
-# First status check after this many seconds (plugin default 40, which makes
-# every short job take >= 40 s); later checks back off by +10 s up to 180 s
-# and reset to this value whenever a job finished.
-slurm-init-seconds-before-status-checks: 5
+# Seconds between status checks right after a job finished (plugin default 40,
+# which makes every short job take >= 40 s). After a check that finds nothing
+# finished the plugin adds 10 s (up to 180 s); any finished job resets it to
+# this value. The small config's jobs take seconds, so 1 (the minimum) keeps
+# the SLURM test short. It costs one squeue per second while jobs finish: fine
+# on the test node; on a shared cluster use 20-40 to spare slurmctld.
+slurm-init-seconds-before-status-checks: 1
 # Keep the per-job SLURM logs (.snakemake/slurm_logs/rule_*/*/<jobid>.log);
 # by default the plugin deletes them when a job succeeds.
 slurm-keep-successful-logs: true
 
 # --- resources ---------------------------------------------------------------
-# Every job gets these unless its rule or set-resources says otherwise.
-# runtime is in minutes (passed as sbatch -t); mem_mb as sbatch --mem.
+# runtime is in minutes (sbatch -t; SLURM kills the job when it is up), mem_mb
+# in MB (sbatch --mem), threads become --cpus-per-task.
+#
+# Where the numbers come from: the rules' benchmark files
+# (logs/benchmarks/<rule>/**.tsv, columns s and max_rss in MB) of a run of the
+# paper-scale default config on a 2-core dev machine:
+#
+#   rule                  s        max_rss MB   ->  mem_mb  runtime
+#   collect               5-6      207              900     10
+#   dimension             1-2      138              700      5
+#   train_gas             1-2.3    186              800      5
+#   train_sensorimotor    2.4-3.8  193              800      5
+#   trials                1.4-2.2  223              900      5
+#   world_figures         1.5      222              900      5
+#   magnification_check   12       236              900     10
+#
+# mem_mb = 2.5 x max_rss, rounded up to 100 MB, + 300 MB: max_rss is the
+# stage's script alone, but a SLURM job also holds two Snakemake processes
+# (the plugin's jobstep in the batch script and the job's own Snakemake under
+# srun), about 130 MB each, and where SLURM enforces memory (cgroups) it counts
+# them all. runtime: at least 5 min, even for stages of seconds, for Python
+# start-up on a cold node and a slow shared file system; the two longest
+# stages get 10. Overshooting runtime costs little (at most a later start via
+# backfill); undershooting kills the job.
+#
+# entropy_table, gas_figures, behaviour_table, behaviour_figures and report
+# have no benchmark: directive; they read small tables and draw with
+# matplotlib like world_figures (222 MB), so they get its figures.
+#
+# A larger config (more transitions, units or steps; see config/config.yaml)
+# scales the times roughly linearly; rerun it once and read its benchmarks.
 default-resources:
   slurm_partition: debug
-  mem_mb: 1000
-  runtime: 30
+  mem_mb: 900
+  runtime: 10
 
-# Per rule. First guesses (1000 MB, modest wall time) for the mcng stages; to
-# be refined from the benchmark files in benchmarks/.
 set-resources:
-  collect:
-    mem_mb: 1000
-    runtime: 20
-  dimension:
-    mem_mb: 1000
-    runtime: 10
-  train_gas:
-    mem_mb: 1000
-    runtime: 30
-  train_sensorimotor:
-    mem_mb: 1000
-    runtime: 30
-  trials:
-    mem_mb: 1000
-    runtime: 20
-  tables:
-    mem_mb: 1000
-    runtime: 5
-  figures:
-    mem_mb: 1000
-    runtime: 10
-  report:
-    mem_mb: 1000
-    runtime: 5
+  collect:             {mem_mb: 900, runtime: 10}
+  dimension:           {mem_mb: 700, runtime: 5}
+  train_gas:           {mem_mb: 800, runtime: 5}
+  train_sensorimotor:  {mem_mb: 800, runtime: 5}
+  trials:              {mem_mb: 900, runtime: 5}
+  world_figures:       {mem_mb: 900, runtime: 5}
+  magnification_check: {mem_mb: 900, runtime: 10}
+  entropy_table:       {mem_mb: 900, runtime: 5}
+  gas_figures:         {mem_mb: 900, runtime: 5}
+  behaviour_table:     {mem_mb: 900, runtime: 5}
+  behaviour_figures:   {mem_mb: 900, runtime: 5}
+  report:              {mem_mb: 900, runtime: 5}
+
+# Every stage is single-threaded (src/ and workflow/scripts/ use no numba
+# parallel=True, multiprocessing or thread pools), so one core each. The rules
+# declare no threads: and would get 1 anyway; spelled out here so that a rule
+# that starts using threads is given its cores in one visible place.
+set-threads:
+  collect: 1
+  dimension: 1
+  train_gas: 1
+  train_sensorimotor: 1
+  trials: 1
+  world_figures: 1
+  magnification_check: 1
+  entropy_table: 1
+  gas_figures: 1
+  behaviour_table: 1
+  behaviour_figures: 1
+  report: 1
 
 # Jobs inside SLURM run `<this python> -m snakemake`: with the default
 # shared-fs-usage (all, incl. software-deployment) the plugin uses the

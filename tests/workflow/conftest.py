@@ -1,13 +1,12 @@
 """Workflow tests: Snakemake runs on the small config, in throw-away copies of the repository.
 
-Each workspace is a copy of the tracked files (plus any new, unignored ones), so the tests never
-touch the developer's own data/ or reports/.  The library is imported from the copy's src/ (via
-PYTHONPATH) so that what runs is the code under test.
+The workspaces come from tests/workspace.py (shared with the SLURM test): copies of the tracked
+files that import the library from their own src/, so the tests never touch the developer's own
+data/ or reports/ and what runs is the code under test.
 """
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import sys
@@ -15,38 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-
-REPO = Path(__file__).resolve().parents[2]
-SMALL = ["--configfile", "config/small.yaml"]
-
-
-def repository_files() -> list[str]:
-    listed = subprocess.run(
-        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
-        cwd=REPO, check=True, capture_output=True, text=True,
-    ).stdout.splitlines()
-    return [name for name in listed if (REPO / name).exists()]
-
-
-def make_workspace(destination: Path) -> Path:
-    """Copy the repository's files (not its outputs) to ``destination``."""
-    for name in repository_files():
-        target = destination / name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        source = REPO / name
-        if source.is_symlink():
-            target.symlink_to(os.readlink(source))
-        else:
-            shutil.copy2(source, target)
-    return destination
-
-
-def workflow_env(workspace: Path) -> dict[str, str]:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = str(workspace / "src") + os.pathsep + env.get("PYTHONPATH", "")
-    # Compiled kernels are cached once per test session, not once per workspace.
-    env.setdefault("NUMBA_CACHE_DIR", str(REPO / ".numba_cache"))
-    return env
+from workspace import SMALL, make_workspace, workflow_env
 
 
 def snakemake(workspace: Path, *args: str, check: bool = True,
