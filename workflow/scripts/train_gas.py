@@ -14,14 +14,18 @@ net = snakemake.wildcards.net
 settings = dict(snakemake.params.settings)
 with open(snakemake.log[0], "w", encoding="utf-8") as log:
     observations = load_npz(snakemake.input.walk)["observations"]
+    # m and d_eff are not NeuralGas settings of the net but follow from control and d_GP.
+    explicit_m = settings.pop("m", None)
     m, d_eff = 0.0, None
     if settings.pop("magnification_control"):
         with open(snakemake.input.dimension, encoding="utf-8") as handle:
             d_eff = json.load(handle)["dimension"]
-        m = settings.pop("m", information_optimal_exponent(d_eff))
-    settings.pop("m", None)
+        m = information_optimal_exponent(d_eff) if explicit_m is None else explicit_m
     log.write(f"{net}, seed {seed}: m = {m:.4f}, d_eff = {d_eff}, {settings}\n")
-    gas = NeuralGas(m=m, d_eff=d_eff, random_state=stream_int(seed, "gas", net), **settings)
+    # Nets of one size share the random stream (initial prototypes, the order of the inputs),
+    # so that NG and mcNG differ by the control alone: a paired comparison.
+    stream = stream_int(seed, "gas", f"{settings['n_units']} units")
+    gas = NeuralGas(m=m, d_eff=d_eff, random_state=stream, **settings)
     gas.fit(observations, progress=Progress(settings["steps"], f"{net} seed {seed}", stream=log))
     save_npz(snakemake.output[0], {
         "prototypes": gas.prototypes_,
