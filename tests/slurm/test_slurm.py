@@ -36,7 +36,7 @@ def skip_reason() -> str | None:
 
 
 @pytest.mark.skipif(skip_reason() is not None, reason=f"SLURM test skipped: {skip_reason()}")
-def test_small_pipeline_through_slurm_gives_the_local_tables():
+def test_small_pipeline_through_slurm_gives_the_local_tables(capsys):
     env = dict(os.environ, PYTHON=sys.executable)
     # Own session: on a timeout the whole tree gets SIGTERM, so the script's trap still tears
     # SLURM down and Snakemake cancels its jobs.
@@ -58,4 +58,6 @@ def test_small_pipeline_through_slurm_gives_the_local_tables():
     if process.returncode != 0:
         pytest.fail(f"{SCRIPT.name} failed (exit {process.returncode}, {elapsed:.0f} s). "
                     f"Output:\n{output}", pytrace=False)
-    print(output)  # the job ids and timings; pytest shows them with -rP
+    # The job ids SLURM gave and the timings belong in CI's log even when the test passes.
+    with capsys.disabled():
+        print("\n" + output)
