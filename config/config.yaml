@@ -56,7 +56,9 @@ dimension:                   # Grassberger-Procaccia correlation dimension of th
 
 gas:                         # shared Neural Gas settings; any of them may be overridden per net
   lambda_initial: 15.0       # neighbourhood range, decays exponentially to lambda_final
-  lambda_final: 0.01
+  lambda_final: 1.0          # not lower: with lambda -> 0 only the winner moves at the end and
+                             # the map drifts back to the plain exponent (see the magnification
+                             # check; 1-D, m = 2: alpha' 0.99 -> 0.81 from 117 210 to 390 700 steps)
   eps_initial: 0.5           # learning rate, decays exponentially to eps_final
   eps_final: 0.005
   eps_max: 0.9               # upper bound of the controlled local learning rate
@@ -83,9 +85,7 @@ trials:
     heading_std_deg: 5.0
 
 magnification:               # the theory check on inputs of known density (no robot data)
-  replicates: 3              # seeds per case, for the spread
-  lambda_final: 1.0          # end of the neighbourhood schedule for this measurement: with
-                             # lambda -> 0 late training drifts back toward the plain exponent
+  replicates: 3              # seeds per case, for the spread; the schedule is gas: above
   cases:                     # input dimension, control exponent m (0 = plain NG), size, steps
     - {dim: 1, m: 0.0, n_units: 30, steps: 900000}
     - {dim: 1, m: 1.0, n_units: 30, steps: 900000}

@@ -9,8 +9,8 @@ rule magnification_check:
         figure="reports/figures/magnification.png",
     params:
         settings=config["magnification"],
-        gas={key: config["gas"][key] for key in ("lambda_initial", "eps_initial",
-                                                 "eps_final", "eps_max")},
+        gas={key: config["gas"][key] for key in ("lambda_initial", "lambda_final",
+                                                 "eps_initial", "eps_final", "eps_max")},
     log:
         "logs/magnification_check.log",
     benchmark:

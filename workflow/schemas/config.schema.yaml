@@ -150,10 +150,9 @@ properties:
     description: the check of the magnification theory on inputs of known density
     type: object
     additionalProperties: false
-    required: [replicates, lambda_final, cases]
+    required: [replicates, cases]
     properties:
       replicates: {type: integer, minimum: 1, maximum: 100}
-      lambda_final: {$ref: "#/$defs/positive_number"}
       cases:
         type: array
         minItems: 1

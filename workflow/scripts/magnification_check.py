@@ -6,8 +6,9 @@ from mcng.magnification import magnification_table
 
 settings = snakemake.params.settings
 with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    # The same schedule as the robot's nets (the gas: section of the config).
     table = magnification_table(settings["cases"], random_state=range(settings["replicates"]),
-                                lambda_final=settings["lambda_final"], **snakemake.params.gas)
+                                **snakemake.params.gas)
     # Per-seed tuples do not fit a CSV cell; the mean and sd columns carry them.
     table = table.drop(columns=["seeds", "alpha_per_seed"])
     write_csv(snakemake.output.table, table)
