@@ -54,41 +54,53 @@ def sweep_table(entropy_by_seed: pd.DataFrame, trial_metrics: pd.DataFrame,
                              else s, kind="stable").reset_index(drop=True)
 
 
+def cochran_armitage(collisions: np.ndarray, trials: np.ndarray,
+                     scores: np.ndarray) -> tuple[float, float]:
+    """Cochran–Armitage test for a trend in proportions over ordered groups.
+
+    Returns (z, one-sided p for a *decreasing* proportion with the score).
+    """
+    x, n, s = (np.asarray(a, dtype=float) for a in (collisions, trials, scores))
+    p_bar = x.sum() / n.sum()
+    statistic = (s * (x - n * p_bar)).sum()
+    variance = p_bar * (1 - p_bar) * ((n * s**2).sum() - (n * s).sum() ** 2 / n.sum())
+    if variance <= 0:
+        return 0.0, 0.5
+    z = statistic / np.sqrt(variance)
+    return float(z), float(stats.norm.cdf(z))
+
+
 def sweep_answer(table: pd.DataFrame, net: str = "mcng2", paper_n_units: int = 30,
                  confidence: float = 0.95) -> str:
-    """A sentence answering: does ``net`` collide less with more neurons than the paper's N?
+    """A sentence answering: does ``net`` collide less with more neurons?
 
-    Compares the collision rate at the paper's N with the largest N of the sweep by Fisher's
-    exact test (one-sided, fewer collisions with more neurons) and states the trend over N
-    (Spearman's rank correlation of collision rate with N).
+    The answer rests on the trend over all sizes, a Cochran–Armitage test of the collision
+    rate against log N (one-sided at level (1 - confidence) / 2 in either direction); the
+    comparison of the largest N with the paper's N (Fisher's exact test, one-sided) is reported
+    beside it.  Trials of one seed share their trained maps, so the p-values treat trials as
+    independent given the maps.
     """
     rows = table[table["net"] == net].sort_values("n_units")
-    if len(rows) < 2 or paper_n_units not in set(rows["n_units"]):
+    if len(rows) < 3 or paper_n_units not in set(rows["n_units"]):
         return (f"The sweep has too few sizes of {net} (or not N = {paper_n_units}) to answer "
                 "the paper's question.")
     paper = rows[rows["n_units"] == paper_n_units].iloc[0]
     largest = rows.iloc[-1]
-    if largest["n_units"] <= paper_n_units:
-        return f"The sweep has no {net} larger than N = {paper_n_units}."
+    z, p_decreasing = cochran_armitage(rows["collisions"], rows["n_trials"],
+                                       np.log(rows["n_units"].to_numpy(float)))
     contingency = [[largest["collisions"], largest["n_trials"] - largest["collisions"]],
                    [paper["collisions"], paper["n_trials"] - paper["collisions"]]]
-    p_value = stats.fisher_exact(contingency, alternative="less").pvalue
-    rho = stats.spearmanr(rows["n_units"], rows["collision_rate"]).statistic
+    p_pair = stats.fisher_exact(contingency, alternative="less").pvalue
     alpha = (1.0 - confidence) / 2.0
-
-    def rate(row: pd.Series) -> str:
-        return (f"{row['collision_rate']:.2f} [{row['collision_low']:.2f}, "
-                f"{row['collision_high']:.2f}] (N = {int(row['n_units'])}, "
-                f"{int(row['n_trials'])} trials)")
-
-    if p_value < alpha:
-        verdict = (f"Yes: more neurons make {net} collide less — collision rate {rate(largest)}"
-                   f" against {rate(paper)}, one-sided Fisher p = {p_value:.2g}")
-    elif largest["collision_low"] > paper["collision_high"]:
-        verdict = (f"No, the opposite: {net} collides more with more neurons — {rate(largest)}"
-                   f" against {rate(paper)}")
-    else:
-        verdict = (f"No: more neurons do not make {net} collide measurably less — "
-                   f"{rate(largest)} against {rate(paper)}, one-sided Fisher p = {p_value:.2g}")
-    trend = "" if np.isnan(rho) else f"; Spearman's rho of collision rate with N = {rho:.2f}"
-    return verdict + trend + "."
+    rates = ", ".join(f"{r:.2f}" for r in rows["collision_rate"])
+    sizes = ", ".join(str(int(n)) for n in rows["n_units"])
+    detail = (f"collision rates {rates} for N = {sizes} (Cochran–Armitage trend against log N: "
+              f"z = {z:.2f}); N = {int(largest['n_units'])} against N = {paper_n_units}: "
+              f"{largest['collision_rate']:.2f} vs {paper['collision_rate']:.2f}, one-sided "
+              f"Fisher p = {p_pair:.2g}")
+    if p_decreasing < alpha:
+        return f"Yes: {net} collides less the more neurons it has — {detail}."
+    if 1.0 - p_decreasing < alpha:
+        return f"No, the opposite: {net} collides more the more neurons it has — {detail}."
+    return (f"No: the collision rate of {net} shows no trend with the number of neurons — "
+            f"{detail}.")

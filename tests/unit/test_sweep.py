@@ -51,14 +51,27 @@ def test_sweep_table_rows_per_size():
 
 @pytest.mark.parametrize(("collisions", "start"), [
     ({10: 38, 30: 30, 80: 4}, "Yes"),
-    ({10: 30, 30: 30, 80: 29}, "No: more neurons do not"),
+    ({10: 30, 30: 30, 80: 29}, "No: the collision rate"),
     ({10: 5, 30: 5, 80: 35}, "No, the opposite"),
+    # The largest net beats the paper's size, but only because N = 30 is the worst: no trend.
+    ({10: 12, 20: 12, 30: 30, 50: 12, 80: 12}, "No: the collision rate"),
 ])
 def test_sweep_answer(collisions, start):
     answer = sweep_answer(sweep_table(*tables(collisions)))
     assert answer.startswith(start), answer
-    assert "N = 80" in answer and "N = 30" in answer
+    assert "N = 80 against N = 30" in answer
 
 
-def test_sweep_answer_needs_a_larger_net():
-    assert "too few sizes" in sweep_answer(sweep_table(*tables({30: 3})))
+def test_sweep_answer_needs_three_sizes():
+    assert "too few sizes" in sweep_answer(sweep_table(*tables({30: 3, 80: 2})))
+
+
+def test_cochran_armitage_against_a_known_value():
+    from mcng.sweep import cochran_armitage
+
+    # A textbook-sized example: proportions 0.1, 0.2, 0.3 in groups of 100, scores 0, 1, 2:
+    # p_bar = 0.2, T = 20, Var = 0.16 * (500 - 300**2 / 300) = 32, z = 20 / sqrt(32).
+    z, p = cochran_armitage(np.array([10, 20, 30]), np.array([100, 100, 100]),
+                            np.array([0.0, 1.0, 2.0]))
+    assert z == pytest.approx(20 / np.sqrt(32))
+    assert p == pytest.approx(0.999797, abs=1e-6)  # the rate increases: no evidence it falls
