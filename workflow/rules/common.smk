@@ -2,6 +2,7 @@
 import os
 import sys
 
+# The library next to this Snakefile, even where another copy of mcng is installed.
 sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 
 from snakemake.exceptions import WorkflowError
@@ -51,7 +52,7 @@ def dimension_input(wildcards):
     """Only controlled nets read d_GP, so the dimension stage does not rerun the plain NG."""
     settings = net_settings(config, wildcards.net)
     if settings["magnification_control"]:
-        return f"data/interim/seed{wildcards.seed}/dimension.json"
+        return DIMENSION.format(seed=wildcards.seed)
     return []
 
 

@@ -26,6 +26,7 @@ def figure_sweep(table: pd.DataFrame) -> Figure:
         right.errorbar(x, rate, yerr=errors, marker="o", capsize=3, label=label)
     for ax in (left, right):
         ax.set_xscale("log")
+        ax.minorticks_off()  # the log axis's minor labels (4×10¹ …) would crowd the sizes
         ax.set_xticks(sorted(table["n_units"].unique()))
         ax.get_xaxis().set_major_formatter(plt.ScalarFormatter())
         ax.set_xlabel("number of neurons N")
