@@ -126,13 +126,15 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
         problems += _in_unit_interval(frame, "sweep", ["entropy_fraction", "collision_rate",
                                                        "goal_rate"])
         problems += _ordered(frame, "sweep", "collision_low", "collision_rate", "collision_high")
-    if "behaviour" in tables:
-        frame = tables["behaviour"]
+    for name in ("behaviour", "behaviour_by_seed"):
+        if name not in tables:
+            continue
+        frame = tables[name]
         rates = [c for c in frame.columns if c.endswith("_rate") or c.endswith("_low")
                  or c.endswith("_high")]
-        problems += _in_unit_interval(frame, "behaviour", rates)
+        problems += _in_unit_interval(frame, name, rates)
         for prefix in ("collision", "goal"):
-            problems += _ordered(frame, "behaviour", f"{prefix}_low", f"{prefix}_rate",
+            problems += _ordered(frame, name, f"{prefix}_low", f"{prefix}_rate",
                                  f"{prefix}_high")
     if "claims" in tables:
         problems += _in_unit_interval(tables["claims"], "claims", ["p_value"])

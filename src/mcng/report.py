@@ -371,6 +371,11 @@ def render_report(inputs: ReportInputs) -> str:
         csv_table_html(t["behaviour"], "reports/tables/behaviour.csv"),
         figure_html(f["behaviour_stats"], "Collision rates with Wilson 95 % intervals, per net "
                     "and start side."),
+        "<h3>Per seed</h3>",
+        "<p>The trials of one seed share its trained gas and weights, so the tests above speak "
+        "about these maps; the spread between seeds shows how much the maps themselves vary."
+        "</p>",
+        csv_table_html(t["behaviour_by_seed"], "reports/tables/behaviour_by_seed.csv"),
         "<h3>The behavioural claims in detail</h3>",
         csv_table_html(t["claims"], "reports/tables/claims.csv"),
         *sweep_section(inputs),

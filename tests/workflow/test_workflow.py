@@ -26,7 +26,7 @@ from mcng.io import load_npz
 pytestmark = pytest.mark.workflow
 
 TABLES = ["entropy.csv", "entropy_by_seed.csv", "magnification.csv", "behaviour.csv",
-          "claims.csv", "trial_metrics.csv"]
+          "behaviour_by_seed.csv", "claims.csv", "trial_metrics.csv"]
 
 
 def output_digests(workspace: Path) -> dict[str, tuple[float, str]]:
@@ -130,8 +130,7 @@ def test_report_is_self_contained_and_its_tables_match_the_csv_files(small_run):
     assert all(ref.startswith("data:image/png;base64,") or ref.startswith("#")
                for ref in parser.references), [r[:60] for r in parser.references]
     assert "url(" not in page and "@import" not in page
-    for name in ("entropy.csv", "entropy_by_seed.csv", "magnification.csv", "behaviour.csv",
-                 "claims.csv"):
+    for name in set(TABLES) - {"trial_metrics.csv"}:
         with open(small_run / "reports/tables" / name, encoding="utf-8", newline="") as handle:
             assert parser.tables[name] == list(csv.reader(handle)), name
     for section in ("Summary", "Table 1", "Correlation dimension", "magnification theory",
@@ -245,3 +244,22 @@ def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
     # The figures show the paper's three nets; they rerun only because their tables change.
     expected += [("gas_figures", ""), ("behaviour_figures", ""), ("sweep_table", "")]
     assert planned == sorted(expected)
+
+
+def test_a_sweep_run_puts_its_table_figure_and_answer_in_the_report(copy_of_small_run):
+    import csv
+
+    workspace = copy_of_small_run
+    overlay = edit_overlay(workspace, {"sweep": {"n_units": [10, 30, 50]}})
+    snakemake(workspace, "-j2", "--configfile", "config/small.yaml", overlay)
+    tables = workspace / "reports/tables"
+    assert table_problems(tables, workspace / "workflow/schemas/tables.yaml") == []
+    with open(tables / "sweep.csv", encoding="utf-8", newline="") as handle:
+        sweep = list(csv.reader(handle))
+    assert len(sweep) == 1 + 3 * 3  # header, three nets at three sizes
+    parser = _TableParser()
+    page = (workspace / "reports/report.html").read_text(encoding="utf-8")
+    parser.feed(page)
+    assert parser.tables["sweep.csv"] == sweep
+    assert "Sweep: the number of neurons" in page and "<strong>Answer.</strong>" in page
+    assert (workspace / "reports/figures/sweep.png").stat().st_size > 0

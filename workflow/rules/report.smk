@@ -70,6 +70,7 @@ rule behaviour_table:
     output:
         metrics="reports/tables/trial_metrics.csv",
         table="reports/tables/behaviour.csv",
+        by_seed="reports/tables/behaviour_by_seed.csv",
         claims="reports/tables/claims.csv",
     params:
         seeds=SEEDS,
@@ -125,7 +126,8 @@ rule report:
     input:
         sweep=["reports/tables/sweep.csv", "reports/figures/sweep.png"] if SWEEP else [],
         tables=multiext("reports/tables/", "entropy.csv", "entropy_by_seed.csv",
-                        "magnification.csv", "behaviour.csv", "claims.csv"),
+                        "magnification.csv", "behaviour.csv", "behaviour_by_seed.csv",
+                        "claims.csv"),
         dimensions=expand(DIMENSION, seed=SEEDS),
         figures=multiext("reports/figures/", "scenario.png", "camera_pipeline.png",
                          "prototypes.png", "entropy_traces.png", "magnification.png",

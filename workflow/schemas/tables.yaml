@@ -65,6 +65,25 @@ tables:
       mean_n_turns: float
       mean_curvature: float?
       mean_cumulative_evaluation: float
+  behaviour_by_seed:  # the same per net, start side and seed
+    columns:
+      net: str
+      side: str
+      seed: int
+      n_trials: int
+      collisions: int
+      collision_rate: float
+      collision_low: float
+      collision_high: float
+      goals: int
+      goal_rate: float
+      goal_low: float
+      goal_high: float
+      median_first_avoidance_step: float?
+      n_never_avoided: int
+      mean_n_turns: float
+      mean_curvature: float?
+      mean_cumulative_evaluation: float
   claims:             # the paper's behavioural claims with their verdicts
     columns:
       id: str

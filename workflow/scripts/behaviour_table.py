@@ -15,9 +15,12 @@ trials = pd.concat(
 with open(snakemake.log[0], "w", encoding="utf-8") as log:
     metrics = trial_metrics_frame(trials)
     table = behaviour_table(metrics)
+    # Trials of one seed share its trained maps: the per-seed rows show how much maps vary.
+    by_seed = behaviour_table(metrics, by=("net", "side", "seed"))
     verdicts = claim_verdicts(table, metrics, load_claims(snakemake.input.claims))
     write_csv(snakemake.output.metrics, metrics)
     write_csv(snakemake.output.table, table)
+    write_csv(snakemake.output.by_seed, by_seed)
     write_csv(snakemake.output.claims, verdicts)
     log.write(f"{len(metrics)} trials\n{table.to_string()}\n"
               f"{verdicts[['id', 'verdict']].to_string()}\n")
