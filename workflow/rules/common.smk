@@ -9,12 +9,23 @@ from snakemake.exceptions import WorkflowError
 
 from mcng.config import ConfigError, base_net, net_settings, sweep_nets, validate_config
 from mcng.sources import file_sources
+from mcng.stale_locks import claim_run
 
 try:
     validate_config(config, os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml"))
 except ConfigError as error:
     # Refuse before any job is planned, so nothing already computed is touched.
     raise WorkflowError(str(error)) from None
+
+if workflow.is_main_process:
+    # A run killed hard (SIGKILL, out of memory, power cut) leaves Snakemake's locks behind;
+    # remove them if their owner is provably dead, and register this run as a live owner.
+    RUN_OWNER = claim_run(".snakemake/locks", ".snakemake/mcng-owners")
+    if RUN_OWNER.removed_locks:
+        print(f"Removed Snakemake's locks, left by a run that was killed "
+              f"({', '.join(RUN_OWNER.dead_owners)}, no longer running).", file=sys.stderr)
+    elif RUN_OWNER.undecided:
+        print(f"Snakemake's locks are {RUN_OWNER.undecided}: left in place.", file=sys.stderr)
 
 SEEDS = [int(seed) for seed in config["seeds"]]
 # Every trained net (with the sweep's size variants); the figures show the configured ones.
