@@ -29,10 +29,13 @@ def snakemake(workspace: Path, *args: str, check: bool = True,
     return result
 
 
-def snakemake_popen(workspace: Path, *args: str) -> subprocess.Popen[str]:
+def snakemake_popen(workspace: Path, *args: str,
+                    new_session: bool = False) -> subprocess.Popen[str]:
+    """Start Snakemake in ``workspace``; ``new_session`` lets a test signal it and its jobs."""
     command = [sys.executable, "-m", "snakemake", *SMALL, *args]
     return subprocess.Popen(command, cwd=workspace, env=workflow_env(workspace),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=new_session)
 
 
 @pytest.fixture(scope="session")

@@ -7,8 +7,10 @@ on private copies of it.
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import signal
+import subprocess
 import time
 from html.parser import HTMLParser
 from pathlib import Path
@@ -216,22 +218,65 @@ def test_same_tables_with_one_job_at_a_time(small_run, tmp_path):
     assert table_bytes(workspace) == table_bytes(small_run)
 
 
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_an_interrupted_run_resumes_to_the_same_tables(small_run, tmp_path, signum):
-    workspace = make_workspace(tmp_path / "interrupted")
-    process = snakemake_popen(workspace, "-j2")
-    # Interrupt in the middle of a stage: once a gas is being trained.
+def wait_until_a_gas_is_training(workspace: Path, process: subprocess.Popen[str]) -> None:
+    """Return once the run is in the middle of a stage: a gas is being trained."""
     deadline = time.monotonic() + 300
     while not list((workspace / "logs/train_gas").rglob("*.log")):
         assert process.poll() is None, process.stdout.read()
         assert time.monotonic() < deadline, "no gas training started"
         time.sleep(0.05)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_an_interrupted_run_resumes_to_the_same_tables(small_run, tmp_path, signum):
+    workspace = make_workspace(tmp_path / "interrupted")
+    process = snakemake_popen(workspace, "-j2")
+    wait_until_a_gas_is_training(workspace, process)
     process.send_signal(signum)
     output, _ = process.communicate(timeout=120)
     assert process.returncode != 0, output[-3000:]
     assert not (workspace / "reports/report.html").exists()
     assert not list(workspace.rglob(".*.tmp")), "a partial output was left behind"
     snakemake(workspace, "-j2")
+    assert table_bytes(workspace) == table_bytes(small_run)
+
+
+def output_files(workspace: Path) -> dict[str, bytes]:
+    """Every file at an output path (not the writers' hidden temporary files), with its bytes."""
+    return {str(path.relative_to(workspace)): path.read_bytes()
+            for top in ("data/raw", "data/interim", "data/processed", "reports")
+            for path in sorted((workspace / top).rglob("*"))
+            if path.is_file() and not path.name.startswith(".")}
+
+
+def test_a_run_killed_hard_is_recovered_by_a_plain_rerun(small_run, tmp_path):
+    workspace = make_workspace(tmp_path / "killed")
+    process = snakemake_popen(workspace, "-j2", new_session=True)
+    lock_dir = workspace / ".snakemake/locks"
+    try:
+        wait_until_a_gas_is_training(workspace, process)
+        # Frozen, the run is alive and holds its locks: a second run must refuse, keep them.
+        os.killpg(process.pid, signal.SIGSTOP)
+        locks = sorted(lock_dir.iterdir())
+        assert locks
+        refused = snakemake(workspace, "-j2", check=False)
+        assert refused.returncode != 0
+        assert "held by a live run" in refused.stderr
+        assert "LockException" in refused.stderr
+        assert sorted(lock_dir.iterdir()) == locks
+    finally:
+        # Like a power cut: the run and its jobs die at once, with no chance to clean up.
+        os.killpg(process.pid, signal.SIGKILL)
+        process.communicate(timeout=60)
+    assert sorted(lock_dir.iterdir()) == locks, "SIGKILL leaves Snakemake's locks behind"
+    assert not (workspace / "reports/report.html").exists()
+    # No partial output in place: whatever exists at an output path is complete.
+    finished = output_files(small_run)
+    left = output_files(workspace)
+    assert left and all(content == finished[name] for name, content in left.items())
+
+    rerun = snakemake(workspace, "-j2")
+    assert "Removed Snakemake's locks, left by a run that was killed" in rerun.stderr
     assert table_bytes(workspace) == table_bytes(small_run)
 
 
