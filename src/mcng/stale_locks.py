@@ -100,7 +100,7 @@ def _check(lock_dir: Path, owners_dir: Path, host: str, claim: Claim) -> None:
         claim.undecided = (f"registered on another host ({', '.join(foreign)}), "
                            "whose liveness cannot be checked from here")
     elif not claim.dead_owners:
-        claim.undecided = "no owner on record"
+        claim.undecided = "without an owner on record"
     else:
         for path in locks:
             path.unlink(missing_ok=True)
@@ -136,7 +136,7 @@ def claim_run(lock_dir: str | os.PathLike[str], owners_dir: str | os.PathLike[st
         fd = os.open(claim.owner_file, os.O_RDWR | os.O_CREAT, 0o666)
         if not _try_lock(fd):  # only a live process with our pid and host name could hold it
             os.close(fd)
-            return Claim(None, undecided=f"{claim.owner_file} is held by another process")
+            return Claim(None, undecided=f"unchecked: {claim.owner_file} is held elsewhere")
         claim._fd = fd
         atexit.register(claim.release)
         return claim

@@ -97,7 +97,7 @@ def test_locks_without_an_owner_on_record_are_left_in_place(dirs):
     (locks / "0.input.lock").write_text("data/raw/seed0/random_walk.npz\n")
     claim = claim_run(locks, owners)
     claim.release()
-    assert claim.removed_locks == [] and claim.undecided == "no owner on record"
+    assert claim.removed_locks == [] and claim.undecided == "without an owner on record"
     assert (locks / "0.input.lock").exists()
 
 
