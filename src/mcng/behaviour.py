@@ -49,6 +49,8 @@ SIDE_ORDER = ("left", "right")
 SUPPORTED = "supported"
 NOT_SUPPORTED = "not supported"
 UNDECIDABLE = "not decidable at this sample size"
+# Every verdict a claim can get (mcng.checks refuses a claims table with any other).
+VERDICTS = (SUPPORTED, NOT_SUPPORTED, UNDECIDABLE)
 BINARY_QUANTITIES = {"collided": "collision", "reached_goal": "goal"}
 # A trial without any turn avoided "never": later than every trial that turned.
 _MISSING_AS = {"first_avoidance_step": np.inf}

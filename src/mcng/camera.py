@@ -104,9 +104,10 @@ class CameraConfig:
             raise ValueError("camera: need -90 < elevation_min_deg < elevation_max_deg < 90, "
                              f"got {self.elevation_min_deg}, {self.elevation_max_deg}")
         for name in ("height", "max_range"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"camera.{name}: expected a positive number")
-        if self.noise_std < 0 or not 0 <= self.lighting_jitter < 1:
+            if not 0 < getattr(self, name) < math.inf:
+                raise ValueError(f"camera.{name}: expected a positive finite number, "
+                                 f"got {getattr(self, name)!r}")
+        if not 0 <= self.noise_std < math.inf or not 0 <= self.lighting_jitter < 1:
             raise ValueError("camera: need noise_std >= 0 and 0 <= lighting_jitter < 1")
         if not fields_:
             raise ValueError("camera.receptive_fields: need at least one field")

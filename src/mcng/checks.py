@@ -22,6 +22,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from mcng.behaviour import VERDICTS
+
 _TOLERANCE = 1e-9
 
 _PARSERS: dict[str, Callable[[pd.Series], pd.Series]] = {
@@ -103,6 +105,17 @@ def _entropy_bounds(frame: pd.DataFrame, name: str, columns: list[str]) -> list[
     return problems
 
 
+def _verdict_problems(claims: pd.DataFrame) -> list[str]:
+    """A verdict is one of the three of :mod:`mcng.behaviour`; anything else is a bug."""
+    if "verdict" not in claims.columns:
+        return []
+    bad = claims[~claims["verdict"].isin(VERDICTS)]
+    ids = bad["id"].tolist() if "id" in claims.columns else bad.index.tolist()
+    return [] if bad.empty else [
+        f"claims.verdict: {sorted(set(bad['verdict'].astype(str)))} in claims {ids} is not "
+        f"one of {list(VERDICTS)}"]
+
+
 def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
     """Violations of what any correct run satisfies."""
     problems: list[str] = []
@@ -138,6 +151,7 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
                                  f"{prefix}_high")
     if "claims" in tables:
         problems += _in_unit_interval(tables["claims"], "claims", ["p_value"])
+        problems += _verdict_problems(tables["claims"])
     if "trial_metrics" in tables:
         problems += _in_unit_interval(tables["trial_metrics"], "trial_metrics",
                                       ["turn_fraction"])

@@ -26,7 +26,7 @@ import numpy as np
 from gymnasium import spaces
 
 from mcng.camera import CameraConfig, OmniCamera
-from mcng.robot import STRAIGHT, Robot, RobotConfig, config_from_dict
+from mcng.robot import STRAIGHT, Robot, RobotConfig, coerce_numbers, config_from_dict
 from mcng.scenario import Scenario, default_scenario_path, load_scenario
 
 _MAX_POSE_DRAWS = 10_000
@@ -39,6 +39,9 @@ class RewardConfig:
     straight: float = 1.0
     turn: float = 0.5
     collision: float = -1.0
+
+    def __post_init__(self) -> None:
+        coerce_numbers(self, "reward")
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any] | None) -> RewardConfig:
@@ -155,12 +158,10 @@ class KheperaEnv(gym.Env):
         return {"pose": pose, "collision": bool(collision), "goal_reached": bool(goal)}
 
     def _place(self, pose: Any) -> None:
-        pose = np.asarray(pose, dtype=np.float64)
-        if pose.shape != (3,) or not np.all(np.isfinite(pose)):
-            raise ValueError(f"reset: pose must be finite (x, y, heading), got {pose}")
+        problem = self.robot.placement_problem(pose)
+        if problem is not None:
+            raise ValueError(f"reset: pose {pose!r} refused: {problem}")
         self.robot.set_pose(pose)
-        if self.robot.colliding():
-            raise ValueError(f"reset: pose {tuple(pose)} overlaps a wall or an obstacle")
 
     def _place_randomly(self) -> None:
         r, sc = self.robot_config.radius, self.scenario

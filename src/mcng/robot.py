@@ -20,12 +20,23 @@ directions; a disc turning about its centre sweeps no new area, so the turn cann
 and then drives ``step_length`` straight ahead.
 
 Collisions.  Kinematic bodies pass through static ones, so contacts are detected, not
-resolved: after the move, ``space.shape_query`` with the robot's shape lists what it
-overlaps.  On a hit the translation is undone, the turn is kept, and the step reports a
-collision.  Keeping the robot where it was (facing a new direction) lets a random walk carry
-on from a free pose; a real Khepera would have stalled against the obstacle, which is what
-"undo" approximates.  A 2.1 cm step cannot tunnel through anything, because passing a wall
-without overlapping it would take a step longer than the 5.5 cm body.
+resolved.  A move is checked along its whole path, not only at its end: the disc swept from
+the old to the new position is a capsule (the segment between the two centres, thickened by
+the body radius), and ``space.segment_query_first`` with that radius reports the first wall or
+obstacle the capsule meets.  That is exact for any step length: a step longer than the body
+cannot jump a zero-thickness wall or a thin obstacle, and a move that clips a corner only
+between its end poses counts too.  On a hit the robot does not move, the turn is kept, and the
+step reports a collision.  Keeping the robot where it was (facing a new direction) lets a
+random walk carry on from a free pose; a real Khepera would have stalled against the obstacle,
+which is what "stay" approximates.
+
+The swept radius is the body radius less ``CONTACT_TOLERANCE`` (1 nm): pymunk counts a capsule
+that merely touches a shape as a hit, and :meth:`Robot.colliding` does not ("touching is not
+a hit"), so without it a robot placed exactly tangent to a wall could never move away.
+
+Placing the robot (:meth:`Robot.placement_problem`) requires its disc inside the arena and
+clear of every obstacle; a pose outside the walls overlaps no shape, so a shape query alone
+would accept it and the robot would then drive freely outside the arena.
 """
 
 from __future__ import annotations
@@ -45,6 +56,8 @@ ACTION_NAMES = ("left", "straight", "right")
 
 # Shapes in this group do not see each other: the robot's own shape in queries and rays.
 ROBOT_GROUP = 1
+# Metres by which the swept disc is shrunk so that touching is not a hit (see the docstring).
+CONTACT_TOLERANCE = 1e-9
 
 C = TypeVar("C")
 
@@ -69,6 +82,18 @@ def config_from_dict(cls: type[C], values: Mapping[str, Any] | C | None, section
     return cls(**values)
 
 
+def coerce_numbers(config: Any, section: str, positive: bool = False) -> None:
+    """Check that every field of the frozen dataclass ``config`` is a finite (positive) number,
+    and store it as a float; a ``ValueError`` names ``section.field`` and the value."""
+    wanted = "a positive finite number" if positive else "a finite number"
+    for f in fields(config):
+        value = getattr(config, f.name)
+        if (isinstance(value, bool) or not isinstance(value, int | float)
+                or not math.isfinite(value) or (positive and value <= 0)):
+            raise ValueError(f"{section}.{f.name}: expected {wanted}, got {value!r}")
+        object.__setattr__(config, f.name, float(value))
+
+
 @dataclass(frozen=True)
 class RobotConfig:
     """The ``robot:`` section of the config: Khepera I body and the paper's commands."""
@@ -79,11 +104,7 @@ class RobotConfig:
     step_length: float = 0.021
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
-                raise ValueError(f"robot.{f.name}: expected a positive number, got {value!r}")
-            object.__setattr__(self, f.name, float(value))
+        coerce_numbers(self, "robot", positive=True)
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any] | None) -> RobotConfig:
@@ -135,10 +156,14 @@ class Robot:
     def __init__(self, scenario: Scenario, config: RobotConfig | Mapping[str, Any] | None = None):
         self.scenario = scenario
         self.config = config_from_dict(RobotConfig, config, "robot")
+        if self.config.body_diameter >= min(scenario.width, scenario.height):
+            raise ValueError(f"robot.body_diameter: {self.config.body_diameter} m does not fit "
+                             f"in the {scenario.width} x {scenario.height} m arena")
         self.space, self.shape_heights = build_space(scenario)
         self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.shape = pymunk.Circle(self.body, self.config.radius)
         self.shape.filter = pymunk.ShapeFilter(group=ROBOT_GROUP)
+        self._swept_radius = self.config.radius - CONTACT_TOLERANCE
         self.space.add(self.body, self.shape)
         self._heading = 0.0
         first_start = next(iter(scenario.starts.values()), None)
@@ -160,18 +185,43 @@ class Robot:
         """Whether the robot's disc overlaps a wall or an obstacle (touching is not a hit)."""
         return bool(self.space.shape_query(self.shape))
 
+    def placement_problem(self, pose: tuple[float, float, float] | np.ndarray) -> str | None:
+        """Why the robot cannot stand at ``pose``, or None if its disc is inside and free.
+
+        The disc must lie inside the arena and clear of every obstacle (touching is allowed,
+        as in :meth:`colliding`); the pose must be three finite numbers.
+        """
+        values = np.asarray(pose, dtype=np.float64)
+        if values.shape != (3,) or not np.all(np.isfinite(values)):
+            return f"pose must be three finite numbers (x, y, heading), got {pose!r}"
+        x, y = float(values[0]), float(values[1])
+        sc, r = self.scenario, self.config.radius
+        if not (0.0 <= x <= sc.width and 0.0 <= y <= sc.height):
+            return (f"pose ({x}, {y}) is outside the arena [0, {sc.width}] x "
+                    f"[0, {sc.height}]")
+        gap, what = sc.clearance(x, y)
+        if gap < r:
+            return (f"the robot's disc (radius {r} m) at ({x}, {y}) overlaps {what} "
+                    f"(clearance {gap:.4f} m)")
+        return None
+
     def step(self, action: int) -> bool:
         """Execute a motor command (0 left, 1 straight, 2 right); return whether it collided."""
         if action not in (LEFT, STRAIGHT, RIGHT):
             raise ValueError(f"action must be 0 (left), 1 (straight) or 2 (right), got {action!r}")
         self._heading = wrap_angle(self._heading + self.config.heading_change(action))
-        x, y = self.body.position
+        start = self.body.position
         step = self.config.step_length
-        self._move_to(x + step * math.cos(self._heading), y + step * math.sin(self._heading))
-        if self.colliding():
-            self._move_to(x, y)
+        end = (start.x + step * math.cos(self._heading), start.y + step * math.sin(self._heading))
+        if self.path_blocked(start, end):
             return True
+        self._move_to(*end)
         return False
+
+    def path_blocked(self, start: tuple[float, float], end: tuple[float, float]) -> bool:
+        """Whether the disc, swept from ``start`` to ``end``, meets a wall or an obstacle."""
+        return self.space.segment_query_first(start, end, self._swept_radius,
+                                              self.shape.filter) is not None
 
     def _move_to(self, x: float, y: float) -> None:
         self.body.position = (x, y)

@@ -5,11 +5,16 @@ corner, x to the right, y up) enclosed by yellow walls of ``wall_height``, with 
 and cylinders standing on a white floor.  Headings and box angles are radians,
 counterclockwise, 0 along +x.  Each named start pose (``left``, ``right``) has a goal line
 ``x = goals[start]`` at the far end: a run from that start is done when the robot crosses it.
+An optional ``safe_starts`` mapping holds further named poses (x, y, heading), checked like
+the starts.
 
 Scenarios are loaded from YAML (see ``data/scenarios/obstacles.yaml``) and validated on
-construction, so a hand-built :class:`Scenario` in a test is checked as strictly as a file.
-Every error names the offending item, e.g. ``obstacles[2] (box 'B3'): extends outside the
-arena ...``.
+construction, so a hand-built :class:`Scenario` in a test is checked as strictly as a file:
+every number finite, obstacle names unique, each obstacle inside the arena, each start (and
+safe start) a free pose, each goal line inside the arena and ahead of its start (the start's
+heading points towards it).  A file must also name the starts the pipeline runs from
+(:data:`REQUIRED_STARTS`); a hand-built scenario may have any.  Every error names the
+offending item, e.g. ``obstacles[2] (box 'B3'): extends outside the arena ...``.
 """
 
 from __future__ import annotations
@@ -25,6 +30,8 @@ import numpy as np
 import yaml
 
 SHAPES = ("box", "cylinder")
+# The starts the trials and the paper's claims use: every scenario file must define them.
+REQUIRED_STARTS = ("left", "right")
 
 # Half the Khepera's 55 mm body: the disc that must be free at every start pose.
 DEFAULT_START_CLEARANCE = 0.0275
@@ -106,11 +113,13 @@ class Scenario:
     goals: dict[str, float]
     name: str = "scenario"
     start_clearance: float = field(default=DEFAULT_START_CLEARANCE, compare=False)
+    safe_starts: dict[str, tuple[float, float, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
-        object.__setattr__(self, "starts", {k: tuple(float(v) for v in pose)
-                                            for k, pose in self.starts.items()})
+        for key in ("starts", "safe_starts"):
+            object.__setattr__(self, key, {k: tuple(float(v) for v in pose)
+                                           for k, pose in getattr(self, key).items()})
         object.__setattr__(self, "goals", {k: float(v) for k, v in self.goals.items()})
         _validate(self)
 
@@ -146,16 +155,16 @@ def _validate(sc: Scenario) -> None:
     for key in ("width", "height", "wall_height"):
         if not (getattr(sc, key) > 0 and math.isfinite(getattr(sc, key))):
             raise ScenarioError(f"arena: {key} must be a positive number, got {getattr(sc, key)}")
+    seen: dict[str, int] = {}
     for i, ob in enumerate(sc.obstacles):
+        if ob.name in seen:
+            raise ScenarioError(f"obstacles[{i}] ({ob.label}): duplicate name, also "
+                                f"obstacles[{seen[ob.name]}]")
+        seen[ob.name] = i
         _validate_obstacle(sc, i, ob)
-    for name, pose in sc.starts.items():
-        if len(pose) != 3:
-            raise ScenarioError(f"starts[{name!r}]: expected x, y, heading, got {pose}")
-        gap, what = sc.clearance(pose[0], pose[1])
-        if gap < sc.start_clearance:
-            raise ScenarioError(
-                f"starts[{name!r}]: the robot (radius {sc.start_clearance} m) at "
-                f"({pose[0]}, {pose[1]}) is inside or touches {what} (clearance {gap:.4f} m)")
+    for key in ("starts", "safe_starts"):
+        for name, pose in getattr(sc, key).items():
+            _validate_pose(sc, f"{key}[{name!r}]", pose)
     for name, x in sc.goals.items():
         if name not in sc.starts:
             raise ScenarioError(f"goals[{name!r}]: no start of that name; starts: "
@@ -163,15 +172,40 @@ def _validate(sc: Scenario) -> None:
         if not 0.0 < x < sc.width:
             raise ScenarioError(f"goals[{name!r}]: goal line x = {x} is outside the arena "
                                 f"(0, {sc.width})")
+        start_x, _, heading = sc.starts[name]
+        if (x - start_x) * math.cos(heading) <= 0:
+            raise ScenarioError(
+                f"goals[{name!r}]: goal line x = {x} is not ahead of its start (x = {start_x}, "
+                f"heading {heading:.3f} rad); a run from it would cross the line at once or "
+                "never")
     for name in sc.starts:
         if name not in sc.goals:
             raise ScenarioError(f"starts[{name!r}]: no goal line; add goals: {{{name}: x}}")
+
+
+def _validate_pose(sc: Scenario, where: str, pose: tuple[float, ...]) -> None:
+    if len(pose) != 3:
+        raise ScenarioError(f"{where}: expected x, y, heading, got {pose}")
+    if not all(math.isfinite(v) for v in pose):
+        raise ScenarioError(f"{where}: x, y and heading must be finite numbers, got {pose}")
+    gap, what = sc.clearance(pose[0], pose[1])
+    if gap < sc.start_clearance:
+        place = (f"is outside the arena, beyond {what}" if gap < 0 and what.endswith("wall")
+                 else f"is inside or touches {what}")
+        raise ScenarioError(f"{where}: the robot (radius {sc.start_clearance} m) at "
+                            f"({pose[0]}, {pose[1]}) {place} (clearance {gap:.4f} m)")
 
 
 def _validate_obstacle(sc: Scenario, i: int, ob: Obstacle) -> None:
     where = f"obstacles[{i}] ({ob.label})"
     if ob.shape not in SHAPES:
         raise ScenarioError(f"{where}: unknown shape {ob.shape!r} (expected one of {SHAPES})")
+    numbers = [*ob.center, ob.height, ob.angle, *(ob.size or ()),
+               *(() if ob.radius is None else (ob.radius,))]
+    if not all(math.isfinite(v) for v in numbers):
+        raise ScenarioError(f"{where}: every number (center, size, angle, radius, height) must "
+                            f"be finite, got center {ob.center}, size {ob.size}, angle "
+                            f"{ob.angle}, radius {ob.radius}, height {ob.height}")
     if not ob.height > 0:
         raise ScenarioError(f"{where}: height must be positive, got {ob.height}")
     if ob.shape == "box" and (ob.size is None or len(ob.size) != 2 or min(ob.size) <= 0):
@@ -215,17 +249,24 @@ def scenario_from_dict(raw: Any, default_name: str = "scenario") -> Scenario:
     """Build a :class:`Scenario` from the parsed YAML structure."""
     top = _mapping(raw, "scenario")
     _check_keys(top, "scenario", required={"arena", "obstacles", "starts", "goals"},
-                allowed={"name", "description"})
+                allowed={"name", "description", "safe_starts"})
     arena = _mapping(top["arena"], "arena")
     _check_keys(arena, "arena", required={"width", "height", "wall_height"})
     if not isinstance(top["obstacles"], list):
         raise ScenarioError("obstacles: expected a list")
+    starts = _mapping(top["starts"], "starts")
+    missing = [name for name in REQUIRED_STARTS if name not in starts]
+    if missing:
+        raise ScenarioError(f"starts: missing {missing[0]!r} (the trials run from "
+                            f"{', '.join(REQUIRED_STARTS)})")
     return Scenario(
         width=_number(arena["width"], "arena.width"),
         height=_number(arena["height"], "arena.height"),
         wall_height=_number(arena["wall_height"], "arena.wall_height"),
         obstacles=tuple(_obstacle(item, i) for i, item in enumerate(top["obstacles"])),
-        starts={str(k): _start(v, str(k)) for k, v in _mapping(top["starts"], "starts").items()},
+        starts={str(k): _start(v, f"starts[{k!r}]") for k, v in starts.items()},
+        safe_starts={str(k): _start(v, f"safe_starts[{k!r}]")
+                     for k, v in _mapping(top.get("safe_starts", {}), "safe_starts").items()},
         goals={str(k): _number(v, f"goals[{k!r}]")
                for k, v in _mapping(top["goals"], "goals").items()},
         name=str(top.get("name", default_name)),
@@ -249,8 +290,7 @@ def _obstacle(item: Any, i: int) -> Obstacle:
                     radius=_number(item["radius"], f"{where}.radius"))
 
 
-def _start(value: Any, name: str) -> tuple[float, float, float]:
-    where = f"starts[{name!r}]"
+def _start(value: Any, where: str) -> tuple[float, float, float]:
     value = _mapping(value, where)
     _check_keys(value, where, required={"x", "y", "heading"})
     return tuple(_number(value[k], f"{where}.{k}") for k in ("x", "y", "heading"))
@@ -273,8 +313,8 @@ def _check_keys(value: Mapping, where: str, required: set[str],
 
 
 def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ScenarioError(f"{where}: expected a number, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ScenarioError(f"{where}: expected a finite number, got {value!r}")
     return float(value)
 
 

@@ -173,3 +173,23 @@ def test_pipeline_and_scenario_figures_draw():
     figure = figure_scenario(sc)
     assert len(figure.axes[0].patches) == 1 + len(sc.obstacles)  # floor + obstacles
     plt.close(figure)
+
+
+@pytest.mark.parametrize("heading", [0.0, 2.0])
+@pytest.mark.parametrize("azimuth_deg", [22.5, 67.5, 142.5])
+def test_an_obstacle_on_the_robot_s_left_raises_the_left_fields(heading, azimuth_deg):
+    """Counterclockwise azimuth is the robot's left: a cylinder there lights the fields of
+    positive azimuth that contain it and leaves their mirror images on the right dark."""
+    robot = (2.0, 2.0, heading)
+    direction = heading + math.radians(azimuth_deg)
+    cylinder = Obstacle("C", "cylinder", (2.0 + 0.2 * math.cos(direction),
+                                          2.0 + 0.2 * math.sin(direction)), 0.1, radius=0.03)
+    cam = OmniCamera(arena(cylinder, width=4.0, height=4.0), QUIET)
+    values = cam.observe(robot)
+    azimuths = np.array(cam.config.field_azimuths_deg)
+    widths = np.array(cam.config.field_widths_deg)
+    seen = np.abs(azimuths - azimuth_deg) < widths / 2
+    assert seen.sum() == 1
+    assert values[seen][0] > 0.05
+    mirrored = mirror_partners(cam.config)[np.flatnonzero(seen)[0]]
+    assert values[mirrored] == 0.0

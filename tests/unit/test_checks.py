@@ -91,3 +91,15 @@ def test_command_line_fails_on_problems_and_in_strict_mode_on_results(tmp_path, 
     assert "FAIL: mc entropy above ng in 1/2 seeds" in capsys.readouterr().out
     write(tmp_path, pd.DataFrame([{**row, "h_max": 9.0}]), "entropy")
     assert main(args) == 1
+
+
+def test_verdicts_other_than_the_three_allowed_are_problems():
+    from mcng.behaviour import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+
+    claims = pd.DataFrame({"id": ["a", "b", "c", "d"], "p_value": [0.01, 0.5, 0.2, 0.3],
+                           "verdict": [SUPPORTED, NOT_SUPPORTED, UNDECIDABLE, UNDECIDABLE]})
+    assert invariant_problems({"claims": claims}) == []
+    claims.loc[3, "verdict"] = "supportd"
+    assert invariant_problems({"claims": claims}) == [
+        "claims.verdict: ['supportd'] in claims ['d'] is not one of "
+        f"{[SUPPORTED, NOT_SUPPORTED, UNDECIDABLE]}"]

@@ -86,6 +86,22 @@ def test_theiler_window_removes_flow_bias_on_oversampled_lorenz() -> None:
 
 # --- the correlation sum itself ---------------------------------------------------------------
 
+def test_scaling_region_skips_the_knee_of_a_noisy_circle() -> None:
+    """A circle with 1 % Gaussian noise in 3-D: log C rises with slope ~3 below the noise
+    scale and 1 above it.  The flat-region search finds the circle; a fit over every
+    admissible radius would mix the two (1.38 here)."""
+    rng = np.random.default_rng(0)
+    t = rng.uniform(0.0, 2.0 * np.pi, 3000)
+    points = np.column_stack([np.cos(t), np.sin(t), np.zeros_like(t)])
+    points += rng.normal(0.0, 0.01, points.shape)
+    result = correlation_dimension(points, max_points=3000, random_state=0)
+    assert result.dimension == pytest.approx(1.0, abs=0.06)
+    assert result.fit_range[0] > 0.05  # five noise widths: above the knee
+    admissible = result.local_slopes[(result.correlation_sums >= 3000 / result.n_pairs)
+                                     & (result.correlation_sums <= 0.1)]
+    assert admissible.max() > 1.5  # the set does have a knee inside the admissible radii
+
+
 def test_correlation_sums_match_brute_force_with_theiler_window() -> None:
     points = np.random.default_rng(0).random((400, 3))
     window = 5

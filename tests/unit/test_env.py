@@ -128,3 +128,37 @@ def test_render_rgb_array():
     frame = env.render()
     assert frame.dtype == np.uint8 and frame.shape == (96, 96, 3)
     assert KheperaEnv().render() is None
+
+
+@pytest.mark.parametrize(("action", "turn_deg"), [(LEFT, 12.0), (STRAIGHT, 0.0), (RIGHT, -12.0)])
+def test_step_left_turns_the_heading_counterclockwise(action, turn_deg):
+    """Through the environment, not only the robot: action 0 is the paper's left."""
+    env = KheperaEnv(corridor())
+    env.reset(seed=0, options={"pose": (0.6, 0.4, 0.5)})
+    *_, info = env.step(action)
+    heading = 0.5 + math.radians(turn_deg)
+    assert info["pose"][2] == pytest.approx(heading)
+    step = env.robot_config.step_length
+    np.testing.assert_allclose(info["pose"][:2], (0.6 + step * math.cos(heading),
+                                                  0.4 + step * math.sin(heading)))
+
+
+@pytest.mark.parametrize(("pose", "reason"), [
+    ((2, 2, 0), r"reset: pose \(2, 2, 0\) refused: pose \(2.0, 2.0\) is outside the arena"),
+    ((-5, -5, 0), r"reset: pose \(-5, -5, 0\) refused: pose \(-5.0, -5.0\) is outside"),
+    ((1.19, 0.4, 0.0), r"refused: the robot's disc .* overlaps the right wall"),
+    ((0.5, 0.4, math.inf), r"refused: pose must be three finite numbers"),
+])
+def test_reset_refuses_poses_outside_the_arena_or_overlapping(pose, reason):
+    with pytest.raises(ValueError, match=reason):
+        KheperaEnv(corridor()).reset(options={"pose": pose})
+
+
+@pytest.mark.parametrize(("reward", "key"), [
+    ({"collision": "x"}, "reward.collision"),
+    ({"turn": math.nan}, "reward.turn"),
+    ({"straight": -math.inf}, "reward.straight"),
+])
+def test_reward_settings_must_be_finite_numbers(reward, key):
+    with pytest.raises(ValueError, match=rf"{key}: expected a finite number"):
+        KheperaEnv(corridor(), reward=reward)

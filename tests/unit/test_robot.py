@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -116,3 +117,93 @@ def test_heading_stays_wrapped():
     robot.set_pose((0.6, 0.4, math.pi - 0.01))
     robot.step(LEFT)
     assert -math.pi < robot.pose[2] <= math.pi
+
+
+# --------------------------------------------------------------- the swept path of a move
+
+
+def _disc_overlaps_at(robot: Robot, pose: tuple[float, float, float]) -> bool:
+    robot.set_pose(pose)
+    return robot.colliding()
+
+
+@pytest.mark.parametrize(("config", "obstacle", "start"), [
+    # A step longer than the body jumps the zero-thickness right wall.
+    ({"step_length": 0.06}, None, (W - R - 0.001, 0.4, 0.0)),
+    # A thin body with the default step jumps it too.
+    ({"body_diameter": 0.02}, None, (W - 0.0105, 0.4, 0.0)),
+    # A 0.2 m step passes over a 10 cm box and a 9 cm cylinder.
+    ({"step_length": 0.2}, Obstacle("B", "box", (0.8, 0.4), 0.1, size=(0.1, 0.26)),
+     (0.8 - 0.05 - R - 0.01, 0.4, 0.0)),
+    ({"step_length": 0.2}, Obstacle("C", "cylinder", (0.8, 0.4), 0.1, radius=0.045),
+     (0.8 - 0.045 - R - 0.01, 0.4, 0.0)),
+])
+def test_a_move_cannot_tunnel_through_a_wall_or_an_obstacle(config, obstacle, start):
+    robot = Robot(arena(*([obstacle] if obstacle else [])), config)
+    step = robot.config.step_length
+    end = (start[0] + step, start[1], start[2])
+    # Both end poses are free: only the path between them crosses the shape.
+    assert not _disc_overlaps_at(robot, start) and not _disc_overlaps_at(robot, end)
+    robot.set_pose(start)
+    assert robot.step(STRAIGHT) is True
+    np.testing.assert_allclose(robot.pose, start)
+
+
+def test_a_move_that_clips_a_corner_between_its_end_poses_collides():
+    """A diamond's lowest vertex dips 1 mm into the path; both end discs stay clear of it."""
+    vertex = (0.75, 0.35)
+    diamond = Obstacle("D", "box", (vertex[0], vertex[1] + 0.05 * math.sqrt(2)), 0.1,
+                       size=(0.1, 0.1), angle=math.radians(45.0))
+    robot = Robot(arena(diamond))
+    y = vertex[1] - R + 0.001
+    start, end = (vertex[0] - STEP / 2, y, 0.0), (vertex[0] + STEP / 2, y, 0.0)
+    assert not _disc_overlaps_at(robot, start) and not _disc_overlaps_at(robot, end)
+    robot.set_pose(start)
+    assert robot.step(STRAIGHT) is True
+    # 2 mm lower the path is clear: the check is not simply stricter everywhere.
+    robot.set_pose((start[0], y - 0.002, 0.0))
+    assert robot.step(STRAIGHT) is False
+
+
+def test_a_robot_touching_a_wall_can_move_away_along_it():
+    robot = Robot(arena())
+    robot.set_pose((W - R, 0.4, math.pi / 2))
+    assert robot.step(STRAIGHT) is False
+    assert robot.pose[1] == pytest.approx(0.4 + STEP)
+
+
+# ---------------------------------------------------------------- placement and settings
+
+
+@pytest.mark.parametrize(("pose", "reason"), [
+    ((2.0, 2.0, 0.0), r"pose \(2.0, 2.0\) is outside the arena \[0, 1.2\] x \[0, 0.8\]"),
+    ((-5.0, -5.0, 0.0), r"pose \(-5.0, -5.0\) is outside the arena"),
+    ((R / 2, 0.4, 0.0), r"overlaps the left wall \(clearance 0.0138 m\)"),
+    ((0.8, 0.4, 0.0), r"overlaps obstacle cylinder 'C'"),
+    ((0.5, math.nan, 0.0), r"three finite numbers"),
+])
+def test_placement_problem_names_the_pose_and_the_reason(pose, reason):
+    robot = Robot(arena(Obstacle("C", "cylinder", (0.8, 0.4), 0.1, radius=0.05)))
+    assert re.search(reason, robot.placement_problem(pose))
+
+
+def test_placement_allows_touching():
+    robot = Robot(arena())
+    assert robot.placement_problem((R, 0.4, 0.0)) is None
+    assert robot.placement_problem((0.6, 0.4, 7.0)) is None
+
+
+@pytest.mark.parametrize(("values", "key"), [
+    ({"turn_deg": math.nan}, "robot.turn_deg"),
+    ({"turn_deg": math.inf}, "robot.turn_deg"),
+    ({"step_length": "far"}, "robot.step_length"),
+    ({"wheel_base": True}, "robot.wheel_base"),
+])
+def test_robot_settings_must_be_positive_finite_numbers(values, key):
+    with pytest.raises(ValueError, match=rf"{re.escape(key)}: expected a positive finite"):
+        RobotConfig.from_dict(values)
+
+
+def test_a_body_larger_than_the_arena_is_refused_naming_the_key():
+    with pytest.raises(ValueError, match=r"robot.body_diameter: 1.0 m does not fit"):
+        Robot(arena(), {"body_diameter": 1.0})

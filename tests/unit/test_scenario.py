@@ -101,11 +101,53 @@ def test_hand_built_scenarios_are_validated_too():
     (lambda r: r["goals"].update(middle=0.5), r"goals\['middle'\]: no start of that name"),
     (lambda r: r["goals"].pop("right"), r"starts\['right'\]: no goal line"),
     (lambda r: r["goals"].update(left=1.5), r"goals\['left'\]: goal line x = 1.5 is outside"),
-    (lambda r: r["arena"].update(width="wide"), r"arena.width: expected a number"),
+    (lambda r: r["arena"].update(width="wide"), r"arena.width: expected a finite number"),
+    # Not a number anywhere: a NaN centre made the obstacle vanish from the collision checks.
+    (lambda r: r["obstacles"][3].update(center=[math.nan, 0.36]),
+     r"obstacles\[3\] \(cylinder 'C2'\).center: expected a finite number, got nan"),
+    (lambda r: r["obstacles"][1].update(angle=math.nan),
+     r"obstacles\[1\] \(box 'B1'\).angle: expected a finite number, got nan"),
+    (lambda r: r["starts"]["left"].update(x=math.nan),
+     r"starts\['left'\].x: expected a finite number, got nan"),
+    (lambda r: r["starts"]["right"].update(heading=math.inf),
+     r"starts\['right'\].heading: expected a finite number, got inf"),
+    (lambda r: r["goals"].update(left=-math.inf), r"goals\['left'\]: expected a finite number"),
+    (lambda r: r["obstacles"][4].update(name="C1"),
+     r"obstacles\[4\] \(box 'C1'\): duplicate name, also obstacles\[0\]"),
+    # The left start faces +x; a goal behind it would end the run at once.
+    (lambda r: r["goals"].update(left=0.05),
+     r"goals\['left'\]: goal line x = 0.05 is not ahead of its start \(x = 0.1"),
+    (lambda r: r["starts"]["right"].update(heading=0.0),
+     r"goals\['right'\]: goal line x = 0.14 is not ahead of its start"),
+    (lambda r: (r["starts"].pop("left"), r["goals"].pop("left")),
+     r"starts: missing 'left' \(the trials run from left, right\)"),
+    (lambda r: r.update(safe_starts={"s": {"x": 2.0, "y": 2.0, "heading": 0.0}}),
+     r"safe_starts\['s'\]: the robot .* is outside the arena, beyond the top wall"),
+    (lambda r: r.update(safe_starts={"s": {"x": 0.88, "y": 0.36, "heading": 0.0}}),
+     r"safe_starts\['s'\]: the robot .* inside or touches obstacle cylinder 'C2'"),
+    (lambda r: r.update(safe_starts={"s": {"x": 0.5, "y": math.nan, "heading": 0.0}}),
+     r"safe_starts\['s'\].y: expected a finite number, got nan"),
+    (lambda r: r.update(safe_starts={"s": {"x": 0.5, "y": 0.4}}),
+     r"safe_starts\['s'\]: missing key 'heading'"),
 ])
 def test_bad_scenarios_are_refused_naming_the_item(tmp_path, edit, message):
     with pytest.raises(ScenarioError, match=message):
         load_modified(tmp_path, edit)
+
+
+def test_safe_starts_are_optional_and_kept(tmp_path):
+    scenario = load_modified(tmp_path, lambda r: r.update(
+        safe_starts={"centre": {"x": 0.5, "y": 0.4, "heading": 1.0}}))
+    assert scenario.safe_starts == {"centre": (0.5, 0.4, 1.0)}
+    assert load_scenario(default_scenario_path()).safe_starts == {}
+
+
+def test_hand_built_scenarios_are_checked_for_finite_numbers_too():
+    ghost = Obstacle("G", "cylinder", (math.nan, 0.4), 0.1, radius=0.05)
+    with pytest.raises(ScenarioError, match=r"obstacles\[0\] \(cylinder 'G'\): every number"):
+        Scenario(1.2, 0.8, 0.08, (ghost,), {}, {})
+    with pytest.raises(ScenarioError, match=r"starts\['a'\]: x, y and heading must be finite"):
+        Scenario(1.2, 0.8, 0.08, (), {"a": (0.5, 0.4, math.inf)}, {"a": 1.0})
 
 
 def test_error_names_the_file(tmp_path):

@@ -258,3 +258,25 @@ def test_train_online_copies_poses_that_the_env_mutates_in_place():
     arch = SensorimotorArchitecture(5, random_state=0)
     out = train_online(arch, InPlacePose(5), corridor_classify(5), 40, "exploration", seed=1)
     assert np.unique(out["pose"][:, 0]).size > 1
+
+
+def test_train_online_learns_situation_command_next_situation_and_the_collision_flag():
+    """In the corridor, straight from cell i leads to i + 1 and from the last cell collides:
+    the learned weights must say so in that order, (situation, command) → next situation."""
+    length = 5
+    arch = SensorimotorArchitecture(length, random_state=0)
+    out = train_online(arch, CorridorEnv(length), corridor_classify(length), 400,
+                       "exploration", seed=3)
+    for cell in range(length - 1):
+        assert arch.visits_[cell, STRAIGHT] > 0, cell
+        np.testing.assert_allclose(arch.competence_[cell, STRAIGHT], np.eye(length)[cell + 1])
+        np.testing.assert_allclose(arch.competence_[cell, LEFT], np.eye(length)[cell])
+    last = length - 1
+    assert out["collision"].sum() > 0
+    np.testing.assert_allclose(arch.competence_[last, STRAIGHT], np.eye(length)[last])
+    assert arch.termination_[last, STRAIGHT, last] == 1.0
+    assert arch.evaluation_[last, STRAIGHT, last] == -1.0
+    # No other transition ever collided.
+    others = np.ones_like(arch.termination_, dtype=bool)
+    others[last, STRAIGHT, last] = False
+    assert np.all(arch.termination_[others] == 0.0)
