@@ -101,8 +101,9 @@ class CameraConfig:
             if isinstance(value, bool) or not isinstance(value, int) or value < 4:
                 raise ValueError(f"camera.{name}: expected an integer >= 4, got {value!r}")
         if not -90.0 < self.elevation_min_deg < self.elevation_max_deg < 90.0:
-            raise ValueError("camera: need -90 < elevation_min_deg < elevation_max_deg < 90, "
-                             f"got {self.elevation_min_deg}, {self.elevation_max_deg}")
+            raise ValueError("camera.elevation_min_deg: must be below camera.elevation_max_deg, "
+                             f"both within (-90, 90); got {self.elevation_min_deg}, "
+                             f"{self.elevation_max_deg}")
         for name in ("height", "max_range"):
             if not 0 < getattr(self, name) < math.inf:
                 raise ValueError(f"camera.{name}: expected a positive finite number, "

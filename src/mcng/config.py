@@ -1,14 +1,20 @@
 """Loading and checking the pipeline's configuration.
 
 The configuration is validated twice over before any work starts: against the JSON schema
-(types, ranges, required and unknown keys) and then for what a schema cannot say (the scenario
-file exists and is a valid arena).  All problems are collected and reported together, each
-with the dotted path of the offending key, so that a user fixes the file in one go.
+(types, ranges, required and unknown keys; an ``integer`` must be written as one, so that
+``n_units: 30.0`` is refused rather than reaching a stage that refuses it) and then for what
+a schema cannot say: every number is finite (JSON-schema bounds let NaN through), the
+simulator's sections build (the same checks the library makes when a stage builds them),
+the scenario file exists and is a valid arena in which the configured robot fits at every
+start, and the settings that must agree with each other do (see :func:`cross_key_problems`).
+All problems are collected and reported together, each with the dotted path of the
+offending key, so that a user fixes the file in one go.
 """
 
 from __future__ import annotations
 
 import copy
+import math
 import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -65,12 +71,30 @@ def _describe(error: jsonschema.ValidationError) -> str:
     return f"{_key_path(error.absolute_path)}: {error.message}"
 
 
+def _is_integer(_checker: Any, instance: Any) -> bool:
+    # JSON Schema counts 30.0 as an integer; the stages (range(), array shapes) do not.
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
 def schema_problems(config: Mapping[str, Any], schema: Mapping[str, Any]) -> list[str]:
     """Every violation of ``schema`` by ``config``, as 'dotted.key: what is wrong' lines."""
-    validator_class = jsonschema.validators.validator_for(schema)
-    validator = validator_class(schema)
+    base = jsonschema.validators.validator_for(schema)
+    strict = jsonschema.validators.extend(
+        base, type_checker=base.TYPE_CHECKER.redefine("integer", _is_integer))
+    validator = strict(schema)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
     return [_describe(error) for error in errors]
+
+
+def non_finite_problems(value: Any, path: tuple[Any, ...] = ()) -> list[str]:
+    """Every NaN or infinite number in ``value`` (nested mappings and lists), by key."""
+    if isinstance(value, Mapping):
+        return [p for key, item in value.items() for p in non_finite_problems(item, (*path, key))]
+    if isinstance(value, list | tuple):
+        return [p for i, item in enumerate(value) for p in non_finite_problems(item, (*path, i))]
+    if isinstance(value, float) and not math.isfinite(value):
+        return [f"{_key_path(path)}: must be a finite number, got {value}"]
+    return []
 
 
 def semantic_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = ".") -> list[str]:
@@ -91,6 +115,82 @@ def semantic_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = 
     return problems
 
 
+def world_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = ".") -> list[str]:
+    """The simulator's sections as the stages build them, and the robot at every start.
+
+    Needs a config that passed the schema and :func:`semantic_problems`.
+    """
+    from mcng.camera import CameraConfig
+    from mcng.env import RewardConfig
+    from mcng.robot import Robot, RobotConfig
+    from mcng.scenario import load_scenario
+
+    problems = []
+    for section, cls in (("robot", RobotConfig), ("camera", CameraConfig),
+                         ("reward", RewardConfig)):
+        try:
+            cls.from_dict(config[section])
+        except ValueError as error:
+            problems.append(str(error))
+    if problems:
+        return problems
+    scenario = load_scenario(Path(root) / config["scenario"])
+    try:
+        robot = Robot(scenario, config["robot"])
+    except ValueError as error:
+        return [str(error)]
+    for key in ("starts", "safe_starts"):
+        for name, pose in getattr(scenario, key).items():
+            problem = robot.placement_problem(pose)
+            if problem is not None:
+                problems.append(f"robot.body_diameter: the robot does not fit at "
+                                f"{config['scenario']} {key}[{name!r}]: {problem}")
+    return problems
+
+
+def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
+    """Settings that each pass the schema but cannot run together.
+
+    Needs a config that passed the schema.
+    """
+    from mcng.magnification import MIN_UNITS
+
+    problems = []
+    transitions = config["collect"]["transitions"]
+    # Pairs closer than the window in time are excluded; below half the series at least a
+    # quarter of all pairs remain, plenty for the correlation sums.
+    window = config["dimension"]["theiler_window"]
+    if window >= transitions / 2:
+        problems.append(f"dimension.theiler_window: {window} must be less than half of "
+                        f"collect.transitions ({transitions}), or too few pairs remain")
+    # A gas initialises its prototypes on distinct random-walk points.
+    for name, settings in config["nets"].items():
+        if settings["n_units"] > transitions:
+            problems.append(f"nets.{name}.n_units: {settings['n_units']} is more than "
+                            f"collect.transitions ({transitions}) points to start from")
+    for i, n_units in enumerate(config["sweep"]["n_units"]):
+        if n_units > transitions:
+            problems.append(f"sweep.n_units[{i}]: {n_units} is more than collect.transitions "
+                            f"({transitions}) points to start from")
+    for i, case in enumerate(config["magnification"]["cases"]):
+        if case["n_units"] < MIN_UNITS[case["dim"]]:
+            problems.append(f"magnification.cases[{i}].n_units: {case['n_units']} is too few in "
+                            f"{case['dim']}-D; at least {MIN_UNITS[case['dim']]} are needed "
+                            "to leave three interior units for the exponent's fit")
+    return problems
+
+
+def config_problems(config: Mapping[str, Any], schema: Mapping[str, Any],
+                    root: str | os.PathLike[str] = ".") -> list[str]:
+    """Every problem of ``config``: schema, finite numbers, scenario, and then (only for a
+    config whose keys and types are right) the world and the settings that must agree."""
+    problems = (schema_problems(config, schema) + non_finite_problems(config)
+                + semantic_problems(config, root))
+    if problems:
+        return problems
+    return world_problems(config, root) + cross_key_problems(config)
+
+
 def validate_config(
     config: Mapping[str, Any],
     schema_path: str | os.PathLike[str],
@@ -99,7 +199,7 @@ def validate_config(
     """Raise :class:`ConfigError` listing every problem of ``config``; return if it is runnable."""
     with open(schema_path, encoding="utf-8") as handle:
         schema = yaml.safe_load(handle)
-    problems = schema_problems(config, schema) + semantic_problems(config, root)
+    problems = config_problems(config, schema, root)
     if problems:
         listing = "\n".join(f"  - {problem}" for problem in problems)
         raise ConfigError(f"invalid configuration ({len(problems)} problem(s)):\n{listing}")

@@ -86,6 +86,12 @@ def sample_ramp(
     return np.log1p(u * np.expm1(kappa)) / kappa
 
 
+# The fewest units whose map leaves enough interior units to fit an exponent (three): in 1-D
+# exactly N - 4 units are interior; in 2-D the number of cells off the edge varies with the
+# seed, and 25 units gave enough in every seed tried (20 failed in 1 of 5).
+MIN_UNITS = {1: 7, 2: 25}
+
+
 def alpha_theory(dim: int, m: float) -> float:
     """α' = d/(d+2) · (m+1) (eq. 4.7)."""
     return dim / (dim + 2.0) * (m + 1.0)
@@ -146,6 +152,9 @@ def measure_magnification(
     """
     if dim not in (1, 2):
         raise ValueError(f"dim must be 1 or 2, got {dim}")
+    if n_units < MIN_UNITS[dim]:
+        raise ValueError(f"n_units must be at least {MIN_UNITS[dim]} in {dim}-D (enough "
+                         f"interior units to fit an exponent), got {n_units}")
     seeds = (random_state,) if isinstance(random_state, int | np.integer) else tuple(random_state)
     if not seeds:
         raise ValueError("random_state must give at least one seed")

@@ -3,16 +3,18 @@
 import pandas as pd
 
 from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
+from mcng.intermediates import load_trials
 from mcng.io import save_figure
 from mcng.scenario import load_scenario
+from mcng.stagelog import stage_log
 
-trials_by_net = {}
-for net, path in zip(snakemake.params.nets, snakemake.input.trials, strict=True):
-    trials = pd.read_csv(path)
-    nominal = trials[trials["start"] == 0]
-    trials_by_net[net] = {side: frame.drop(columns=["side", "start"])
-                          for side, frame in nominal.groupby("side", sort=False)}
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
+    trials_by_net = {}
+    for net, path in zip(snakemake.params.nets, snakemake.input.trials, strict=True):
+        trials = load_trials(path)
+        nominal = trials[trials["start"] == 0]
+        trials_by_net[net] = {side: frame.drop(columns=["side", "start"])
+                              for side, frame in nominal.groupby("side", sort=False)}
     scenario = load_scenario(snakemake.input.scenario)
     save_figure(snakemake.output.trials, figure_trials(trials_by_net, scenario,
                                                       snakemake.params.body_diameter))

@@ -5,14 +5,16 @@ import itertools
 import pandas as pd
 
 from mcng.behaviour import behaviour_table, claim_verdicts, load_claims, trial_metrics_frame
+from mcng.intermediates import load_trials
 from mcng.io import write_csv
+from mcng.stagelog import stage_log
 
 seeds_and_nets = itertools.product(snakemake.params.seeds, snakemake.params.nets)
-trials = pd.concat(
-    [pd.read_csv(path).assign(seed=seed, net=net)
-     for (seed, net), path in zip(seeds_and_nets, snakemake.input.trials, strict=True)],
-    ignore_index=True)
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
+    trials = pd.concat(
+        [load_trials(path).assign(seed=seed, net=net)
+         for (seed, net), path in zip(seeds_and_nets, snakemake.input.trials, strict=True)],
+        ignore_index=True)
     metrics = trial_metrics_frame(trials)
     table = behaviour_table(metrics)
     # Trials of one seed share its trained maps: the per-seed rows show how much maps vary.

@@ -4,10 +4,11 @@ from mcng.collect import collect_random_walk
 from mcng.io import save_npz
 from mcng.progress import Progress
 from mcng.seeding import stream_int
+from mcng.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 n_transitions = snakemake.params.settings["transitions"]
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
     progress = Progress(n_transitions, f"collect seed {seed}", stream=log)
     walk = collect_random_walk(n_transitions, seed=stream_int(seed, "collect"),
                                scenario=snakemake.input.scenario, progress=progress,

@@ -2,13 +2,15 @@
 
 from mcng.dimension import correlation_dimension
 from mcng.figures.dimension import figure_correlation_sum
-from mcng.io import load_npz, save_figure, write_json
+from mcng.intermediates import RANDOM_WALK, load_intermediate
+from mcng.io import save_figure, write_json
 from mcng.seeding import stream_int
+from mcng.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 settings = snakemake.params.settings
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
-    observations = load_npz(snakemake.input.walk)["observations"]
+with stage_log(snakemake.log[0]) as log:
+    observations = load_intermediate(snakemake.input.walk, RANDOM_WALK)["observations"]
     result = correlation_dimension(observations, max_points=settings["max_points"],
                                    n_radii=settings["n_radii"],
                                    theiler_window=settings["theiler_window"],

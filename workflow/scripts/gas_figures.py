@@ -4,13 +4,15 @@ from functools import partial
 
 from mcng.figures.gas import figure_entropy_traces, figure_prototypes
 from mcng.figures.world import draw_scenario
-from mcng.io import load_npz, save_figure
+from mcng.intermediates import GAS, load_intermediate
+from mcng.io import save_figure
 from mcng.scenario import load_scenario
+from mcng.stagelog import stage_log
 
-gases = {net: load_npz(path)
-         for net, path in zip(snakemake.params.nets, snakemake.input.gases, strict=True)}
 fields = snakemake.params.fields
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
+    gases = {net: load_intermediate(path, GAS)
+             for net, path in zip(snakemake.params.nets, snakemake.input.gases, strict=True)}
     scenario = load_scenario(snakemake.input.scenario)
     figure = figure_prototypes(
         {net: gas["prototypes"] for net, gas in gases.items()},

@@ -3,9 +3,10 @@
 from mcng.figures.gas import figure_magnification
 from mcng.io import save_figure, write_csv
 from mcng.magnification import magnification_table
+from mcng.stagelog import stage_log
 
 settings = snakemake.params.settings
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
     # The same schedule as the robot's nets (the gas: section of the config).
     table = magnification_table(settings["cases"], random_state=range(settings["replicates"]),
                                 **snakemake.params.gas)

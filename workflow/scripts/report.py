@@ -1,10 +1,11 @@
 """Stage report: the self-contained HTML page (see mcng.report)."""
 
-import json
 from pathlib import Path
 
+from mcng.intermediates import DIMENSION, load_intermediate
 from mcng.io import write_text
 from mcng.report import ReportInputs, render_report
+from mcng.stagelog import stage_log
 
 inputs = snakemake.input
 tables = {Path(path).stem: Path(path) for path in inputs.tables}
@@ -12,12 +13,8 @@ figures = {Path(path).stem: Path(path) for path in inputs.figures}
 figures["correlation_sum"] = Path(inputs.correlation_sum)
 for path in map(Path, inputs.sweep):
     (tables if path.suffix == ".csv" else figures)["sweep"] = path
-dimensions = []
-for path in inputs.dimensions:
-    with open(path, encoding="utf-8") as handle:
-        dimensions.append(json.load(handle))
-
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
+    dimensions = [load_intermediate(path, DIMENSION) for path in inputs.dimensions]
     page = render_report(ReportInputs(
         tables=tables, figures=figures, dimensions=dimensions,
         seeds=list(snakemake.params.config["seeds"]), figure_seed=snakemake.params.seed,

@@ -4,9 +4,10 @@ import pandas as pd
 
 from mcng.figures.sweep import figure_sweep
 from mcng.io import save_figure, write_csv
+from mcng.stagelog import stage_log
 from mcng.sweep import sweep_answer, sweep_table
 
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
     table = sweep_table(pd.read_csv(snakemake.input.by_seed),
                         pd.read_csv(snakemake.input.metrics), snakemake.params.base_nets)
     write_csv(snakemake.output.table, table)

@@ -1,25 +1,24 @@
 """Stage train_gas: one net (NG or magnification-controlled NG) on one seed's sensory vectors."""
 
-import json
-
 import numpy as np
 
 from mcng.gas import NeuralGas, information_optimal_exponent
-from mcng.io import load_npz, save_npz
+from mcng.intermediates import DIMENSION, RANDOM_WALK, load_intermediate
+from mcng.io import save_npz
 from mcng.progress import Progress
 from mcng.seeding import stream_int
+from mcng.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 net = snakemake.wildcards.net
 settings = dict(snakemake.params.settings)
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
-    observations = load_npz(snakemake.input.walk)["observations"]
+with stage_log(snakemake.log[0]) as log:
+    observations = load_intermediate(snakemake.input.walk, RANDOM_WALK)["observations"]
     # m and d_eff are not NeuralGas settings of the net but follow from control and d_GP.
     explicit_m = settings.pop("m", None)
     m, d_eff = 0.0, None
     if settings.pop("magnification_control"):
-        with open(snakemake.input.dimension, encoding="utf-8") as handle:
-            d_eff = json.load(handle)["dimension"]
+        d_eff = float(load_intermediate(snakemake.input.dimension, DIMENSION)["dimension"])
         m = information_optimal_exponent(d_eff) if explicit_m is None else explicit_m
     log.write(f"{net}, seed {seed}: m = {m:.4f}, d_eff = {d_eff}, {settings}\n")
     # Nets of one size share the random stream (initial prototypes, the order of the inputs),

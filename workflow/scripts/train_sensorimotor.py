@@ -6,17 +6,19 @@ configured policy, learning as it goes (see mcng.sensorimotor).
 
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
-from mcng.io import load_npz, save_npz
+from mcng.intermediates import GAS, RANDOM_WALK, load_intermediate
+from mcng.io import save_npz
 from mcng.progress import Progress
 from mcng.seeding import stream_int
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
+from mcng.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 net = snakemake.wildcards.net
 settings = snakemake.params.settings
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
-    walk = load_npz(snakemake.input.walk)
-    gas = NeuralGas.from_prototypes(load_npz(snakemake.input.gas)["prototypes"])
+with stage_log(snakemake.log[0]) as log:
+    walk = load_intermediate(snakemake.input.walk, RANDOM_WALK)
+    gas = NeuralGas.from_prototypes(load_intermediate(snakemake.input.gas, GAS)["prototypes"])
     architecture = SensorimotorArchitecture(
         gas.n_units, discount=settings["discount"],
         random_state=stream_int(seed, "sensorimotor", net))

@@ -2,20 +2,25 @@
 
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
-from mcng.io import load_npz, write_csv
+from mcng.intermediates import GAS, SENSORIMOTOR, load_intermediate
+from mcng.io import write_csv
 from mcng.progress import Progress
 from mcng.seeding import stream_int, stream_rng
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas
+from mcng.stagelog import stage_log
 from mcng.trials import run_trial_set, trial_starts
 
 seed = int(snakemake.wildcards.seed)
 net = snakemake.wildcards.net
 settings = snakemake.params.settings
 jitter = settings["jitter"]
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
-    gas = NeuralGas.from_prototypes(load_npz(snakemake.input.gas)["prototypes"])
+with stage_log(snakemake.log[0]) as log:
+    prototypes = load_intermediate(snakemake.input.gas, GAS)["prototypes"]
+    gas = NeuralGas.from_prototypes(prototypes)
+    # N = the gas's units: an architecture from another net's gas is refused too.
     architecture = SensorimotorArchitecture.from_arrays(
-        load_npz(snakemake.input.sensorimotor), random_state=stream_int(seed, "choices", net))
+        load_intermediate(snakemake.input.sensorimotor, SENSORIMOTOR, N=len(prototypes)),
+        random_state=stream_int(seed, "choices", net))
     env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                      **snakemake.params.world)
     # The starts depend on the seed only, so every net is tried from the same poses.

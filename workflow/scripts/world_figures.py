@@ -3,8 +3,9 @@
 from mcng.figures.world import figure_camera_pipeline, figure_scenario
 from mcng.io import save_figure
 from mcng.scenario import load_scenario
+from mcng.stagelog import stage_log
 
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
     scenario = load_scenario(snakemake.input.scenario)
     save_figure(snakemake.output.scenario, figure_scenario(scenario))
     # The right start faces an obstacle: the pipeline figure shows the front fields respond.
