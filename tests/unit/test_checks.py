@@ -103,3 +103,10 @@ def test_verdicts_other_than_the_three_allowed_are_problems():
     assert invariant_problems({"claims": claims}) == [
         "claims.verdict: ['supportd'] in claims ['d'] is not one of "
         f"{[SUPPORTED, NOT_SUPPORTED, UNDECIDABLE]}"]
+
+
+def test_the_verdict_vocabulary_is_the_reports():
+    """The three verdicts are words the report and README use: pinned, not derived."""
+    from mcng.behaviour import VERDICTS
+
+    assert VERDICTS == ("supported", "not supported", "not decidable at this sample size")

@@ -208,6 +208,22 @@ def test_a_bad_config_is_refused_before_any_job_and_touches_nothing(copy_of_smal
     assert output_digests(workspace) == before
 
 
+def test_a_damaged_intermediate_is_named_in_the_log_of_the_stage_that_reads_it(
+        copy_of_small_run):
+    """A truncated gas archive: the stage reading it fails with the file's name and what to
+    do, in its own log (not only on Snakemake's terminal)."""
+    workspace = copy_of_small_run
+    gas = workspace / "data/interim/seed0/gas_ng.npz"
+    gas.write_bytes(gas.read_bytes()[:100])
+    target = "data/interim/seed0/sensorimotor_ng.npz"
+    result = snakemake(workspace, "-j1", target, check=False, timeout=300)
+    assert result.returncode != 0
+    log = (workspace / "logs/train_sensorimotor/seed0/ng.log").read_text()
+    assert "Traceback" in log and "IntermediateError" in log, log
+    assert f"{gas.relative_to(workspace)}: damaged trained gas" in log
+    assert "delete data/interim/seed0/gas_ng.npz and run the workflow again" in log
+
+
 def table_bytes(workspace: Path) -> dict[str, bytes]:
     return {name: (workspace / "reports/tables" / name).read_bytes() for name in TABLES}
 
