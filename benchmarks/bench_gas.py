@@ -36,8 +36,8 @@ def main() -> None:
     X = robot_like_data()
 
     def kernel(steps: int) -> None:
-        NeuralGas(n_units=N_UNITS, steps=steps, m=2 / 3, d_eff=3.0, random_state=0,
-                  **SCHEDULE).fit(X)
+        NeuralGas(n_units=N_UNITS, steps=steps, control="smoothed", m=2 / 3, d_eff=3.0,
+                  random_state=0, **SCHEDULE).fit(X)
 
     def reference(steps: int) -> None:
         init_idx, sample_idx = draw_indices(len(X), N_UNITS, steps, 0)

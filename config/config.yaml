@@ -56,18 +56,28 @@ dimension:                   # Grassberger-Procaccia correlation dimension of th
 
 gas:                         # shared Neural Gas settings; any of them may be overridden per net
   lambda_initial: 15.0       # neighbourhood range, decays exponentially to lambda_final
-  lambda_final: 1.0          # not lower: with lambda -> 0 only the winner moves at the end and
-                             # the map drifts back to the plain exponent (see the magnification
-                             # check; 1-D, m = 2: alpha' 0.99 -> 0.81 from 117 210 to 390 700 steps)
+  lambda_final: 0.01         # the customary end of the schedule, as the paper's method is run;
+                             # the smoothed nets override it (see nets: below)
   eps_initial: 0.5           # learning rate, decays exponentially to eps_final
   eps_final: 0.005
   eps_max: 0.9               # upper bound of the controlled local learning rate
   entropy_checkpoints: 50    # how often the winner entropy is traced during training
+  eps0: 1.0                  # literal rule only: eps_0(t) = eps0 * eps(t) / B0^m, B0 the median
+                             # bracket 1/(dt * |v - w_s|^d) of the initial code book with dt = N,
+                             # so 1 makes the median local rate equal eps(t) at the start
 
-nets:                        # the paper's three clusterers (Table 1, Figures 2 and 3)
-  ng:    {n_units: 30, steps: 117210, magnification_control: false}
-  mcng1: {n_units: 30, steps: 117210, magnification_control: true}
-  mcng2: {n_units: 30, steps: 390700, magnification_control: true}
+# The clusterers. control: none (plain NG), literal (eq. 4.9 as the paper writes it: one sample
+# of dt_s and |v - w_s|^d) or smoothed (our scale-free estimator: per-neuron moving averages
+# relative to their geometric mean). Controlled nets use m = 2 / d_GP unless they set m.
+# mcng1 and mcng2 are the paper's nets (Table 1, Figures 2 and 3) under the paper's rule; the
+# smoothed nets end the neighbourhood at lambda_final = 1, because with lambda -> 0 that
+# estimator lets the control fade (the magnification check measures both rules at both ends).
+nets:
+  ng:             {n_units: 30, steps: 117210, control: none}
+  mcng1:          {n_units: 30, steps: 117210, control: literal}
+  mcng2:          {n_units: 30, steps: 390700, control: literal}
+  mcng1_smoothed: {n_units: 30, steps: 117210, control: smoothed, lambda_final: 1.0}
+  mcng2_smoothed: {n_units: 30, steps: 390700, control: smoothed, lambda_final: 1.0}
 
 sensorimotor:
   online_steps: 6000         # steps in the simulator after the random transitions
@@ -86,6 +96,8 @@ trials:
 
 magnification:               # the theory check on inputs of known density (no robot data)
   replicates: 3              # seeds per case, for the spread; the schedule is gas: above
+  controls: [literal, smoothed]   # every case runs under each rule ...
+  lambda_finals: [0.01, 1.0]      # ... and with each end of the neighbourhood schedule
   cases:                     # input dimension, control exponent m (0 = plain NG), size, steps
     - {dim: 1, m: 0.0, n_units: 30, steps: 900000}
     - {dim: 1, m: 1.0, n_units: 30, steps: 900000}

@@ -10,9 +10,11 @@ dimension:
   max_points: 2000
 
 nets:
-  ng:    {n_units: 30, steps: 20000, magnification_control: false}
-  mcng1: {n_units: 30, steps: 20000, magnification_control: true}
-  mcng2: {n_units: 30, steps: 40000, magnification_control: true}
+  ng:             {n_units: 30, steps: 20000, control: none}
+  mcng1:          {n_units: 30, steps: 20000, control: literal}
+  mcng2:          {n_units: 30, steps: 40000, control: literal}
+  mcng1_smoothed: {n_units: 30, steps: 20000, control: smoothed, lambda_final: 1.0}
+  mcng2_smoothed: {n_units: 30, steps: 40000, control: smoothed, lambda_final: 1.0}
 
 sensorimotor:
   online_steps: 600
@@ -24,6 +26,7 @@ trials:
 
 magnification:
   replicates: 1
+  lambda_finals: [1.0]
   cases:
     - {dim: 1, m: 0.0, n_units: 30, steps: 100000}
     - {dim: 1, m: 2.0, n_units: 30, steps: 100000}

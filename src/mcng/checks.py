@@ -158,8 +158,26 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
     return problems
 
 
+def magnification_checks(frame: pd.DataFrame) -> list[str]:
+    """α' against α(m+1) within THEORY_TOLERANCE, on the rows where the theory is claimed
+    to hold (:func:`mcng.magnification.theory_claimed`), as pass/fail lines."""
+    from mcng.magnification import THEORY_TOLERANCE, theory_claimed
+
+    lines = []
+    for row in frame[theory_claimed(frame)].itertuples(index=False):
+        miss = abs(row.alpha_measured - row.alpha_theory)
+        status = "PASS" if miss <= THEORY_TOLERANCE else "FAIL"
+        lines.append(f"{status}: magnification, {row.control} rule, lambda_f = "
+                     f"{row.lambda_final:g}, {row.dim}-D, m = {row.m:g}: alpha' "
+                     f"{row.alpha_measured:.3f} against {row.alpha_theory:.3f} "
+                     f"(tolerance {THEORY_TOLERANCE:g})")
+    return lines
+
+
 def result_checks(tables: Mapping[str, pd.DataFrame]) -> list[str]:
-    """The replication's headline result, stated as pass/fail lines (not structural errors)."""
+    """The replication's headline results, stated as pass/fail lines (not structural errors):
+    controlled entropy above plain in every seed, and the magnification theory where it is
+    claimed to hold."""
     lines = []
     entropy = tables.get("entropy")
     if entropy is not None:
@@ -167,6 +185,8 @@ def result_checks(tables: Mapping[str, pd.DataFrame]) -> list[str]:
             status = "PASS" if row.seeds_controlled_above == row.n_seeds else "FAIL"
             lines.append(f"{status}: {row.net_controlled} entropy above {row.compared_with} in "
                          f"{row.seeds_controlled_above}/{row.n_seeds} seeds")
+    if "magnification" in tables:
+        lines += magnification_checks(tables["magnification"])
     return lines
 
 
@@ -200,8 +220,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("tables", help="directory of the CSV tables (reports/tables)")
     parser.add_argument("schema", help="the declared table schema (workflow/schemas/tables.yaml)")
     parser.add_argument("--strict", action="store_true",
-                        help="fail also when the headline result fails (controlled entropy not "
-                             "above plain in every seed)")
+                        help="fail also when a headline result fails (controlled entropy not "
+                             "above plain in every seed; alpha' off alpha(m+1) where claimed)")
     args = parser.parse_args(argv)
     problems = table_problems(args.tables, args.schema)
     for problem in problems:

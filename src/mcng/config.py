@@ -26,6 +26,9 @@ import yaml
 # The NeuralGas keyword arguments a net inherits from the shared `gas` section.
 GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final", "eps_max",
                 "entropy_checkpoints")
+# Shared settings that mean something for one control rule only: only that rule's nets
+# inherit them, so an edit of one reruns only those nets.
+RULE_SETTINGS = {"literal": ("eps0",)}
 
 
 class ConfigError(ValueError):
@@ -97,11 +100,32 @@ def non_finite_problems(value: Any, path: tuple[Any, ...] = ()) -> list[str]:
     return []
 
 
+def _net_problems(nets: Any) -> list[str]:
+    """Settings that contradict a net's control rule."""
+    problems = []
+    if not isinstance(nets, Mapping):
+        return problems
+    for name, settings in nets.items():
+        if not isinstance(settings, Mapping):
+            continue
+        control = settings.get("control")
+        if control == "none" and "m" in settings:
+            problems.append(f"nets.{name}.m: a control exponent on a net with control: none "
+                            "(set control: literal or smoothed, or remove m)")
+        for rule, keys in RULE_SETTINGS.items():
+            for key in keys:
+                if key in settings and control != rule:
+                    problems.append(f"nets.{name}.{key}: only the {rule} rule uses it, and "
+                                    f"this net has control: {control}")
+    return problems
+
+
 def semantic_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = ".") -> list[str]:
-    """Problems a schema cannot express: the scenario file must exist and load."""
+    """Problems a schema cannot express: the scenario file must exist and load; a net's
+    settings must fit its control rule."""
     from mcng.scenario import ScenarioError, load_scenario
 
-    problems = []
+    problems = _net_problems(config.get("nets"))
     scenario = config.get("scenario")
     if isinstance(scenario, str) and scenario:
         path = Path(root) / scenario
@@ -234,5 +258,6 @@ def net_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
     nets = sweep_nets(config)
     if net not in nets:
         raise ConfigError(f"nets.{net}: no such net (configured: {', '.join(nets)})")
-    shared = {key: config["gas"][key] for key in GAS_SETTINGS}
+    keys = GAS_SETTINGS + RULE_SETTINGS.get(nets[net]["control"], ())
+    shared = {key: config["gas"][key] for key in keys if key in config["gas"]}
     return merge(shared, nets[net])

@@ -17,10 +17,24 @@ exponent from α = d/(d+2) to α' = α(m+1) (eq. 4.7).  The paper estimates P(w_
 net already knows, P(w_s) ∝ p_s ρ_s (eq. 4.8): the winner probability p_s by 1/Δt_s (Δt_s =
 steps since s last won) and the receptive-field density ρ_s by 1/‖v − w_s‖^d_eff (eq. 4.9).
 
-Taken literally, one sample of each is far too noisy (Δt_s is geometric, 1/‖v−w_s‖^d is
-heavy-tailed) and its scale is arbitrary: it depends on T, N and the units of the data, so
-under the cap ε_max most steps are clipped and the measured exponent collapses as m grows.
-This module therefore uses a smoothed, scale-free version of eq. 4.9:
+Two rules are implemented (``control=``); ``"none"`` is the plain NG.
+
+``"literal"`` is eq. 4.9 as the paper writes it, with one sample of each factor: the
+instantaneous Δt_s (steps since s last won; a unit's first win counts from step −N, the
+expected interval of N equiprobable units) and the current ‖v − w_s‖^d_eff::
+
+    ε_s(t) = min(ε₀(t) · (1/Δt_s · 1/‖v − w_s‖^d_eff)^m, ε_max)
+
+The bracket's scale depends on N, d_eff and the units of the data, so ε₀(t) is tied to the
+schedule by a stated rule: ε₀(t) = eps0 · ε(t) / B₀^m, where B₀ is the median bracket of the
+initial code book (prototypes on random data points) over the first inputs, with Δt_s = N
+(:func:`literal_reference_bracket`).  With ``eps0 = 1`` the median local rate equals ε(t) at
+the start.  With m = 2/d_eff the weight of a sample is 1/‖v − w_s‖² whatever d: it shifts a
+unit's fixed point even when only the winner moves, so this rule keeps an effect at small λ.
+The single samples are noisy (Δt_s is geometric, 1/‖v−w_s‖^d heavy-tailed), and steps whose
+rate hits ε_max are counted (``capped_fraction_``).
+
+``"smoothed"`` is a smoothed, scale-free version of eq. 4.9:
 
 1. per neuron, exponential moving averages over that neuron's own wins (weight
    ``smoothing`` per win) of the two factors *separately*:
@@ -39,7 +53,9 @@ A neuron has no estimate until it has won twice (its first Δt_s would be the ti
 start, not an interval); until then it learns at ε(t) and is left out of the mean.  D̄_s is
 floored at 1e-300 so a prototype sitting exactly on repeated inputs gives a large but finite
 r_s, which the cap then bounds.  The fraction of steps at which the cap bound is reported
-as ``capped_fraction_``; with this estimator it is small, which is the point.
+as ``capped_fraction_``; with this estimator it is small, which is the point.  Without the
+smoothing and the relative scale (the literal rule), one sample's arbitrary scale lets the cap
+absorb steps; ``eps0`` above sets that scale.
 
 Performance
 -----------
@@ -54,7 +70,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Literal, Protocol
+from typing import Literal, Protocol, get_args
 
 import numpy as np
 from numba import njit
@@ -64,6 +80,13 @@ _H_CUTOFF = 1e-20
 _H_CUTOFF_LOG = -math.log(_H_CUTOFF)
 # Floor of the smoothed distance power, so log(D̄_s) stays finite on repeated inputs.
 _DIST_FLOOR = 1e-300
+# How many of the first inputs calibrate the literal rule's ε₀ (see literal_reference_bracket).
+_CALIBRATION_INPUTS = 5000
+
+Control = Literal["none", "literal", "smoothed"]
+CONTROLS: tuple[str, ...] = get_args(Control)
+# The kernel's integer codes of the rules.
+_MODE = {"none": 0, "smoothed": 1, "literal": 2}
 
 
 class _ProgressLike(Protocol):
@@ -82,28 +105,32 @@ def _train_kernel(
     lambda_final: float,
     eps_initial: float,
     eps_final: float,
+    mode: int,
     m: float,
     d_eff: float,
     eps_max: float,
     smoothing: float,
+    log_eps0_scale: float,
     last_win: np.ndarray,
     wins: np.ndarray,
     mean_dt: np.ndarray,
     mean_dist: np.ndarray,
     log_p: np.ndarray,
-) -> int:
-    """Train ``W`` in place on steps ``t_start … t_stop−1``; return how many steps were capped.
+) -> tuple[int, float]:
+    """Train ``W`` in place on steps ``t_start … t_stop−1``.
 
-    The per-neuron arrays carry the control state between calls, so training in segments
-    gives the same result as training in one call.
+    Returns how many steps were capped and the sum over the steps of log(ε_s(t) / ε(t)).
+    ``mode`` is 0 (no control), 1 (smoothed) or 2 (literal); ``log_eps0_scale`` is
+    log(ε₀(t) / ε(t)) of the literal rule.  The per-neuron arrays carry the control state
+    between calls, so training in segments gives the same result as training in one call.
     """
     n_units, dim = W.shape
-    control = m != 0.0
     half_d = 0.5 * d_eff
     log_eps_max = math.log(eps_max)
     dist2 = np.empty(n_units)
     order = np.empty(n_units, dtype=np.int64)
     capped = 0
+    sum_log_ratio = 0.0
     for t in range(t_start, t_stop):
         v = X[sample_idx[t]]
         frac = t / t_last
@@ -120,12 +147,20 @@ def _train_kernel(
         s = order[0]
 
         rate = eps_t
-        if control:
+        if mode == 1:
             rate, was_capped = _local_rate(
                 s, t, dist2[s], eps_t, m, half_d, log_eps_max, smoothing,
                 last_win, wins, mean_dt, mean_dist, log_p,
             )
             capped += was_capped
+        elif mode == 2:
+            rate, was_capped = _literal_rate(
+                s, t, dist2[s], eps_t, m, half_d, log_eps_max, log_eps0_scale, last_win,
+            )
+            capped += was_capped
+        if mode != 0:
+            # Floored so that a rate that underflows (m < 0) keeps the sum finite.
+            sum_log_ratio += math.log(max(rate, _DIST_FLOOR)) - math.log(eps_t)
 
         q = math.exp(-1.0 / lam)
         h = 1.0
@@ -137,7 +172,7 @@ def _train_kernel(
             h *= q
             if h < _H_CUTOFF:
                 break
-    return capped
+    return capped, sum_log_ratio
 
 
 @njit(cache=True)
@@ -200,6 +235,31 @@ def _local_rate(
             total += log_p[i]
             count += 1
     log_rate = math.log(eps_t) + m * (log_p[s] - total / count)
+    if log_rate >= log_eps_max:
+        return math.exp(log_eps_max), 1
+    return math.exp(log_rate), 0
+
+
+@njit(cache=True)
+def _literal_rate(
+    s: int,
+    t: int,
+    dist2_s: float,
+    eps_t: float,
+    m: float,
+    half_d: float,
+    log_eps_max: float,
+    log_eps0_scale: float,
+    last_win: np.ndarray,
+) -> tuple[float, int]:
+    """Eq. 4.9 with one sample: winner ``s``'s rate from its Δt_s and ‖v − w_s‖ (1 if capped).
+
+    In the log domain, so that no bracket overflows: log ε_s = log ε₀(t) + m · log(1/Δt_s ·
+    1/‖v − w_s‖^d_eff).  An input on the prototype (distance 0) is floored at 1e-300.
+    """
+    log_bracket = -math.log(t - last_win[s]) - half_d * math.log(max(dist2_s, _DIST_FLOOR))
+    last_win[s] = t
+    log_rate = math.log(eps_t) + log_eps0_scale + m * log_bracket
     if log_rate >= log_eps_max:
         return math.exp(log_eps_max), 1
     return math.exp(log_rate), 0
@@ -275,16 +335,22 @@ class NeuralGas:
     ----------
     n_units : number of prototypes N.
     steps : number of online training steps T (one input each).
-    m : magnification control exponent (m > −1); 0 is the plain NG.  α' = d/(d+2)·(m+1), so
-        m = 2/d aims at α' = 1 (maximal winner entropy).
-    d_eff : effective (intrinsic) dimension used in the density estimate; required if m ≠ 0.
+    control : the magnification control rule: ``"none"`` (plain NG), ``"literal"`` (eq. 4.9
+        with one sample of Δt_s and ‖v − w_s‖) or ``"smoothed"`` (per-neuron moving averages,
+        relative to their geometric mean); see the module docstring.
+    m : magnification control exponent (m > −1); must be 0 with ``control="none"``.
+        α' = d/(d+2)·(m+1), so m = 2/d aims at α' = 1 (maximal winner entropy).
+    d_eff : effective (intrinsic) dimension used in the density estimate; required with a
+        control rule.
     eps_max : upper bound of the controlled local learning rate, in (0, 1].
     lambda_initial, lambda_final : neighbourhood range schedule (> 0).
     eps_initial, eps_final : learning-rate schedule, in (0, 1].
     entropy_checkpoints : how many times (evenly spaced, the last at the end) the winner
         entropy on the evaluation data is recorded in ``entropy_trace_``; 0 for none.
     random_state : seed (or ``numpy.random.Generator``) for initialisation and input order.
-    smoothing : per-win weight β of the per-neuron moving averages of the control, in (0, 1].
+    smoothing : per-win weight β of the ``smoothed`` rule's moving averages, in (0, 1].
+    eps0 : the ``literal`` rule's ε₀(t) relative to its calibrated value ε(t) / B₀^m (> 0);
+        1 makes the median local rate of the initial code book equal ε(t).
 
     Attributes
     ----------
@@ -292,6 +358,8 @@ class NeuralGas:
     winner_counts_ : (n_units,) int array of wins on ``X_eval`` (or ``X``) after training.
     entropy_trace_ : (k, 2) array of (training step, winner entropy in nats).
     capped_fraction_ : fraction of steps whose local rate hit ``eps_max`` (0 without control).
+    rate_ratio_ : geometric mean over the steps of ε_s(t) / ε(t) (1 without control).
+    eps0_scale_ : ε₀(t) / ε(t) of the ``literal`` rule (NaN for the other rules).
     log_density_ : (n_units,) the control's final log density estimate relative to its mean
         over the neurons (NaN for neurons without an estimate, all NaN without control).
     n_features_in_ : input dimension d.
@@ -301,6 +369,7 @@ class NeuralGas:
         self,
         n_units: int = 30,
         steps: int = 100_000,
+        control: Control = "none",
         m: float = 0.0,
         d_eff: float | None = None,
         eps_max: float = 0.9,
@@ -311,9 +380,11 @@ class NeuralGas:
         entropy_checkpoints: int = 0,
         random_state: int | np.random.Generator | None = None,
         smoothing: float = 0.05,
+        eps0: float = 1.0,
     ) -> None:
         self.n_units = n_units
         self.steps = steps
+        self.control = control
         self.m = m
         self.d_eff = d_eff
         self.eps_max = eps_max
@@ -324,6 +395,7 @@ class NeuralGas:
         self.entropy_checkpoints = entropy_checkpoints
         self.random_state = random_state
         self.smoothing = smoothing
+        self.eps0 = eps0
 
     # -- validation -------------------------------------------------------------------------
 
@@ -336,17 +408,27 @@ class NeuralGas:
             raise ValueError(
                 f"entropy_checkpoints must be an integer >= 0, got {self.entropy_checkpoints!r}"
             )
+        if self.control not in CONTROLS:
+            raise ValueError(f"control must be one of {', '.join(CONTROLS)}, got {self.control!r}")
         if not (math.isfinite(self.m) and self.m > -1.0):
             raise ValueError(
                 f"m must be finite and > -1 (m <= -1 inverts the control), got {self.m!r}"
             )
-        if self.m != 0.0 and (
+        if self.control == "none" and self.m != 0.0:
+            raise ValueError(
+                f"m = {self.m!r} needs a control rule (control='literal' or 'smoothed'); "
+                "with control='none' m must be 0"
+            )
+        if self.control != "none" and (
             self.d_eff is None or not math.isfinite(self.d_eff) or self.d_eff <= 0
         ):
             raise ValueError(
-                f"d_eff must be a finite number > 0 when m != 0 (it is the exponent of the "
-                f"receptive-field density estimate), got {self.d_eff!r}"
+                f"d_eff must be a finite number > 0 with control={self.control!r} (it is the "
+                f"exponent of the receptive-field density estimate), got {self.d_eff!r}"
             )
+        if not (isinstance(self.eps0, int | float) and math.isfinite(self.eps0)
+                and self.eps0 > 0.0):
+            raise ValueError(f"eps0 must be a finite number > 0 (a rate factor), got {self.eps0!r}")
         for name in ("eps_initial", "eps_final", "eps_max", "smoothing"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and 0.0 < value <= 1.0):
@@ -395,17 +477,27 @@ class NeuralGas:
         t_last = float(max(self.steps - 1, 1))
         m = float(self.m)
         d_eff = float(self.d_eff) if self.d_eff is not None else 0.0
+        log_eps0_scale = np.nan
+        if self.control == "literal":
+            # A unit's first interval counts from step −N (see the module docstring).
+            state.last_win[:] = -self.n_units
+            log_b0 = literal_reference_bracket(X[sample_idx[:_CALIBRATION_INPUTS]], W, d_eff)
+            log_eps0_scale = math.log(self.eps0) - m * log_b0
 
         trace = []
         capped = 0
+        sum_log_ratio = 0.0
         for t0, t1, record in _segments(self.steps, self.entropy_checkpoints):
-            capped += _train_kernel(
+            seg_capped, seg_log_ratio = _train_kernel(
                 X, sample_idx, W, t0, t1, t_last,
                 float(self.lambda_initial), float(self.lambda_final),
                 float(self.eps_initial), float(self.eps_final),
-                m, d_eff, float(self.eps_max), float(self.smoothing),
+                _MODE[self.control], m, d_eff, float(self.eps_max), float(self.smoothing),
+                0.0 if np.isnan(log_eps0_scale) else float(log_eps0_scale),
                 state.last_win, state.wins, state.mean_dt, state.mean_dist, state.log_p,
             )
+            capped += seg_capped
+            sum_log_ratio += seg_log_ratio
             if record:
                 trace.append((t1, winner_entropy(_winners(X_eval, W), self.n_units, "labels")))
             if progress is not None:
@@ -416,6 +508,8 @@ class NeuralGas:
         self.winner_counts_ = np.bincount(_winners(X_eval, W), minlength=self.n_units)
         self.entropy_trace_ = np.array(trace, dtype=float).reshape(-1, 2)
         self.capped_fraction_ = capped / self.steps
+        self.rate_ratio_ = math.exp(sum_log_ratio / self.steps)
+        self.eps0_scale_ = math.exp(log_eps0_scale)
         self.log_density_ = state.relative_log_density()
         return self
 
@@ -463,6 +557,24 @@ class _ControlState:
         if known.any():
             out[known] = self.log_p[known] - self.log_p[known].mean()
         return out
+
+
+def literal_reference_bracket(inputs: np.ndarray, prototypes: np.ndarray, d_eff: float) -> float:
+    """log B₀: the median of log(1/Δt · 1/‖v − w_s‖^d_eff) with Δt = N, over ``inputs``.
+
+    ``w_s`` is each input's nearest prototype.  This sets the literal rule's scale ε₀(t) =
+    eps0 · ε(t) / B₀^m, so that the median local rate of ``prototypes`` is eps0 · ε(t).
+    Inputs that coincide with a prototype (the initial prototypes are data points) are left
+    out: their bracket is infinite.
+    """
+    winners = _winners(inputs, prototypes)
+    dist2 = ((inputs - prototypes[winners]) ** 2).sum(axis=1)
+    dist2 = dist2[dist2 > 0]
+    if dist2.size == 0:
+        raise ValueError("every calibration input coincides with a prototype: the literal "
+                         "rule's scale is undefined on this data")
+    n_units = prototypes.shape[0]
+    return float(np.median(-math.log(n_units) - 0.5 * d_eff * np.log(dist2)))
 
 
 def draw_indices(

@@ -71,6 +71,8 @@ GAS = Layout("trained gas", "train_gas", {
     "winner_counts": Array("int64", ("N",)),
     "entropy_trace": Array("float64", ("K", 2)),
     "m": _SCALAR_F, "d_eff": _SCALAR_F, "n_units": _SCALAR_I, "steps": _SCALAR_I,
+    "lambda_final": _SCALAR_F, "capped_fraction": _SCALAR_F, "rate_ratio": _SCALAR_F,
+    "eps0_scale": _SCALAR_F,
 })
 SENSORIMOTOR = Layout("sensorimotor architecture", "train_sensorimotor", {
     "competence": Array("float64", ("N", "A", "N")),

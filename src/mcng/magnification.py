@@ -40,6 +40,10 @@ from mcng.gas import NeuralGas, _winners
 
 RAMP_KAPPA = 2.0
 MEASUREMENT_LAMBDA_FINAL = 1.0
+# How far a measured exponent may lie from α(m+1) and still agree with the theory: the
+# finite-size bias at N = 30 (1-D, m = 2: 1.07) fits inside, a miss of the kind the literal
+# rule shows (0.55 for 1) does not.
+THEORY_TOLERANCE = 0.1
 STEPS_PER_UNIT = 20_000
 _N_SAMPLES = 50_000
 _GRID = 400
@@ -50,6 +54,7 @@ class MagnificationResult:
     """One measurement: the exponent over ``seeds`` replicates, with its spread."""
 
     dim: int
+    control: str
     m: float
     n_units: int
     steps: int
@@ -137,6 +142,7 @@ def fit_exponent(prototypes: np.ndarray, kappa: float = RAMP_KAPPA) -> tuple[flo
 def measure_magnification(
     dim: int,
     m: float,
+    control: str = "smoothed",
     n_units: int = 30,
     steps: int | None = None,
     random_state: int | Iterable[int] = 0,
@@ -146,6 +152,7 @@ def measure_magnification(
 ) -> MagnificationResult:
     """Train gases on the ramp density and measure α' (averaged over seeds if several).
 
+    ``control`` is the rule (``"literal"`` or ``"smoothed"``; ``"none"`` needs m = 0);
     ``random_state`` is a seed or an iterable of seeds (one replicate each); ``steps``
     defaults to ``STEPS_PER_UNIT · n_units``; ``gas_params`` go to :class:`NeuralGas`
     (``d_eff`` defaults to ``dim``).
@@ -166,8 +173,8 @@ def measure_magnification(
         rng = np.random.default_rng([int(seed), dim])
         X = sample_ramp(rng, _N_SAMPLES, dim, kappa)
         X_eval = sample_ramp(rng, _N_SAMPLES, dim, kappa)
-        gas = NeuralGas(n_units=n_units, steps=steps, m=m, lambda_final=lambda_final,
-                        random_state=rng, **gas_params).fit(X, X_eval)
+        gas = NeuralGas(n_units=n_units, steps=steps, control=control, m=m,
+                        lambda_final=lambda_final, random_state=rng, **gas_params).fit(X, X_eval)
         alpha, n_fit = fit_exponent(gas.prototypes_, kappa)
         alphas.append(alpha)
         fitted.append(n_fit)
@@ -175,7 +182,8 @@ def measure_magnification(
         capped.append(gas.capped_fraction_)
 
     return MagnificationResult(
-        dim=dim, m=float(m), n_units=n_units, steps=steps, lambda_final=float(lambda_final),
+        dim=dim, control=control, m=float(m), n_units=n_units, steps=steps,
+        lambda_final=float(lambda_final),
         alpha_theory=alpha_theory(dim, m),
         alpha_measured=float(np.mean(alphas)),
         alpha_std=float(np.std(alphas, ddof=1)) if len(alphas) > 1 else 0.0,
@@ -184,6 +192,21 @@ def measure_magnification(
         alpha_per_seed=tuple(alphas), capped_fraction=float(np.mean(capped)),
         units_fitted=float(np.mean(fitted)),
     )
+
+
+def theory_claimed(table: pd.DataFrame) -> pd.Series:
+    """The rows of a magnification table on which α' = α(m+1) is claimed to hold.
+
+    Every row with m = 0 (every rule is then the plain NG), and the smoothed rule at the end
+    of the schedule where the theory's stationary state holds (λ_f = MEASUREMENT_LAMBDA_FINAL).
+    Not the smoothed rule at small λ_f (the control fades as λ → 0) nor the literal rule with
+    m ≠ 0, whose single-sample bracket has no finite mean for d_eff ≤ 2 (E[1/‖v − w‖²]
+    diverges), so that the cap ε_max, not eq. 4.7, sets what it reaches.
+    """
+    plain = table["m"] == 0.0
+    smoothed = (table["control"] == "smoothed") & np.isclose(table["lambda_final"],
+                                                              MEASUREMENT_LAMBDA_FINAL)
+    return plain | smoothed
 
 
 def magnification_table(

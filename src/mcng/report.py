@@ -23,6 +23,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
+from mcng.magnification import THEORY_TOLERANCE
 from mcng.sweep import sweep_answer
 
 PACKAGES = ("numpy", "scipy", "pymunk", "opencv-python-headless", "pandas", "matplotlib",
@@ -124,7 +125,8 @@ def entropy_claims(entropy: pd.DataFrame) -> list[Claim]:
                    f" against {row.compared_with}")
         claims.append(Claim(
             claim=(f"Magnification control raises the winner entropy ({row.net_controlled}, "
-                   f"{row.n_units} neurons, {row.steps} steps){ng_text}; paper: "
+                   f"{row.control} rule, {row.n_units} neurons, {row.steps} steps){ng_text}; "
+                   "paper: "
                    f"{_fmt(row.paper_entropy_controlled)} vs NG {_fmt(row.paper_entropy_ng)}, "
                    f"H_max {_fmt(row.h_max)}."),
             verdict=verdict,
@@ -137,23 +139,20 @@ def entropy_claims(entropy: pd.DataFrame) -> list[Claim]:
     return claims
 
 
-# How far a measured exponent may lie from α(m+1) and still support the theory: the width of
-# the acceptance bands the unit tests use for α' = 1 (0.9-1.1).
-MAGNIFICATION_TOLERANCE = 0.1
-
-
 def magnification_claims(magnification: pd.DataFrame) -> list[Claim]:
-    """The theory's claim α' = α(m + 1), checked case by case (±MAGNIFICATION_TOLERANCE)."""
+    """The theory's claim α' = α(m + 1), case by case and rule by rule (±THEORY_TOLERANCE)."""
     claims = []
     for row in magnification.itertuples(index=False):
         error = abs(row.alpha_measured - row.alpha_theory)
-        verdict = "supported" if error <= MAGNIFICATION_TOLERANCE else "not supported"
+        verdict = "supported" if error <= THEORY_TOLERANCE else "not supported"
         claims.append(Claim(
-            claim=f"Magnification exponent α' = α(m+1) in {row.dim}-D with m = {row.m:g}",
+            claim=(f"Magnification exponent α' = α(m+1) in {row.dim}-D with m = {row.m:g}, "
+                   f"{row.control} rule, λ_f = {row.lambda_final:g}"),
             verdict=verdict,
             evidence=(f"measured {_fmt(row.alpha_measured, 3)}, theory "
                       f"{_fmt(row.alpha_theory, 3)}; entropy {_fmt(row.entropy, 4)} of "
-                      f"{_fmt(row.entropy_max, 4)}"),
+                      f"{_fmt(row.entropy_max, 4)}; {_fmt(100 * row.capped_fraction, 2)} % of "
+                      "steps at the cap"),
         ))
     return claims
 
@@ -288,13 +287,18 @@ def table1_html(entropy: pd.DataFrame) -> str:
     rows = "".join(
         f"<tr><td>{row.n_units}</td><td>{row.steps}</td>"
         + cell(row.entropy_ng_mean, row.entropy_ng_sd, row.paper_entropy_ng)
+        + f"<td>{html.escape(row.net_controlled)}</td><td>{html.escape(row.control)}</td>"
+        f"<td>{row.lambda_final:g}</td>"
         + cell(row.entropy_controlled_mean, row.entropy_controlled_sd,
                row.paper_entropy_controlled)
-        + f"<td>{_fmt(row.h_max)}</td><td>{row.seeds_controlled_above} / {row.n_seeds}</td></tr>"
+        + f"<td>{_fmt(100 * row.capped_fraction_mean, 2)}</td>"
+        f"<td>{_fmt(row.h_max)}</td><td>{row.seeds_controlled_above} / {row.n_seeds}</td></tr>"
         for row in entropy.itertuples(index=False))
     return ('<div class="table-wrap"><table class="table1"><thead>'
             '<tr><th rowspan="2">N</th><th rowspan="2">training steps</th>'
-            '<th colspan="2">entropy, usual NG</th><th colspan="2">entropy, controlled NG</th>'
+            '<th colspan="2">entropy, usual NG</th><th rowspan="2">net</th>'
+            '<th rowspan="2">control rule</th><th rowspan="2">λ_f</th>'
+            '<th colspan="2">entropy, controlled NG</th><th rowspan="2">capped steps (%)</th>'
             '<th rowspan="2">H_max = ln N</th><th rowspan="2">seeds controlled &gt; NG</th></tr>'
             "<tr><th>ours</th><th>paper</th><th>ours</th><th>paper</th></tr></thead>"
             f"<tbody>{rows}</tbody></table></div>")
@@ -338,8 +342,11 @@ def render_report(inputs: ReportInputs) -> str:
         "<p>Entropy H = −Σ p<sub>i</sub> ln p<sub>i</sub> (nats) of the winner distribution, "
         "with p<sub>i</sub> the relative winner counts of each trained net on <strong>all "
         "sensory vectors of its seed's random walk</strong> (the set it was trained on). "
-        f"Means and standard deviations over {n_seeds} seed(s); H_max = ln N; the paper's "
-        "values beside ours.</p>",
+        f"Means and standard deviations over {n_seeds} seed(s); H_max = ln N. The paper's "
+        "values stand beside the nets that run the paper's rule (<em>literal</em>: eq. 4.9 with "
+        "one sample of Δt<sub>s</sub> and ‖v − w<sub>s</sub>‖); the <em>smoothed</em> rule is "
+        "ours, beside it on the same data. NG is the plain gas of the same size; every net's "
+        "λ_f is in the per-seed table.</p>",
         table1_html(entropy),
         "<h3>All columns</h3>",
         csv_table_html(t["entropy"], "reports/tables/entropy.csv"),

@@ -22,15 +22,18 @@ def counts_entropy(winner_counts: np.ndarray) -> float:
     return float(-(p * np.log(p)).sum())
 
 
-ENTROPY_BY_SEED_COLUMNS = ["seed", "net", "n_units", "steps", "magnification_control", "m",
-                           "d_gp", "entropy", "h_max"]
+ENTROPY_BY_SEED_COLUMNS = ["seed", "net", "n_units", "steps", "control", "lambda_final", "m",
+                           "d_gp", "entropy", "h_max", "capped_fraction", "rate_ratio"]
+# The paper's values stand beside the nets that run the paper's rule.
+PAPER_RULE = "literal"
 
 
 def entropy_by_seed(records: Iterable[Mapping[str, Any]]) -> pd.DataFrame:
     """One row per seed and net.
 
-    Each record holds ``seed``, ``net``, ``magnification_control`` and the arrays of the net's
-    ``gas_{net}.npz`` (``winner_counts``, ``m``, ``d_eff``, ``n_units``, ``steps``).
+    Each record holds ``seed``, ``net`` and the arrays of the net's ``gas_{net}.npz``
+    (``winner_counts``, ``control``, ``m``, ``d_eff``, ``n_units``, ``steps``,
+    ``lambda_final``, ``capped_fraction``, ``rate_ratio``).
     """
     rows = []
     for record in records:
@@ -40,11 +43,14 @@ def entropy_by_seed(records: Iterable[Mapping[str, Any]]) -> pd.DataFrame:
             "net": str(record["net"]),
             "n_units": n_units,
             "steps": int(record["steps"]),
-            "magnification_control": bool(record["magnification_control"]),
+            "control": str(record["control"]),
+            "lambda_final": float(record["lambda_final"]),
             "m": float(record["m"]),
             "d_gp": float(record["d_eff"]),
             "entropy": counts_entropy(record["winner_counts"]),
             "h_max": float(np.log(n_units)),
+            "capped_fraction": float(record["capped_fraction"]),
+            "rate_ratio": float(record["rate_ratio"]),
         })
     frame = pd.DataFrame(rows, columns=ENTROPY_BY_SEED_COLUMNS)
     return frame.sort_values(["net", "seed"], kind="stable").reset_index(drop=True)
@@ -75,13 +81,15 @@ def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
 
     Columns: neurons and steps; the plain net of equal neurons and steps and its entropy (mean
     and sd over seeds; empty, as in the paper, when no plain net has these steps); the
-    controlled net's entropy (mean, sd, min, max); H_max = ln N; the paper's values for the same
-    neurons and steps; and, against the plain net of equal size with the nearest steps
-    (``compared_with``), the number of seeds in which the controlled entropy is the higher.
+    controlled net's rule, final neighbourhood range and entropy (mean, sd, min, max); H_max =
+    ln N; the paper's values for the same neurons and steps, on the rows of the paper's rule
+    only; the mean fraction of capped steps; and, against the plain net of equal size with the
+    nearest steps (``compared_with``), the number of seeds in which the controlled entropy is
+    the higher.
     """
     rows = []
-    controlled = by_seed[by_seed["magnification_control"]]
-    plain = by_seed[~by_seed["magnification_control"]]
+    controlled = by_seed[by_seed["control"] != "none"]
+    plain = by_seed[by_seed["control"] == "none"]
     for (net, n_units, steps), group in controlled.groupby(["net", "n_units", "steps"],
                                                            sort=False):
         partner_net = _plain_partner(plain, n_units, steps)
@@ -89,6 +97,7 @@ def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
         same_steps = partner[partner["steps"] == steps]
         ng = _summary(same_steps) if len(same_steps) else {}
         mc = _summary(group)
+        paper_rule = group["control"].iloc[0] == PAPER_RULE
         paired = group.merge(partner, on="seed", suffixes=("_mc", "_ng"))
         rows.append({
             "n_units": n_units,
@@ -97,6 +106,8 @@ def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
             "entropy_ng_mean": ng.get("mean", np.nan),
             "entropy_ng_sd": ng.get("sd", np.nan),
             "net_controlled": net,
+            "control": group["control"].iloc[0],
+            "lambda_final": group["lambda_final"].iloc[0],
             "m_mean": group["m"].mean(),
             "entropy_controlled_mean": mc["mean"],
             "entropy_controlled_sd": mc["sd"],
@@ -104,8 +115,10 @@ def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
             "entropy_controlled_max": mc["max"],
             "h_max": float(np.log(n_units)),
             "paper_entropy_ng": _paper_value(paper, n_units, steps, "entropy_ng"),
-            "paper_entropy_controlled": _paper_value(paper, n_units, steps,
-                                                     "entropy_controlled"),
+            "paper_entropy_controlled": (_paper_value(paper, n_units, steps,
+                                                      "entropy_controlled")
+                                         if paper_rule else np.nan),
+            "capped_fraction_mean": group["capped_fraction"].mean(),
             "n_seeds": len(group),
             "compared_with": partner_net,
             "seeds_controlled_above": int((paired["entropy_mc"] > paired["entropy_ng"]).sum()),

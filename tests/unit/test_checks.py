@@ -13,7 +13,7 @@ def write(tmp_path, frame, name="entropy_by_seed"):
 
 def schema_file(tmp_path):
     schema = {"tables": {"entropy_by_seed": {"columns": {
-        "seed": "int", "net": "str", "n_units": "int", "magnification_control": "bool",
+        "seed": "int", "net": "str", "n_units": "int", "paper_rule": "bool",
         "entropy": "float", "h_max": "float", "d_gp": "float?"}}}}
     path = tmp_path / "schema.yaml"
     path.write_text(yaml.safe_dump(schema))
@@ -22,7 +22,7 @@ def schema_file(tmp_path):
 
 def good_frame():
     return pd.DataFrame({"seed": [0, 1], "net": ["ng", "mc"], "n_units": [30, 30],
-                         "magnification_control": [False, True], "entropy": [3.0, 3.3],
+                         "paper_rule": [False, True], "entropy": [3.0, 3.3],
                          "h_max": [np.log(30)] * 2, "d_gp": [np.nan, 4.2]})
 
 
@@ -34,13 +34,13 @@ def test_good_table_passes(tmp_path):
 def test_structural_problems_are_found(tmp_path):
     frame = good_frame().drop(columns="h_max").assign(extra=1)
     frame["seed"] = [0.5, 1.0]
-    frame["magnification_control"] = ["no", "yes"]
+    frame["paper_rule"] = ["no", "yes"]
     write(tmp_path, frame)
     problems = "\n".join(table_problems(tmp_path, schema_file(tmp_path)))
     assert "missing columns ['h_max']" in problems
     assert "undeclared columns ['extra']" in problems
     assert "entropy_by_seed.seed: not int" in problems
-    assert "entropy_by_seed.magnification_control: not bool" in problems
+    assert "entropy_by_seed.paper_rule: not bool" in problems
 
 
 def test_missing_table_and_empty_values(tmp_path):
@@ -110,3 +110,48 @@ def test_the_verdict_vocabulary_is_the_reports():
     from mcng.behaviour import VERDICTS
 
     assert VERDICTS == ("supported", "not supported", "not decidable at this sample size")
+
+
+def magnification_frame(alpha_smoothed_1d_m2):
+    """A magnification table: smoothed and literal rows at both ends of the schedule."""
+    rows = []
+    for control in ("smoothed", "literal"):
+        for lambda_final in (0.01, 1.0):
+            for m, theory in ((0.0, 1 / 3), (2.0, 1.0)):
+                measured = theory if m == 0.0 else 0.5  # the literal rule's kind of miss
+                rows.append({"dim": 1, "control": control, "m": m, "lambda_final": lambda_final,
+                             "alpha_theory": theory, "alpha_measured": measured})
+    frame = pd.DataFrame(rows)
+    claimed = ((frame["control"] == "smoothed") & (frame["lambda_final"] == 1.0)
+               & (frame["m"] == 2.0))
+    frame.loc[claimed, "alpha_measured"] = alpha_smoothed_1d_m2
+    return frame
+
+
+def test_magnification_check_passes_where_the_theory_holds():
+    lines = result_checks({"magnification": magnification_frame(1.07)})
+    # m = 0 under both rules and both ends, and the smoothed rule at lambda_f = 1: 5 rows.
+    assert len(lines) == 5 and all(line.startswith("PASS") for line in lines), lines
+    # The literal rule's and the faded smoothed rule's misses are reported, not failed.
+    assert not any("literal rule, lambda_f = 1, 1-D, m = 2" in line for line in lines)
+
+
+def test_magnification_check_fails_a_miss_of_065():
+    lines = result_checks({"magnification": magnification_frame(1.0 - 0.65)})
+    failed = [line for line in lines if line.startswith("FAIL")]
+    assert len(failed) == 1 and "smoothed rule, lambda_f = 1, 1-D, m = 2" in failed[0]
+
+
+def test_strict_mode_fails_on_a_magnification_miss(tmp_path):
+    from mcng.checks import main
+
+    frame = magnification_frame(0.35).assign(n_units=30, steps=1000, alpha_std=0.0,
+                                             entropy=3.0, entropy_max=np.log(30), replicates=1,
+                                             capped_fraction=0.0, units_fitted=26.0)
+    write(tmp_path, frame, "magnification")
+    schema = yaml.safe_load(open("workflow/schemas/tables.yaml", encoding="utf-8"))
+    only = {"tables": {"magnification": schema["tables"]["magnification"]}}
+    (tmp_path / "schema.yaml").write_text(yaml.safe_dump(only))
+    args = [str(tmp_path), str(tmp_path / "schema.yaml")]
+    assert main(args) == 0
+    assert main([*args, "--strict"]) == 1

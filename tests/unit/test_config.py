@@ -69,3 +69,26 @@ def test_net_settings_override_shared_gas_settings(config):
     assert net_settings(config, "ng")["eps_max"] == config["gas"]["eps_max"]
     with pytest.raises(ConfigError, match=r"nets\.nope"):
         net_settings(config, "nope")
+
+
+def test_a_rule_setting_reaches_only_that_rules_nets(config):
+    """gas.eps0 is the literal rule's: the other nets do not get it (nor rerun on its edit)."""
+    assert net_settings(config, "mcng1")["eps0"] == config["gas"]["eps0"]
+    for net in ("ng", "mcng1_smoothed"):
+        assert "eps0" not in net_settings(config, net)
+    assert net_settings(config, "mcng2_smoothed")["lambda_final"] == 1.0
+    assert net_settings(config, "mcng2")["lambda_final"] == config["gas"]["lambda_final"]
+
+
+def test_build_gas_takes_m_and_d_eff_from_the_dimension(config):
+    from mcng.nets import build_gas, needs_dimension
+
+    ng = build_gas(net_settings(config, "ng"), None, 0)
+    assert ng.control == "none" and ng.m == 0.0 and ng.d_eff is None
+    assert not needs_dimension(net_settings(config, "ng"))
+    literal = build_gas(net_settings(config, "mcng1"), 4.0, 0)
+    assert literal.control == "literal" and literal.m == 0.5 and literal.d_eff == 4.0
+    explicit = build_gas({**net_settings(config, "mcng1_smoothed"), "m": 1.5}, 4.0, 0)
+    assert explicit.control == "smoothed" and explicit.m == 1.5
+    with pytest.raises(ValueError, match="d_GP"):
+        build_gas(net_settings(config, "mcng2"), None, 0)

@@ -30,8 +30,9 @@ def test_kernel_matches_numpy_reference(m, d_eff, dataset, robot):
         "robot": robot[:2000],
     }[dataset]
     steps, n_units, seed = 4000, 12, 11
-    gas = NeuralGas(n_units=n_units, steps=steps, m=m, d_eff=d_eff, random_state=seed,
-                    **SCHEDULE).fit(X)
+    control = "smoothed" if m else "none"
+    gas = NeuralGas(n_units=n_units, steps=steps, control=control, m=m, d_eff=d_eff,
+                    random_state=seed, **SCHEDULE).fit(X)
     init_idx, sample_idx = draw_indices(len(X), n_units, steps, seed)
     ref = train_reference(X, init_idx, sample_idx, m=m, d_eff=d_eff or 1.0, **SCHEDULE)
     np.testing.assert_allclose(gas.prototypes_, ref, rtol=0, atol=1e-9)
@@ -40,7 +41,7 @@ def test_kernel_matches_numpy_reference(m, d_eff, dataset, robot):
 
 
 def test_same_seed_same_result_and_seeds_differ(robot):
-    params = {"n_units": 10, "steps": 3000, "m": 0.5, "d_eff": 3.0}
+    params = {"n_units": 10, "steps": 3000, "control": "smoothed", "m": 0.5, "d_eff": 3.0}
     a = NeuralGas(random_state=3, **params).fit(robot).prototypes_
     b = NeuralGas(random_state=3, **params).fit(robot).prototypes_
     c = NeuralGas(random_state=4, **params).fit(robot).prototypes_
@@ -49,7 +50,8 @@ def test_same_seed_same_result_and_seeds_differ(robot):
 
 
 def test_checkpoints_do_not_change_training(robot):
-    params = {"n_units": 10, "steps": 5000, "m": 1.0, "d_eff": 2.0, "random_state": 1}
+    params = {"n_units": 10, "steps": 5000, "control": "literal", "m": 1.0, "d_eff": 2.0,
+              "random_state": 1}
     plain = NeuralGas(**params).fit(robot)
     traced = NeuralGas(entropy_checkpoints=7, **params).fit(robot)
     np.testing.assert_array_equal(plain.prototypes_, traced.prototypes_)
@@ -61,9 +63,11 @@ def test_checkpoints_do_not_change_training(robot):
 
 
 # The extremes are those the config schema allows: m in (-1, 10].
+@pytest.mark.parametrize("control", ["smoothed", "literal"])
 @pytest.mark.parametrize("m", [-0.99, -0.5, 0.0, 0.5, 1.0, 2.0, 4.0, 10.0])
-def test_no_divergence_on_robot_like_data(m, robot):
-    gas = NeuralGas(n_units=30, steps=30_000, m=m, d_eff=3.0, random_state=0).fit(robot)
+def test_no_divergence_on_robot_like_data(m, control, robot):
+    gas = NeuralGas(n_units=30, steps=30_000, control=control, m=m, d_eff=3.0,
+                    random_state=0).fit(robot)
     W = gas.prototypes_
     assert np.all(np.isfinite(W))
     # Every update is a convex step towards an input, so prototypes stay in the data's box.
@@ -71,13 +75,43 @@ def test_no_divergence_on_robot_like_data(m, robot):
     assert np.all(W >= lo - 1e-9) and np.all(W <= hi + 1e-9)
     assert np.isfinite(gas.winner_entropy(robot))
     assert 0.0 <= gas.capped_fraction_ <= 1.0
+    assert np.isfinite(gas.rate_ratio_) and gas.rate_ratio_ >= 0.0
 
 
 def test_control_raises_entropy_on_inhomogeneous_data(robot):
     common = {"n_units": 30, "steps": 60_000, "random_state": 0}
     plain = NeuralGas(m=0.0, **common).fit(robot).winner_entropy(robot)
-    controlled = NeuralGas(m=2 / 3, d_eff=3.0, **common).fit(robot).winner_entropy(robot)
-    assert controlled > plain + 0.02
+    for control in ("smoothed", "literal"):
+        controlled = NeuralGas(control=control, m=2 / 3, d_eff=3.0, **common).fit(robot)
+        assert controlled.winner_entropy(robot) > plain + 0.02, control
+
+
+def test_literal_rule_at_m0_is_plain_ng(robot):
+    """With m = 0 and eps0 = 1 the bracket drops out: ε_s(t) = ε(t), the plain gas (to the
+    rounding of exp(log ε))."""
+    common = {"n_units": 12, "steps": 4000, "random_state": 2, **SCHEDULE}
+    plain = NeuralGas(**common).fit(robot)
+    literal = NeuralGas(control="literal", m=0.0, d_eff=3.0, **common).fit(robot)
+    np.testing.assert_allclose(plain.prototypes_, literal.prototypes_, rtol=0, atol=1e-12)
+    assert literal.rate_ratio_ == pytest.approx(1.0) and literal.capped_fraction_ == 0.0
+
+
+def test_literal_rule_calibration_sets_the_median_rate(robot):
+    """eps0 scales ε₀(t) by exactly its factor; at the start the median rate is eps0 · ε(t)."""
+    from mcng.gas import literal_reference_bracket
+
+    rng = np.random.default_rng(0)
+    W = robot[rng.choice(len(robot), 30, replace=False)]
+    inputs = robot[rng.integers(0, len(robot), 5000)]
+    log_b0 = literal_reference_bracket(inputs, W, 3.0)
+    dist2 = ((inputs[:, None, :] - W[None]) ** 2).sum(axis=2).min(axis=1)
+    bracket = -math.log(30) - 1.5 * np.log(dist2[dist2 > 0])
+    assert np.mean(bracket < log_b0) == pytest.approx(0.5, abs=0.01)
+    common = {"n_units": 30, "steps": 2000, "control": "literal", "m": 0.5, "d_eff": 3.0,
+              "random_state": 0}
+    one = NeuralGas(**common).fit(robot)
+    half = NeuralGas(eps0=0.5, **common).fit(robot)
+    assert half.eps0_scale_ == pytest.approx(0.5 * one.eps0_scale_)
 
 
 def test_fit_outputs_and_predict(robot):
@@ -112,12 +146,16 @@ def test_predict_before_fit_raises():
 @pytest.mark.parametrize(
     ("params", "word"),
     [
-        ({"m": 1.0, "d_eff": 0.0}, "d_eff"),
-        ({"m": 1.0, "d_eff": -2.0}, "d_eff"),
-        ({"m": 1.0, "d_eff": None}, "d_eff"),
-        ({"m": -1.0}, "m"),
-        ({"m": -3.0}, "m"),
+        ({"control": "smoothed", "m": 1.0, "d_eff": 0.0}, "d_eff"),
+        ({"control": "literal", "m": 1.0, "d_eff": -2.0}, "d_eff"),
+        ({"control": "smoothed", "m": 1.0, "d_eff": None}, "d_eff"),
+        ({"control": "literal", "m": -1.0, "d_eff": 1.0}, "m"),
+        ({"control": "smoothed", "m": -3.0, "d_eff": 1.0}, "m"),
         ({"m": float("nan")}, "m"),
+        ({"m": 0.5, "d_eff": 1.0}, "control='none' m must be 0"),
+        ({"control": "maybe"}, "control must be one of"),
+        ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": 0.0}, "eps0"),
+        ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": -1.0}, "eps0"),
         ({"eps_initial": 0.0}, "eps_initial"),
         ({"eps_final": 1.5}, "eps_final"),
         ({"eps_max": -0.1}, "eps_max"),

@@ -57,6 +57,36 @@ def test_control_m1_2d_reaches_alpha_one():
     assert result.units_fitted >= 15
 
 
+# The literal rule (eq. 4.9 with one sample) under the schedule the default config gives the
+# paper's nets: λ_f = 0.01, ε₀ calibrated so that the median initial rate is ε(t) (eps0 = 1).
+LITERAL_DEFAULTS = {"control": "literal", "lambda_final": 0.01, "eps0": 1.0,
+                    "lambda_initial": 15.0, "eps_initial": 0.5, "eps_final": 0.005,
+                    "eps_max": 0.9}
+
+
+def test_literal_rule_m2_1d_misses_alpha_one_and_the_cap_is_why():
+    """Measured here: α' = 0.42 ± 0.09 (3 seeds), a third of the steps at the cap.
+
+    In 1-D with m = 2 the weight of a sample is 1/‖v − w_s‖², whose mean over a cell
+    diverges: the cap ε_max, not eq. 4.7, decides how far the control reaches.  The band is
+    about ±2.5 standard errors of the three-seed mean around the measured value; it excludes
+    both the theory (1) and the plain exponent (1/3).
+    """
+    result = measure_magnification(1, 2.0, n_units=30, steps=STEPS_1D, random_state=SEEDS,
+                                   **LITERAL_DEFAULTS)
+    assert 0.35 <= result.alpha_measured <= 0.6, result
+    assert 0.25 <= result.capped_fraction <= 0.4, result
+
+
+@pytest.mark.parametrize("m", [-0.99, 0.0, 1.0, 2.0, 10.0])
+def test_literal_rule_stays_finite_on_the_ramp(m):
+    """Every m the schema allows: no overflow, no NaN, a fitted exponent."""
+    result = measure_magnification(1, m, n_units=30, steps=30_000, random_state=0,
+                                   **LITERAL_DEFAULTS)
+    assert math.isfinite(result.alpha_measured) and math.isfinite(result.entropy), result
+    assert 0.0 <= result.capped_fraction <= 1.0
+
+
 def _quantile_prototypes(n: int) -> np.ndarray:
     """Prototypes at the density's quantiles: an exactly equiprobable (α' = 1) code book."""
     u = (np.arange(n) + 0.5) / n
@@ -92,7 +122,7 @@ def test_ramp_sampler_matches_density():
 def test_table_columns_and_theory():
     table = magnification_table([{"dim": 1, "m": 0.0}, {"dim": 1, "m": 1.0, "n_units": 10}],
                                 random_state=(0, 1), steps=20_000)
-    for column in ("dim", "m", "alpha_theory", "alpha_measured", "alpha_std", "entropy",
+    for column in ("dim", "control", "m", "alpha_theory", "alpha_measured", "alpha_std", "entropy",
                    "entropy_max", "replicates", "seeds"):
         assert column in table.columns
     assert table["alpha_theory"].tolist() == pytest.approx([1 / 3, 2 / 3])

@@ -9,7 +9,8 @@ from mcng.report import Claim, claims_html, csv_table_html, entropy_claims, tabl
 def entropy_frame(above):
     return pd.DataFrame([{
         "n_units": 30, "steps": 117210, "net_ng": "ng", "entropy_ng_mean": 3.2,
-        "entropy_ng_sd": 0.01, "net_controlled": "mcng1", "m_mean": 0.47,
+        "entropy_ng_sd": 0.01, "net_controlled": "mcng1", "control": "literal",
+        "lambda_final": 0.01, "capped_fraction_mean": 0.002, "m_mean": 0.47,
         "entropy_controlled_mean": 3.3, "entropy_controlled_sd": 0.02, "h_max": np.log(30),
         "paper_entropy_ng": 3.15502, "paper_entropy_controlled": 3.373282, "n_seeds": 5,
         "compared_with": "ng", "seeds_controlled_above": above}])

@@ -10,8 +10,8 @@ from mcng.sweep import sweep_answer, sweep_table
 CONFIG = {
     "gas": {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5,
             "eps_final": 0.005, "eps_max": 0.9, "entropy_checkpoints": 0},
-    "nets": {"ng": {"n_units": 30, "steps": 100, "magnification_control": False},
-             "mcng2": {"n_units": 30, "steps": 300, "magnification_control": True}},
+    "nets": {"ng": {"n_units": 30, "steps": 100, "control": "none"},
+             "mcng2": {"n_units": 30, "steps": 300, "control": "literal"}},
     "sweep": {"n_units": [10, 30, 80]},
 }
 

@@ -20,21 +20,25 @@ def test_counts_entropy():
 
 
 def record(seed, net, counts, steps, control):
-    return {"seed": seed, "net": net, "magnification_control": control,
-            "winner_counts": np.asarray(counts), "m": 0.4 if control else 0.0,
-            "d_eff": 5.0 if control else np.nan, "n_units": 30, "steps": steps}
+    controlled = control != "none"
+    return {"seed": seed, "net": net, "control": control, "lambda_final": 0.01,
+            "winner_counts": np.asarray(counts), "m": 0.4 if controlled else 0.0,
+            "d_eff": 5.0 if controlled else np.nan, "n_units": 30, "steps": steps,
+            "capped_fraction": 0.01 * seed if controlled else 0.0, "rate_ratio": 1.0}
 
 
 def test_entropy_table_pairs_controlled_nets_with_the_plain_one():
     skewed = np.r_[np.full(29, 1), 100]
     even = np.full(30, 4)
-    records = [record(s, "ng", skewed, 100, False) for s in (0, 1)]
-    records += [record(0, "mc1", even, 100, True), record(1, "mc1", skewed, 100, True)]
-    records += [record(s, "mc2", even, 300, True) for s in (0, 1)]
+    records = [record(s, "ng", skewed, 100, "none") for s in (0, 1)]
+    records += [record(0, "mc1", even, 100, "literal"), record(1, "mc1", skewed, 100, "literal")]
+    records += [record(s, "mc2", even, 300, "literal") for s in (0, 1)]
     by_seed = entropy_by_seed(records)
     assert list(by_seed["net"]) == ["mc1", "mc1", "mc2", "mc2", "ng", "ng"]
     table = entropy_table(by_seed, PAPER)
     assert list(table["net_controlled"]) == ["mc1", "mc2"]
+    assert list(table["control"]) == ["literal", "literal"]
+    assert table["capped_fraction_mean"].tolist() == pytest.approx([0.005, 0.005])
     first, second = table.iloc[0], table.iloc[1]
     assert first["net_ng"] == "ng" and second["net_ng"] == ""  # no NG with 300 steps
     assert np.isnan(second["entropy_ng_mean"])
@@ -44,3 +48,16 @@ def test_entropy_table_pairs_controlled_nets_with_the_plain_one():
     assert first["paper_entropy_ng"] == 3.1 and second["paper_entropy_controlled"] == 3.35
     assert first["entropy_controlled_max"] == pytest.approx(np.log(30))
     assert table["h_max"].eq(np.log(30)).all()
+
+
+def test_the_papers_values_stand_beside_the_papers_rule_only():
+    even = np.full(30, 4)
+    records = [record(s, "ng", even, 100, "none") for s in (0, 1)]
+    records += [record(s, net, even, 100, control) for s in (0, 1)
+                for net, control in (("mc1", "literal"), ("mc1_smoothed", "smoothed"))]
+    table = entropy_table(entropy_by_seed(records), PAPER).set_index("net_controlled")
+    assert table.loc["mc1", "paper_entropy_controlled"] == 3.3
+    assert np.isnan(table.loc["mc1_smoothed", "paper_entropy_controlled"])
+    # The plain net's paper value belongs to the NG column of every row of its size.
+    assert table.loc["mc1_smoothed", "paper_entropy_ng"] == 3.1
+    assert table.loc["mc1_smoothed", "compared_with"] == "ng"

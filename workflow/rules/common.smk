@@ -8,6 +8,7 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from snakemake.exceptions import WorkflowError
 
 from mcng.config import ConfigError, base_net, net_settings, sweep_nets, validate_config
+from mcng.nets import needs_dimension
 from mcng.sources import file_sources
 from mcng.stale_locks import claim_run
 
@@ -38,6 +39,9 @@ FIGURE_SEED = SEEDS[0]
 wildcard_constraints:
     seed=r"\d+",
     net="|".join(NETS),
+    control="literal|smoothed",
+    lambda_final=r"[0-9.e+-]+",
+    case=r"\d+",
 
 
 def code(script):
@@ -61,8 +65,7 @@ def net_params(wildcards):
 
 def dimension_input(wildcards):
     """Only controlled nets read d_GP, so the dimension stage does not rerun the plain NG."""
-    settings = net_settings(config, wildcards.net)
-    if settings["magnification_control"]:
+    if needs_dimension(net_settings(config, wildcards.net)):
         return DIMENSION.format(seed=wildcards.seed)
     return []
 
@@ -72,3 +75,11 @@ DIMENSION = "data/interim/seed{seed}/dimension.json"
 GAS = "data/interim/seed{seed}/gas_{net}.npz"
 SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
 TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
+# One case of the magnification check, under one rule and one end of the schedule.
+MAGNIFICATION_CASE = "data/interim/magnification/{control}/lambda{lambda_final}/case{case}.csv"
+MAGNIFICATION_CASES = [
+    MAGNIFICATION_CASE.format(control=control, lambda_final=lambda_final, case=case)
+    for control in config["magnification"]["controls"]
+    for lambda_final in config["magnification"]["lambda_finals"]
+    for case in range(len(config["magnification"]["cases"]))
+]

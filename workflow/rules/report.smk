@@ -1,23 +1,43 @@
 # Tables, figures and the self-contained HTML report.
 
 
+rule magnification_case:
+    input:
+        code=code("magnification_case"),
+    output:
+        MAGNIFICATION_CASE,
+    params:
+        case=lambda wildcards: config["magnification"]["cases"][int(wildcards.case)],
+        replicates=config["magnification"]["replicates"],
+        # The robot nets' schedule (the gas: section), ending at this job's lambda_final;
+        # eps0 only for the literal rule, so that editing it reruns only the literal cases.
+        gas=lambda wildcards: {
+            key: config["gas"][key]
+            for key in ("lambda_initial", "eps_initial", "eps_final", "eps_max")
+            + (("eps0",) if wildcards.control == "literal" else ())
+        },
+    log:
+        "logs/magnification_case/{control}/lambda{lambda_final}/case{case}.log",
+    benchmark:
+        "logs/benchmarks/magnification_case/{control}/lambda{lambda_final}/case{case}.tsv"
+    resources:
+        mem_mb=500,
+        runtime=30,
+    script:
+        "../scripts/magnification_case.py"
+
+
 rule magnification_check:
     input:
+        cases=MAGNIFICATION_CASES,
         code=code("magnification_check"),
     output:
         table="reports/tables/magnification.csv",
         figure="reports/figures/magnification.png",
-    params:
-        settings=config["magnification"],
-        gas={key: config["gas"][key] for key in ("lambda_initial", "lambda_final",
-                                                 "eps_initial", "eps_final", "eps_max")},
     log:
         "logs/magnification_check.log",
     benchmark:
         "logs/benchmarks/magnification_check.tsv"
-    resources:
-        mem_mb=1000,
-        runtime=30,
     script:
         "../scripts/magnification_check.py"
 
@@ -32,7 +52,7 @@ rule entropy_table:
         by_seed="reports/tables/entropy_by_seed.csv",
     params:
         seeds=SEEDS,
-        nets={net: net_settings(config, net)["magnification_control"] for net in NETS},
+        nets=NETS,
     log:
         "logs/entropy_table.log",
     benchmark:

@@ -100,6 +100,13 @@ properties:
       eps_final: {$ref: "#/$defs/rate", description: final learning rate}
       eps_max: {$ref: "#/$defs/rate", description: upper bound of the controlled learning rate}
       entropy_checkpoints: {type: integer, minimum: 0, maximum: 10000}
+      eps0:
+        description: >
+          the literal rule's epsilon_0(t) relative to its calibrated value (1: the median local
+          rate of the initial code book equals eps(t)); used by literal nets only
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
 
   nets:
     description: the clusterers; names become the {net} wildcard
@@ -109,14 +116,16 @@ properties:
     additionalProperties:
       type: object
       additionalProperties: false
-      required: [n_units, steps, magnification_control]
+      required: [n_units, steps, control]
       properties:
         <<: *gas_settings
         n_units: {type: integer, minimum: 2, maximum: 1000}
         steps: {type: integer, minimum: 1, maximum: 100000000}
-        magnification_control: {type: boolean}
+        control:
+          description: the magnification control rule (none = plain NG; literal = eq. 4.9)
+          enum: [none, literal, smoothed]
         m:
-          description: explicit control exponent; default 2 / d_GP when control is on
+          description: explicit control exponent; default 2 / d_GP (not with control none)
           type: number
           exclusiveMinimum: -1
           maximum: 10
@@ -150,9 +159,21 @@ properties:
     description: the check of the magnification theory on inputs of known density
     type: object
     additionalProperties: false
-    required: [replicates, cases]
+    required: [replicates, controls, lambda_finals, cases]
     properties:
       replicates: {type: integer, minimum: 1, maximum: 100}
+      controls:
+        description: the control rules measured; every case runs under each
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [literal, smoothed]}
+      lambda_finals:
+        description: the final neighbourhood ranges; every case runs with each
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/$defs/positive_number"}
       cases:
         type: array
         minItems: 1

@@ -10,6 +10,8 @@ tables:
       entropy_ng_mean: float?
       entropy_ng_sd: float?
       net_controlled: str
+      control: str
+      lambda_final: float
       m_mean: float
       entropy_controlled_mean: float
       entropy_controlled_sd: float?
@@ -18,6 +20,7 @@ tables:
       h_max: float
       paper_entropy_ng: float?
       paper_entropy_controlled: float?
+      capped_fraction_mean: float
       n_seeds: int
       compared_with: str?
       seeds_controlled_above: int
@@ -27,14 +30,18 @@ tables:
       net: str
       n_units: int
       steps: int
-      magnification_control: bool
+      control: str
+      lambda_final: float
       m: float
       d_gp: float?
       entropy: float
       h_max: float
+      capped_fraction: float
+      rate_ratio: float
   magnification:
     columns:
       dim: int
+      control: str
       m: float
       n_units: int
       steps: int

@@ -9,12 +9,10 @@ from mcng.io import write_csv
 from mcng.stagelog import stage_log
 from mcng.tables import entropy_by_seed, entropy_table
 
-controlled = snakemake.params.nets
-seeds_and_nets = itertools.product(snakemake.params.seeds, controlled)
+seeds_and_nets = itertools.product(snakemake.params.seeds, snakemake.params.nets)
 with stage_log(snakemake.log[0]) as log:
     records = [
-        {"seed": seed, "net": net, "magnification_control": controlled[net],
-         **load_intermediate(path, GAS)}
+        {"seed": seed, "net": net, **load_intermediate(path, GAS)}
         for (seed, net), path in zip(seeds_and_nets, snakemake.input.gases, strict=True)
     ]
     by_seed = entropy_by_seed(records)

@@ -20,7 +20,8 @@ from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-NET_LABELS = {"ng": "NG", "mcng1": "mcNG1", "mcng2": "mcNG2"}
+NET_LABELS = {"ng": "NG", "mcng1": "mcNG1", "mcng2": "mcNG2",
+              "mcng1_smoothed": "mcNG1 smoothed", "mcng2_smoothed": "mcNG2 smoothed"}
 SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
 COLLISION_COLOUR = "crimson"
 KHEPERA_DIAMETER = 0.055  # m

@@ -89,28 +89,38 @@ def figure_entropy_traces(traces: Mapping[str, np.ndarray], n_units: int) -> Fig
 
 
 def figure_magnification(table: pd.DataFrame) -> Figure:
-    """Measured α' (mean ± spread over seeds) against the theory α(m+1), one panel per
-    input dimension; rows of different N or λ_f are drawn as separate series."""
+    """Measured α' (mean ± spread over seeds) against the theory α(m+1): one row of panels
+    per input dimension, one column per control rule (side by side); rows of different λ_f,
+    N or steps are drawn as separate series."""
     dims = sorted(table["dim"].unique())
-    fig = Figure(figsize=(5.0 * len(dims), 4.0), layout="constrained")
-    axes = fig.subplots(1, len(dims), squeeze=False)[0]
-    series_keys = [k for k in ("n_units", "lambda_final", "steps") if k in table.columns]
-    for ax, dim in zip(axes, dims, strict=True):
-        rows = table[table["dim"] == dim]
+    controls = list(dict.fromkeys(table["control"])) if "control" in table else [None]
+    fig = Figure(figsize=(4.6 * len(controls), 3.6 * len(dims)), layout="constrained")
+    axes = fig.subplots(len(dims), len(controls), squeeze=False, sharey="row")
+    series_keys = [k for k in ("lambda_final", "n_units", "steps") if k in table.columns]
+    for row_axes, dim in zip(axes, dims, strict=True):
+        for ax, control in zip(row_axes, controls, strict=True):
+            rows = table[table["dim"] == dim]
+            if control is not None:
+                rows = rows[rows["control"] == control]
+            _draw_exponents(ax, rows, dim, series_keys)
+            ax.set_title(f"{dim}-D ramp density" + (f", {control} rule" if control else ""))
+    return fig
+
+
+def _draw_exponents(ax: Axes, rows: pd.DataFrame, dim: int, series_keys: list[str]) -> None:
+    if len(rows):
         m_grid = np.linspace(min(rows["m"].min(), 0.0), rows["m"].max(), 50)
         ax.plot(m_grid, dim / (dim + 2) * (m_grid + 1), color="0.3", linestyle="--",
                 label=r"theory $\alpha(m+1)$")
-        groups = rows.groupby(series_keys) if series_keys else [((), rows)]
-        for key, group in groups:
-            key = key if isinstance(key, tuple) else (key,)
-            label = ", ".join(f"{k}={v:g}" for k, v in zip(series_keys, key, strict=True))
-            spread = group["alpha_std"] if "alpha_std" in group else None
-            ax.errorbar(group["m"], group["alpha_measured"], yerr=spread, marker="o",
-                        linestyle="none", capsize=3, label=label or "measured")
-        ax.axhline(1.0, color="0.7", linewidth=0.8)
-        ax.set_title(f"{dim}-D ramp density")
-        ax.set_xlabel("control exponent $m$")
-        ax.set_ylabel(r"magnification exponent $\alpha'$")
-        ax.legend(fontsize=7)
-        ax.grid(alpha=0.3)
-    return fig
+    groups = rows.groupby(series_keys) if series_keys else [((), rows)]
+    for key, group in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        label = ", ".join(f"{k}={v:g}" for k, v in zip(series_keys, key, strict=True))
+        spread = group["alpha_std"] if "alpha_std" in group else None
+        ax.errorbar(group["m"], group["alpha_measured"], yerr=spread, marker="o",
+                    linestyle="none", capsize=3, label=label or "measured")
+    ax.axhline(1.0, color="0.7", linewidth=0.8)
+    ax.set_xlabel("control exponent $m$")
+    ax.set_ylabel(r"magnification exponent $\alpha'$")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
