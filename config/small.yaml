@@ -28,5 +28,5 @@ magnification:
   replicates: 1
   lambda_finals: [1.0]
   cases:
-    - {dim: 1, m: 0.0, n_units: 30, steps: 100000}
-    - {dim: 1, m: 2.0, n_units: 30, steps: 100000}
+    - {dim: 1, m: 0.0, n_units: 30, steps: 200000}
+    - {dim: 1, m: 2.0, n_units: 30, steps: 200000}

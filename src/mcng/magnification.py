@@ -16,15 +16,16 @@ product p(x) p(y) in 2-D — then
 Protocol, and why.  The theory describes the stationary state of the gas with an active
 neighbourhood: the local learning rate acts through the neighbourhood (eq. 4.4).  As λ → 0
 only the winner moves; a rate that is constant over a neuron's cell cannot shift its fixed
-point (the cell's centroid), so the map slowly relaxes towards the uncontrolled exponent.
-With the robot nets' schedule (λ_f = 0.01), α' for m = 2 in 1-D (N = 30, 3 seeds) is
-0.99 after 117 210 steps but 0.81 after 390 700; with λ_f = 0.5 it is ≈ 1.00 after 10⁶ steps
-and still drifts (≈ 0.95 after 3·10⁶).  At λ_f = 1 the result no longer depends on the number of
-steps; what remains is a finite-size bias that vanishes as N grows (1-D, m = 2: ≈ 1.07 at
-N = 30, ≈ 1.01 at N = 100; m = 0: 0.35 and 0.33).  The measurement therefore ends the
-schedule at λ_f = 1 (``MEASUREMENT_LAMBDA_FINAL``) and trains ``STEPS_PER_UNIT`` steps per
-unit; :func:`magnification_table` runs any other schedule for comparison (pass
-``lambda_final`` and ``steps`` in a case).
+point (the cell's centroid), so a map under the smoothed rule slowly relaxes towards the
+uncontrolled exponent.  With λ_f = 0.01, α' for m = 2 in 1-D (N = 30, 3 seeds) is 0.99 after
+117 210 steps but 0.81 after 390 700; at λ_f = 1 the result no longer depends on the number
+of steps, and what remains is a finite-size bias that vanishes as N grows (1-D, m = 2: ≈ 1.07
+at N = 30, ≈ 1.01 at N = 100; m = 0: 0.35 and 0.33).  The literal rule weights each sample by
+its own 1/‖v − w_s‖^(d·m), which does move a winner's fixed point, but for d·m = 2 in 1-D and
+2-D that weight has no finite mean over a cell, so the cap ε_max shapes the result.  Every
+case is therefore measured under both rules (``control``) and at both ends of the schedule
+(``lambda_final``); :func:`theory_claimed` names the rows on which the theory is claimed to
+hold.  Without ``steps`` a case trains ``STEPS_PER_UNIT`` steps per unit.
 """
 
 from __future__ import annotations

@@ -288,3 +288,14 @@ def test_figures_draw_one_column_per_net():
     stats_figure = figure_behaviour_stats(behaviour_table(paper_like_metrics(n=10)))
     assert len(stats_figure.axes) == 2
     plt.close(stats_figure)
+
+
+def test_five_nets_wrap_onto_a_second_row_of_three():
+    nets = ("ng", "mcng1", "mcng2", "mcng1_smoothed", "mcng2_smoothed")
+    trials_by_net = {net: {side: fake_trial(side) for side in ("left", "right")} for net in nets}
+    figure = figure_trials(trials_by_net, scenario=None)
+    titled = [ax.get_title() for ax in figure.axes if ax.get_title()]
+    assert titled == ["NG", "mcNG1", "mcNG2", "mcNG1 smoothed", "mcNG2 smoothed"]
+    assert len(figure.axes) == 12  # 2 rows of 3 nets, arena and evaluation each
+    assert sum(not ax.axison for ax in figure.axes) == 2  # the empty sixth place
+    plt.close(figure)

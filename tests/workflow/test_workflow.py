@@ -155,6 +155,14 @@ PER_NET_STAGES = ["train_gas", "train_sensorimotor", "trials"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
                 "report", "all"]
 SEEDS = (0, 1)
+LITERAL_NETS = ["mcng1", "mcng2"]
+SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
+CONTROLLED_NETS = LITERAL_NETS + SMOOTHED_NETS
+ALL_NETS = ["ng", *CONTROLLED_NETS]
+# The small config's theory check: two cases, each under both rules, at lambda_f = 1.
+MAGNIFICATION_CASES = {rule: [("magnification_case", f"control={rule}, lambda_final=1.0, "
+                                                     f"case={case}") for case in (0, 1)]
+                       for rule in ("literal", "smoothed")}
 
 
 def jobs(rule: str, nets=None, seeds=SEEDS) -> list[tuple[str, str]]:
@@ -170,15 +178,29 @@ RERUNS = {
         + [(r, "") for r in TABLE_STAGES]),
     "the dimension's radii": (
         {"dimension": {"n_radii": 30}},
-        jobs("dimension") + [j for r in PER_NET_STAGES for j in jobs(r, ["mcng1", "mcng2"])]
+        jobs("dimension") + [j for r in PER_NET_STAGES for j in jobs(r, CONTROLLED_NETS)]
         + [(r, "") for r in TABLE_STAGES]),
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
-        jobs("trials", ["mcng1", "mcng2", "ng"])
+        jobs("trials", ALL_NETS)
         + [(r, "") for r in ("behaviour_table", "behaviour_figures", "report", "all")]),
     "the magnification check": (
         {"magnification": {"replicates": 2}},
-        [("magnification_check", ""), ("report", ""), ("all", "")]),
+        MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
+        + [("magnification_check", ""), ("report", ""), ("all", "")]),
+    "the smoothed nets' schedule": (
+        {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
+        [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)]
+        + [(r, "") for r in TABLE_STAGES]),
+    "the literal nets' schedule": (
+        {"nets": {net: {"lambda_final": 0.02} for net in LITERAL_NETS}},
+        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)]
+        + [(r, "") for r in TABLE_STAGES]),
+    "the literal rule's eps0": (
+        {"gas": {"eps0": 0.5}},
+        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)]
+        + MAGNIFICATION_CASES["literal"] + [("magnification_check", "")]
+        + [(r, "") for r in TABLE_STAGES]),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
 }
 
@@ -299,7 +321,7 @@ def test_a_run_killed_hard_is_recovered_by_a_plain_rerun(small_run, tmp_path):
 def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
     planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
                            "config/sweep-neurons.yaml")
-    new_nets = [f"{net}_n{n}" for net in ("ng", "mcng1", "mcng2") for n in (10, 20, 50, 80)]
+    new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
     expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)]
     expected += [(r, "") for r in TABLE_STAGES if r not in ("gas_figures", "behaviour_figures")]
     # The figures show the paper's three nets; they rerun only because their tables change.
@@ -317,7 +339,7 @@ def test_a_sweep_run_puts_its_table_figure_and_answer_in_the_report(copy_of_smal
     assert table_problems(tables, workspace / "workflow/schemas/tables.yaml") == []
     with open(tables / "sweep.csv", encoding="utf-8", newline="") as handle:
         sweep = list(csv.reader(handle))
-    assert len(sweep) == 1 + 3 * 3  # header, three nets at three sizes
+    assert len(sweep) == 1 + 5 * 3  # header, five nets at three sizes
     parser = _TableParser()
     page = (workspace / "reports/report.html").read_text(encoding="utf-8")
     parser.feed(page)

@@ -1,8 +1,9 @@
 """Behaviour figures: the paper's Figure 3 (trials with evaluation signals) and the statistics.
 
-:func:`figure_trials` draws one column per net (NG, mcNG1, mcNG2): the arena from above with
-the robot's body as a circle at every step of the trial from the left and from the right
-start, and below it the evaluation signal of every step for both starts, collisions marked.
+:func:`figure_trials` draws one column per net (NG, mcNG1, mcNG2, then further nets on further
+rows of three): the arena from above with the robot's body as a circle at every step of the
+trial from the left and from the right start, and below it the evaluation signal of every step
+for both starts, collisions marked.
 :func:`figure_behaviour_stats` draws the collision and goal rates per net and side with their
 Wilson 95 % intervals.
 """
@@ -25,6 +26,7 @@ NET_LABELS = {"ng": "NG", "mcng1": "mcNG1", "mcng2": "mcNG2",
 SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
 COLLISION_COLOUR = "crimson"
 KHEPERA_DIAMETER = 0.055  # m
+MAX_TRIAL_COLUMNS = 3
 
 
 def _net_order(nets: Sequence[str]) -> list[str]:
@@ -47,10 +49,15 @@ def figure_trials(
     ``scenario`` None the arena is left out (the trajectories alone are drawn).
     """
     nets = _net_order(list(trials_by_net))
-    figure, axes = plt.subplots(2, len(nets), figsize=(4.2 * len(nets), 6.0), squeeze=False,
-                                gridspec_kw={"height_ratios": [2.0, 1.0]})
-    for column, net in enumerate(nets):
-        top, bottom = axes[0, column], axes[1, column]
+    # At most three nets side by side (the paper's Figure 3); more wrap onto further rows.
+    n_cols = min(len(nets), MAX_TRIAL_COLUMNS)
+    n_rows = -(-len(nets) // n_cols)
+    figure, axes = plt.subplots(2 * n_rows, n_cols, figsize=(4.2 * n_cols, 6.0 * n_rows),
+                                squeeze=False,
+                                gridspec_kw={"height_ratios": [2.0, 1.0] * n_rows})
+    for index, net in enumerate(nets):
+        row, column = divmod(index, n_cols)
+        top, bottom = axes[2 * row, column], axes[2 * row + 1, column]
         _draw_arena(top, scenario)
         for side, frame in trials_by_net[net].items():
             _draw_path(top, frame, _side_colour(side), body_diameter / 2.0)
@@ -60,6 +67,10 @@ def figure_trials(
         if column == 0:
             bottom.set_ylabel("evaluation signal")
             bottom.legend(loc="center left", fontsize="small")
+    for index in range(len(nets), n_rows * n_cols):
+        row, column = divmod(index, n_cols)
+        axes[2 * row, column].axis("off")
+        axes[2 * row + 1, column].axis("off")
     figure.tight_layout()
     return figure
 
@@ -116,7 +127,9 @@ def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
                                         rows[f"{prefix}_high"] - rate]), 0.0, None)
             ax.errorbar(np.arange(len(nets)) + offset, rate, yerr=errors, fmt="o", capsize=3,
                         color=_side_colour(side), label=f"{side} start")
-        ax.set_xticks(np.arange(len(nets)), [NET_LABELS.get(n, n) for n in nets])
+        # One word a line, so that five or more nets' labels do not overlap.
+        ax.set_xticks(np.arange(len(nets)),
+                      [NET_LABELS.get(n, n).replace(" ", "\n") for n in nets])
         ax.set_xlim(-0.5, len(nets) - 0.5)
         ax.set_ylim(-0.03, 1.03)
         ax.set_title(f"{title} (Wilson 95 % interval)")
