@@ -58,6 +58,8 @@ slurm-keep-successful-logs: true
 #   trials                1.4-2.2  223              900      5
 #   world_figures         1.5      222              900      5
 #   magnification_check   12       236              900     10
+#     (then one job for all cases; now magnification_cases, one job per control
+#     rule and lambda_f, each with the same five cases: the same figures apply)
 #
 # mem_mb = 2.5 x max_rss, rounded up to 100 MB, + 300 MB: max_rss is the
 # stage's script alone, but a SLURM job also holds two Snakemake processes
@@ -86,7 +88,8 @@ set-resources:
   train_sensorimotor:  {mem_mb: 800, runtime: 5}
   trials:              {mem_mb: 900, runtime: 5}
   world_figures:       {mem_mb: 900, runtime: 5}
-  magnification_check: {mem_mb: 900, runtime: 10}
+  magnification_cases: {mem_mb: 900, runtime: 10}
+  magnification_check: {mem_mb: 900, runtime: 5}
   entropy_table:       {mem_mb: 900, runtime: 5}
   gas_figures:         {mem_mb: 900, runtime: 5}
   behaviour_table:     {mem_mb: 900, runtime: 5}
@@ -104,6 +107,7 @@ set-threads:
   train_sensorimotor: 1
   trials: 1
   world_figures: 1
+  magnification_cases: 1
   magnification_check: 1
   entropy_table: 1
   gas_figures: 1

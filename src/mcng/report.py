@@ -363,9 +363,15 @@ def render_report(inputs: ReportInputs) -> str:
                     " the fitted scaling range is highlighted."),
         "<h2>The magnification theory, measured</h2>",
         "<p>Nets trained on 1-D and 2-D inputs of known density; the measured exponent α' of "
-        "ρ ∝ P<sup>α'</sup> against the theory α(m+1) with α = d/(d+2).</p>",
+        "ρ ∝ P<sup>α'</sup> against the theory α(m+1) with α = d/(d+2), under the paper's "
+        "literal rule and our smoothed one, each with the neighbourhood schedule ending at "
+        "every λ_f of the configuration, with the fraction of steps at the cap ε_max. The "
+        "theory is claimed (and <code>mcng.checks --strict</code> checks it, ±"
+        f"{THEORY_TOLERANCE:g}) for m = 0 under either rule and for the smoothed rule at "
+        "λ_f = 1; the other rows are measurements of where a rule stands.</p>",
         csv_table_html(t["magnification"], "reports/tables/magnification.csv"),
-        figure_html(f["magnification"], "Measured against theoretical magnification exponent."),
+        figure_html(f["magnification"], "Measured against theoretical magnification exponent, "
+                    "the control rules side by side (columns), one series per λ_f."),
         "<h2>Figure 2: the sensory representations</h2>",
         figure_html(f["prototypes"], f"The scenario and the 30 prototypes of each net (seed "
                     f"{seed}) as octagons: one triangle per receptive field, its size the "

@@ -159,9 +159,8 @@ LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
 CONTROLLED_NETS = LITERAL_NETS + SMOOTHED_NETS
 ALL_NETS = ["ng", *CONTROLLED_NETS]
-# The small config's theory check: two cases, each under both rules, at lambda_f = 1.
-MAGNIFICATION_CASES = {rule: [("magnification_case", f"control={rule}, lambda_final=1.0, "
-                                                     f"case={case}") for case in (0, 1)]
+# The small config's theory check: its cases under each rule, at lambda_f = 1.
+MAGNIFICATION_CASES = {rule: [("magnification_cases", f"control={rule}, lambda_final=1.0")]
                        for rule in ("literal", "smoothed")}
 
 

@@ -41,7 +41,6 @@ wildcard_constraints:
     net="|".join(NETS),
     control="literal|smoothed",
     lambda_final=r"[0-9.e+-]+",
-    case=r"\d+",
 
 
 def code(script):
@@ -75,11 +74,6 @@ DIMENSION = "data/interim/seed{seed}/dimension.json"
 GAS = "data/interim/seed{seed}/gas_{net}.npz"
 SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
 TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
-# One case of the magnification check, under one rule and one end of the schedule.
-MAGNIFICATION_CASE = "data/interim/magnification/{control}/lambda{lambda_final}/case{case}.csv"
-MAGNIFICATION_CASES = [
-    MAGNIFICATION_CASE.format(control=control, lambda_final=lambda_final, case=case)
-    for control in config["magnification"]["controls"]
-    for lambda_final in config["magnification"]["lambda_finals"]
-    for case in range(len(config["magnification"]["cases"]))
-]
+# The magnification check's cases under one control rule and one end of the schedule: one job
+# each, so that the rules and schedules run in parallel.
+MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"

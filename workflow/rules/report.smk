@@ -1,13 +1,13 @@
 # Tables, figures and the self-contained HTML report.
 
 
-rule magnification_case:
+rule magnification_cases:
     input:
-        code=code("magnification_case"),
+        code=code("magnification_cases"),
     output:
-        MAGNIFICATION_CASE,
+        MAGNIFICATION_CASES,
     params:
-        case=lambda wildcards: config["magnification"]["cases"][int(wildcards.case)],
+        cases=config["magnification"]["cases"],
         replicates=config["magnification"]["replicates"],
         # The robot nets' schedule (the gas: section), ending at this job's lambda_final;
         # eps0 only for the literal rule, so that editing it reruns only the literal cases.
@@ -17,19 +17,20 @@ rule magnification_case:
             + (("eps0",) if wildcards.control == "literal" else ())
         },
     log:
-        "logs/magnification_case/{control}/lambda{lambda_final}/case{case}.log",
+        "logs/magnification_cases/{control}_lambda{lambda_final}.log",
     benchmark:
-        "logs/benchmarks/magnification_case/{control}/lambda{lambda_final}/case{case}.tsv"
+        "logs/benchmarks/magnification_cases/{control}_lambda{lambda_final}.tsv"
     resources:
         mem_mb=500,
         runtime=30,
     script:
-        "../scripts/magnification_case.py"
+        "../scripts/magnification_cases.py"
 
 
 rule magnification_check:
     input:
-        cases=MAGNIFICATION_CASES,
+        cases=expand(MAGNIFICATION_CASES, control=config["magnification"]["controls"],
+                     lambda_final=config["magnification"]["lambda_finals"]),
         code=code("magnification_check"),
     output:
         table="reports/tables/magnification.csv",

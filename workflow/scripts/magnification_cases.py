@@ -1,13 +1,14 @@
-"""Stage magnification_case: α' of one case of the theory check, under one rule and λ_f."""
+"""Stage magnification_cases: α' of every case of the theory check, under one rule and λ_f."""
 
 from mcng.io import write_csv
 from mcng.magnification import magnification_table
 
 wildcards = snakemake.wildcards
 with open(snakemake.log[0], "w", encoding="utf-8") as log:
-    case = {**snakemake.params.case, "control": wildcards.control,
-            "lambda_final": float(wildcards.lambda_final)}
-    table = magnification_table([case], random_state=range(snakemake.params.replicates),
+    cases = [{**case, "control": wildcards.control,
+              "lambda_final": float(wildcards.lambda_final)}
+             for case in snakemake.params.cases]
+    table = magnification_table(cases, random_state=range(snakemake.params.replicates),
                                 **snakemake.params.gas)
     # Per-seed tuples do not fit a CSV cell; the mean and sd columns carry them.
     table = table.drop(columns=["seeds", "alpha_per_seed"])
