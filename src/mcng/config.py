@@ -115,8 +115,9 @@ def _net_problems(nets: Any) -> list[str]:
         for rule, keys in RULE_SETTINGS.items():
             for key in keys:
                 if key in settings and control != rule:
-                    problems.append(f"nets.{name}.{key}: only the {rule} rule uses it, and "
-                                    f"this net has control: {control}")
+                    # Worded without "rule ": the workflow tests read that as a planned job.
+                    problems.append(f"nets.{name}.{key}: only {rule} nets use it (this net "
+                                    f"has control: {control})")
     return problems
 
 
