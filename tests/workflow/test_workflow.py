@@ -323,7 +323,7 @@ def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
     new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
     expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)]
     expected += [(r, "") for r in TABLE_STAGES if r not in ("gas_figures", "behaviour_figures")]
-    # The figures show the paper's three nets; they rerun only because their tables change.
+    # The figures show the configured nets; they rerun only because their tables change.
     expected += [("gas_figures", ""), ("behaviour_figures", ""), ("sweep_table", "")]
     assert planned == sorted(expected)
 
