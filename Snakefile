@@ -12,6 +12,7 @@ include: "workflow/rules/dimension.smk"
 include: "workflow/rules/gas.smk"
 include: "workflow/rules/sensorimotor.smk"
 include: "workflow/rules/trials.smk"
+include: "workflow/rules/situations.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -7,7 +7,7 @@
 seeds: [0, 1, 2, 3, 4]
 
 # Arena, obstacles, start poses and goal lines (metres, radians, counterclockwise).
-scenario: data/scenarios/obstacles.yaml
+scenario: data/scenarios/paper.yaml   # the old, crowded arena: --configfile config/cramped.yaml
 
 robot:                       # Khepera I
   body_diameter: 0.055       # m
@@ -93,6 +93,12 @@ trials:
     per_side: 20
     position_std: 0.02       # m
     heading_std_deg: 5.0
+
+situations:                  # the sensory statistics of the random walks (mcng.situations)
+  near: 0.05                 # m from the robot's edge to the nearest surface: a near (critical) view
+  far: 0.10                  # m: beyond this from everything, the robot is clearly in free space
+  ahead_deg: 45.0            # a near obstacle within this angle of the heading is "ahead"
+  histogram_edges: [0.0, 0.01, 0.02, 0.05, 0.10, 0.20, 0.40]   # m; the last bin is open
 
 magnification:               # the theory check on inputs of known density (no robot data)
   replicates: 3              # seeds per case, for the spread; the schedule is gas: above

@@ -26,6 +26,9 @@ BAD_EDITS = [
     ("epsilon above 1", lambda c: c["gas"].update(eps_initial=1.5), "gas.eps_initial"),
     ("seven receptive fields", lambda c: c["camera"]["receptive_fields"].pop(),
      "camera.receptive_fields"),
+    ("no near threshold", lambda c: c["situations"].update(near=0), "situations.near"),
+    ("controlled net alone", lambda c: c["nets"].update(
+        mcng3={"n_units": 40, "steps": 10, "control": "smoothed"}), "nets.mcng3"),
     ("bad net name", lambda c: c["nets"].update({"Bad Net": c["nets"]["ng"]}), "nets"),
     # Values the schema alone accepts but a stage would refuse after minutes of work.
     ("integer-valued float n_units", lambda c: c["nets"]["ng"].update(n_units=30.0),

@@ -152,6 +152,21 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
     if "claims" in tables:
         problems += _in_unit_interval(tables["claims"], "claims", ["p_value"])
         problems += _verdict_problems(tables["claims"])
+    if "sensory" in tables:
+        frame = tables["sensory"]
+        shares = [c for c in frame.columns if c.endswith("_share") or c.startswith("share_")]
+        problems += _in_unit_interval(frame, "sensory", shares)
+        kinds = frame[[c for c in frame.columns if c.startswith("share_")]].sum(axis=1)
+        if not np.allclose(kinds, 1.0, atol=1e-6):
+            problems.append("sensory: the shares of the kinds of situation do not sum to 1")
+    if "clearance_histogram" in tables and not np.isclose(
+            tables["clearance_histogram"]["share"].sum(), 1.0, atol=1e-6):
+        problems.append("clearance_histogram.share: does not sum to 1")
+    for name in ("representation", "representation_by_seed"):
+        if name in tables:
+            problems += _in_unit_interval(tables[name], name, [
+                c for c in ("unit_share_near", "data_share_near", "p_value")
+                if c in tables[name].columns])
     if "trial_metrics" in tables:
         problems += _in_unit_interval(tables["trial_metrics"], "trial_metrics",
                                       ["turn_fraction"])

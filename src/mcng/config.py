@@ -174,7 +174,8 @@ def world_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = "."
 
 
 def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
-    """Settings that each pass the schema but cannot run together.
+    """Settings that each pass the schema but cannot run together (among them a controlled
+    net without a plain net of its size to be compared with).
 
     Needs a config that passed the schema.
     """
@@ -202,6 +203,11 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
             problems.append(f"magnification.cases[{i}].n_units: {case['n_units']} is too few in "
                             f"{case['dim']}-D; at least {MIN_UNITS[case['dim']]} are needed "
                             "to leave three interior units for the exponent's fit")
+    # The sensory statistics compare every controlled net with the plain net of its size.
+    try:
+        plain_counterparts(config)
+    except ConfigError as error:
+        problems.append(str(error))
     return problems
 
 
@@ -262,3 +268,23 @@ def net_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
     keys = GAS_SETTINGS + RULE_SETTINGS.get(nets[net]["control"], ())
     shared = {key: config["gas"][key] for key in keys if key in config["gas"]}
     return merge(shared, nets[net])
+
+
+def plain_counterparts(config: Mapping[str, Any]) -> dict[str, str | None]:
+    """Every trained net mapped to the plain (uncontrolled) net of its size it is compared
+    with; None for a plain net.  A controlled net without a plain net of its size is refused."""
+    nets = {net: net_settings(config, net) for net in sweep_nets(config)}
+    plain = {}
+    for net, settings in nets.items():
+        if settings["control"] == "none":
+            plain.setdefault(settings["n_units"], net)
+    out: dict[str, str | None] = {}
+    for net, settings in nets.items():
+        if settings["control"] == "none":
+            out[net] = None
+        elif settings["n_units"] in plain:
+            out[net] = plain[settings["n_units"]]
+        else:
+            raise ConfigError(f"nets.{net}: no plain net with n_units = {settings['n_units']} "
+                              "to compare it with")
+    return out

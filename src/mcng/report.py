@@ -70,6 +70,7 @@ class ReportInputs:
     benchmarks: Path | None = None
     repository: Path | None = None
     extra_claims: list[Claim] = field(default_factory=list)
+    scenario_description: str = ""
 
 
 def image_data_uri(path: Path) -> str:
@@ -167,6 +168,59 @@ def behaviour_claims(claims: pd.DataFrame) -> list[Claim]:
                          verdict=str(row["verdict"]),
                          evidence=f"{evidence} ({test})" if test else evidence))
     return out
+
+
+def representation_claims(representation: pd.DataFrame) -> list[Claim]:
+    """Section 6's premise: the controlled nets put more units on rare, critical views."""
+    out = []
+    for row in representation.to_dict("records"):
+        if not isinstance(row.get("reference"), str) or not row["reference"]:
+            continue
+        out.append(Claim(
+            claim=(f"The controlled net {row['net']} puts more units on rare, critical (near) "
+                   f"views than {row['reference']} (section 6: magnification control "
+                   "\"emphasizes situations with a low probability\")."),
+            verdict=str(row["verdict"]),
+            evidence=(f"units coding near views {row['observed']} (pooled over seeds; "
+                      f"difference {_fmt(row['effect'], 3)}, 95 % interval "
+                      f"{_fmt(row['effect_low'], 3)} to {_fmt(row['effect_high'], 3)}, "
+                      f"p = {_fmt(row['p_value'], 3)}); near views are "
+                      f"{_fmt(row['data_share_near'], 3)} of the frames")))
+    return out
+
+
+def world_section(inputs: ReportInputs) -> list[str]:
+    """The scenario that ran, its sensory statistics, and where each net's units sit."""
+    t, f = inputs.tables, inputs.figures
+    sensory = pd.read_csv(t["sensory"])
+    near = inputs.config.get("situations", {}).get("near", float("nan"))
+    scenario = str(inputs.config.get("scenario", ""))
+    return [
+        "<h2>The world: sensory statistics and where the units sit</h2>",
+        f"<p>Scenario <strong>{html.escape(Path(scenario).stem)}</strong> "
+        f"(<code>{html.escape(scenario)}</code>). The paper's premise: statistical clusterers "
+        "under-resolve rare but relevant situations, and magnification control emphasises "
+        "them. Clearance is the distance from the robot's edge to the nearest wall or "
+        f"obstacle; a frame is near below {_fmt(near, 3)} m. Over the seeds' random walks, "
+        f"{_fmt(sensory['near_share'].mean(), 3)} of the frames are near and "
+        f"{_fmt(sensory['far_share'].mean(), 3)} far from everything; "
+        f"{_fmt(sensory['collision_share'].mean(), 3)} of the random steps collide.</p>",
+        f"<p>{html.escape(inputs.scenario_description)}</p>" if inputs.scenario_description
+        else "",
+        figure_html(f["sensory_statistics"], "Left: share of random-walk frames per clearance "
+                    "bin (bars) and share of each net's units (all seeds) whose frames have "
+                    "their median clearance in that bin. Right: share of frames per kind of "
+                    "situation (mean over seeds)."),
+        csv_table_html(t["sensory"], "reports/tables/sensory.csv"),
+        csv_table_html(t["clearance_histogram"], "reports/tables/clearance_histogram.csv"),
+        "<p>Per net: a unit codes near views when most of the frames it wins are near; "
+        "quantisation error (mean distance to the winner) on near and on free frames; the "
+        "verdict on \"more units on rare views than the plain NG\" (Fisher's exact test on "
+        "the units pooled over seeds, one-sided).</p>",
+        csv_table_html(t["representation"], "reports/tables/representation.csv"),
+        csv_table_html(t["representation_by_seed"],
+                       "reports/tables/representation_by_seed.csv"),
+    ]
 
 
 def sweep_claim(sweep: pd.DataFrame) -> Claim:
@@ -322,6 +376,7 @@ def render_report(inputs: ReportInputs) -> str:
     claims = (entropy_claims(entropy)
               + magnification_claims(pd.read_csv(t["magnification"]))
               + behaviour_claims(pd.read_csv(t["claims"]))
+              + representation_claims(pd.read_csv(t["representation"]))
               + list(inputs.extra_claims))
     if "sweep" in t:
         claims.append(sweep_claim(pd.read_csv(t["sweep"])))
@@ -333,7 +388,9 @@ def render_report(inputs: ReportInputs) -> str:
         '<p class="caption">Villmann &amp; Heinze, <em>Application of Magnification Control '
         "for the Neural Gas Network in a Sensorimotor Architecture for Robot Navigation</em>, "
         f"replicated in simulation over {n_seeds} seed(s): {', '.join(map(str, inputs.seeds))}."
-        f" Figures for single runs show seed {seed}, as the paper shows a single run.</p>",
+        f" Figures for single runs show seed {seed}, as the paper shows a single run. World: "
+        f"scenario <strong>{html.escape(Path(str(inputs.config.get('scenario', ''))).stem)}"
+        "</strong>.</p>",
         "<h2>Summary: the paper's claims</h2>",
         "<p>Each claim with the replication's verdict. Where the replication disagrees with the"
         " paper, the verdict says so; that is a result.</p>",
@@ -376,6 +433,7 @@ def render_report(inputs: ReportInputs) -> str:
         figure_html(f["prototypes"], f"The scenario and the 30 prototypes of each net (seed "
                     f"{seed}) as octagons: one triangle per receptive field, its size the "
                     "field's size, dark = obstacle, light = free space."),
+        *world_section(inputs),
         "<h2>Figure 3: behaviour</h2>",
         figure_html(f["trials"], f"Trials from the left and the right start for each net (seed "
                     f"{seed}): positions at every step, and the evaluation signal per step "

@@ -8,7 +8,7 @@ counterclockwise, 0 along +x.  Each named start pose (``left``, ``right``) has a
 An optional ``safe_starts`` mapping holds further named poses (x, y, heading), checked like
 the starts.
 
-Scenarios are loaded from YAML (see ``data/scenarios/obstacles.yaml``) and validated on
+Scenarios are loaded from YAML (see ``data/scenarios/paper.yaml``) and validated on
 construction, so a hand-built :class:`Scenario` in a test is checked as strictly as a file:
 every number finite, obstacle names unique, each obstacle inside the arena, each start (and
 safe start) a free pose, each goal line inside the arena and ahead of its start (the start's
@@ -112,6 +112,7 @@ class Scenario:
     starts: dict[str, tuple[float, float, float]]
     goals: dict[str, float]
     name: str = "scenario"
+    description: str = field(default="", compare=False)
     start_clearance: float = field(default=DEFAULT_START_CLEARANCE, compare=False)
     safe_starts: dict[str, tuple[float, float, float]] = field(default_factory=dict)
 
@@ -228,8 +229,8 @@ _OPTIONAL_KEYS = {"angle"}
 
 
 def default_scenario_path() -> Path:
-    """The packaged arena of the replication (``data/scenarios/obstacles.yaml``)."""
-    return Path(str(files("mcng") / "scenarios" / "obstacles.yaml"))
+    """The packaged default arena of the replication (``data/scenarios/paper.yaml``)."""
+    return Path(str(files("mcng") / "scenarios" / "paper.yaml"))
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -270,6 +271,7 @@ def scenario_from_dict(raw: Any, default_name: str = "scenario") -> Scenario:
         goals={str(k): _number(v, f"goals[{k!r}]")
                for k, v in _mapping(top["goals"], "goals").items()},
         name=str(top.get("name", default_name)),
+        description=" ".join(str(top.get("description", "")).split()),
     )
 
 

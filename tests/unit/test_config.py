@@ -6,7 +6,14 @@ import pytest
 import yaml
 from bad_configs import BAD_EDITS, BAD_IDS
 
-from mcng.config import ConfigError, load_config, merge, net_settings, validate_config
+from mcng.config import (
+    ConfigError,
+    load_config,
+    merge,
+    net_settings,
+    plain_counterparts,
+    validate_config,
+)
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow/schemas/config.schema.yaml"
@@ -92,3 +99,23 @@ def test_build_gas_takes_m_and_d_eff_from_the_dimension(config):
     assert explicit.control == "smoothed" and explicit.m == 1.5
     with pytest.raises(ValueError, match="d_GP"):
         build_gas(net_settings(config, "mcng2"), None, 0)
+
+
+def test_cramped_overlay_selects_the_first_arena(config):
+    cramped = load_config([REPO / "config/config.yaml", REPO / "config/cramped.yaml"])
+    validate_config(cramped, SCHEMA, root=REPO)
+    assert config["scenario"] == "data/scenarios/paper.yaml"
+    assert cramped["scenario"] == "data/scenarios/cramped.yaml"
+    assert {k: v for k, v in cramped.items() if k != "scenario"} == {
+        k: v for k, v in config.items() if k != "scenario"}
+
+
+def test_every_controlled_net_is_compared_with_the_plain_net_of_its_size(config):
+    assert plain_counterparts(config) == {"ng": None, "mcng1": "ng", "mcng2": "ng",
+                                          "mcng1_smoothed": "ng", "mcng2_smoothed": "ng"}
+    config["sweep"]["n_units"] = [10]
+    assert plain_counterparts(config)["mcng2_n10"] == "ng_n10"
+    config["nets"]["mcng3"] = {"n_units": 40, "steps": 10, "control": "smoothed"}
+    config["sweep"]["n_units"] = []
+    with pytest.raises(ConfigError, match=r"nets\.mcng3: no plain net with n_units = 40"):
+        plain_counterparts(config)

@@ -34,7 +34,7 @@ def test_check_env_passes():
 
 def test_default_construction_uses_the_packaged_scenario():
     env = KheperaEnv()
-    assert env.scenario.name == "obstacles"
+    assert env.scenario.name == "paper"
     assert env.action_space.n == 3
     assert env.observation_space.shape == (8,) and env.observation_space.dtype == np.float32
     assert KheperaEnv(scenario=default_scenario_path()).scenario == env.scenario

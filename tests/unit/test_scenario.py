@@ -21,25 +21,36 @@ from mcng.scenario import (
 REPO = Path(__file__).resolve().parents[2]
 
 
-def raw_default() -> dict:
-    return yaml.safe_load(default_scenario_path().read_text())
+SCENARIOS = REPO / "data" / "scenarios"
+# The bad-file cases edit the first arena by its obstacles' indices.
+CRAMPED = SCENARIOS / "cramped.yaml"
+
+
+def raw_cramped() -> dict:
+    return yaml.safe_load(CRAMPED.read_text())
 
 
 def load_modified(tmp_path: Path, edit) -> Scenario:
-    raw = copy.deepcopy(raw_default())
+    raw = copy.deepcopy(raw_cramped())
     edit(raw)
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(raw))
     return load_scenario(path)
 
 
-def test_packaged_scenario_is_the_committed_file():
-    assert default_scenario_path().read_text() == (
-        REPO / "data" / "scenarios" / "obstacles.yaml").read_text()
+def test_packaged_scenarios_are_the_committed_files():
+    assert default_scenario_path().read_text() == (SCENARIOS / "paper.yaml").read_text()
+    packaged = default_scenario_path().parent
+    for name in ("paper.yaml", "cramped.yaml"):
+        assert (packaged / name).read_text() == (SCENARIOS / name).read_text()
 
 
-def test_default_scenario_has_both_runs():
-    sc = load_scenario(default_scenario_path())
+@pytest.mark.parametrize("path", [SCENARIOS / "paper.yaml", CRAMPED])
+def test_scenarios_have_both_runs_and_safe_starts(path):
+    sc = load_scenario(path)
+    assert sc.name == path.stem
+    assert "tuned to a result" in sc.description or "not by looking at" in sc.description
+    assert 2 <= len(sc.safe_starts) <= 4
     assert set(sc.starts) == {"left", "right"} == set(sc.goals)
     assert sc.direction("left") == 1 and sc.direction("right") == -1
     assert sc.goal_for("left") > sc.starts["left"][0]
@@ -49,9 +60,9 @@ def test_default_scenario_has_both_runs():
     assert {ob.shape for ob in sc.obstacles} == {"box", "cylinder"}
 
 
-def test_straight_runs_from_both_starts_meet_an_obstacle():
-    """The arena makes both runs avoid something: driving straight ahead hits an obstacle."""
-    sc = load_scenario(default_scenario_path())
+def test_straight_runs_from_both_starts_meet_an_obstacle_in_the_cramped_arena():
+    """The first arena makes both runs avoid something: driving straight ahead hits an obstacle."""
+    sc = load_scenario(CRAMPED)
     for name, (x, y, heading) in sc.starts.items():
         assert math.cos(heading) == pytest.approx(sc.direction(name))  # headed along the run
         first_hit = None
@@ -139,7 +150,9 @@ def test_safe_starts_are_optional_and_kept(tmp_path):
     scenario = load_modified(tmp_path, lambda r: r.update(
         safe_starts={"centre": {"x": 0.5, "y": 0.4, "heading": 1.0}}))
     assert scenario.safe_starts == {"centre": (0.5, 0.4, 1.0)}
-    assert load_scenario(default_scenario_path()).safe_starts == {}
+    raw = raw_cramped()
+    del raw["safe_starts"]
+    assert scenario_from_dict(raw).safe_starts == {}
 
 
 def test_hand_built_scenarios_are_checked_for_finite_numbers_too():
@@ -160,4 +173,4 @@ def test_error_names_the_file(tmp_path):
 
 
 def test_from_dict_matches_file():
-    assert scenario_from_dict(raw_default()) == load_scenario(default_scenario_path())
+    assert scenario_from_dict(raw_cramped(), default_name="cramped") == load_scenario(CRAMPED)

@@ -28,7 +28,8 @@ from mcng.io import load_npz
 pytestmark = pytest.mark.workflow
 
 TABLES = ["entropy.csv", "entropy_by_seed.csv", "magnification.csv", "behaviour.csv",
-          "behaviour_by_seed.csv", "claims.csv", "trial_metrics.csv"]
+          "behaviour_by_seed.csv", "claims.csv", "trial_metrics.csv", "sensory.csv",
+          "clearance_histogram.csv", "representation.csv", "representation_by_seed.csv"]
 
 
 def output_digests(workspace: Path) -> dict[str, tuple[float, str]]:
@@ -136,9 +137,11 @@ def test_report_is_self_contained_and_its_tables_match_the_csv_files(small_run):
         with open(small_run / "reports/tables" / name, encoding="utf-8", newline="") as handle:
             assert parser.tables[name] == list(csv.reader(handle)), name
     for section in ("Summary", "Table 1", "Correlation dimension", "magnification theory",
-                    "Figure 2", "Figure 3", "camera", "Provenance", "Package versions",
+                    "Figure 2", "Figure 3", "camera", "sensory statistics", "Provenance",
+                    "Package versions",
                     "Stage run times", "Configuration"):
         assert section in page, section
+    assert "scenario <strong>paper</strong>" in page  # the report names the world it ran
 
 
 def test_a_finished_run_has_nothing_to_do(copy_of_small_run):
@@ -153,7 +156,7 @@ def edit_overlay(workspace: Path, edit: dict) -> str:
 
 PER_NET_STAGES = ["train_gas", "train_sensorimotor", "trials"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
-                "report", "all"]
+                "sensory_statistics", "report", "all"]
 SEEDS = (0, 1)
 LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]

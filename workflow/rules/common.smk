@@ -7,7 +7,8 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 
 from snakemake.exceptions import WorkflowError
 
-from mcng.config import ConfigError, base_net, net_settings, sweep_nets, validate_config
+from mcng.config import (ConfigError, base_net, net_settings, plain_counterparts, sweep_nets,
+                         validate_config)
 from mcng.nets import needs_dimension
 from mcng.sources import file_sources
 from mcng.stale_locks import claim_run

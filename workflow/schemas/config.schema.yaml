@@ -7,7 +7,7 @@ description: >
 type: object
 additionalProperties: false
 required: [seeds, scenario, robot, camera, reward, collect, dimension, gas, nets, sensorimotor, trials,
-           magnification, sweep]
+           situations, magnification, sweep]
 
 $defs:
   positive_number: {type: number, exclusiveMinimum: 0}
@@ -154,6 +154,20 @@ properties:
           per_side: {type: integer, minimum: 0, maximum: 10000}
           position_std: {type: number, minimum: 0, maximum: 0.2}
           heading_std_deg: {type: number, minimum: 0, maximum: 90}
+
+  situations:
+    description: the sensory statistics of the random walks (clearance and kinds of situation)
+    type: object
+    additionalProperties: false
+    required: [near, far, ahead_deg, histogram_edges]
+    properties:
+      near: {type: number, exclusiveMinimum: 0, maximum: 1}
+      far: {type: number, exclusiveMinimum: 0, maximum: 2}
+      ahead_deg: {type: number, exclusiveMinimum: 0, maximum: 180}
+      histogram_edges:
+        type: array
+        minItems: 2
+        items: {type: number, minimum: 0, maximum: 10}
 
   magnification:
     description: the check of the magnification theory on inputs of known density

@@ -140,3 +140,49 @@ tables:
       collision_low: float
       collision_high: float
       goal_rate: float
+  sensory:            # per seed's random walk: near, far, collisions, kinds of situation
+    columns:
+      seed: int
+      scenario: str
+      frames: int
+      near_share: float
+      far_share: float
+      collision_share: float
+      share_free_space: float
+      share_obstacle_ahead: float
+      share_obstacle_at_the_side: float
+      share_wall: float
+  clearance_histogram:  # share of all seeds' frames per clearance bin (the last bin open)
+    columns:
+      clearance_low: float
+      clearance_high: float
+      share: float
+  representation_by_seed:  # per net and seed: where the prototypes sit on the clearance scale
+    columns:
+      net: str
+      seed: int
+      n_units: int
+      units_near: int
+      unit_share_near: float
+      data_share_near: float
+      median_unit_clearance: float?
+      qe_near: float?
+      qe_free: float?
+  representation:     # per net over seeds, with the verdict on "more units on rare views"
+    columns:
+      net: str
+      seeds: int
+      units_near: int
+      units: int
+      unit_share_near: float
+      data_share_near: float
+      median_unit_clearance: float?
+      qe_near: float?
+      qe_free: float?
+      reference: str?
+      observed: str?
+      effect: float?
+      effect_low: float?
+      effect_high: float?
+      p_value: float?
+      verdict: str?

@@ -5,6 +5,7 @@ from pathlib import Path
 from mcng.intermediates import DIMENSION, load_intermediate
 from mcng.io import write_text
 from mcng.report import ReportInputs, render_report
+from mcng.scenario import load_scenario
 from mcng.stagelog import stage_log
 
 inputs = snakemake.input
@@ -20,6 +21,7 @@ with stage_log(snakemake.log[0]) as log:
         seeds=list(snakemake.params.config["seeds"]), figure_seed=snakemake.params.seed,
         config=snakemake.params.config, benchmarks=Path(snakemake.params.benchmarks),
         repository=Path(snakemake.scriptdir).parent.parent,
+        scenario_description=load_scenario(inputs.scenario).description,
     ))
     write_text(snakemake.output[0], page)
     log.write(f"wrote {snakemake.output[0]} ({len(page) / 1e6:.2f} MB)\n")

@@ -1,10 +1,15 @@
-# The arena of the replication: a white floor with yellow walls and yellow obstacles, modelled
+# The first arena of the replication, kept for comparison (config/cramped.yaml selects it;
+# the default is paper.yaml): a white floor with yellow walls and yellow obstacles, modelled
 # on the paper's scenario (its Figures 2 and 3): a robot starting at either end meets an
 # obstacle straight ahead, a passage between two boxes in the middle, and walls on all sides.
 #
 # Units: metres and radians. Arena coordinates: origin at the lower-left corner, x to the
 # right, y up; headings and box angles counterclockwise, 0 = along +x.
-name: obstacles
+name: cramped
+description: >
+  The first arena of the replication: 1.2 m x 0.8 m with yellow walls 8 cm high and six
+  obstacles, small and crowded, so that near-obstacle views are the bulk of a random walk.
+  Kept to show what the world does to every result; no parameter of it was tuned to a result.
 
 arena:
   width: 1.2
@@ -32,3 +37,12 @@ starts:
 goals:
   left: 1.06
   right: 0.14
+
+# Starts in free space and between obstacles, for the claim that every net navigates safe
+# situations without collisions. Checked by kinematics (tests/unit/test_paper_scene.py): a
+# straight run from each collides only after the step given (all beyond 20 steps).
+safe_starts:
+  passage_up: {x: 0.50, y: 0.40, heading: 0.35}                  # straight: 35 steps
+  passage_down: {x: 0.50, y: 0.40, heading: -0.35}               # straight: 35 steps
+  open_left: {x: 0.15, y: 0.28, heading: 1.5707963267948966}     # straight: 24 steps
+  open_right: {x: 1.10, y: 0.20, heading: 1.5707963267948966}    # straight: 28 steps

@@ -1,1 +1,0 @@
-../../../data/scenarios/obstacles.yaml

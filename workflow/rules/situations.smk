@@ -1,0 +1,28 @@
+# The paper's premise on the random walks: clearance, kinds of situation, and where every
+# net's prototypes sit on the clearance scale.
+
+
+rule sensory_statistics:
+    input:
+        walks=expand(RANDOM_WALK, seed=SEEDS),
+        gases=expand(GAS, seed=SEEDS, net=NETS),
+        scenario=config["scenario"],
+        code=code("sensory_statistics"),
+    output:
+        sensory="reports/tables/sensory.csv",
+        histogram="reports/tables/clearance_histogram.csv",
+        by_seed="reports/tables/representation_by_seed.csv",
+        table="reports/tables/representation.csv",
+        figure="reports/figures/sensory_statistics.png",
+    params:
+        seeds=SEEDS,
+        references=plain_counterparts(config),
+        figure_nets=FIGURE_NETS,
+        settings=config["situations"],
+        body_diameter=config["robot"]["body_diameter"],
+    log:
+        "logs/sensory_statistics.log",
+    benchmark:
+        "logs/benchmarks/sensory_statistics.tsv"
+    script:
+        "../scripts/sensory_statistics.py"
