@@ -1,69 +1,103 @@
-"""Sensory frames per second, end to end, in one process.
+"""Sensory frames per second, end to end, in one process, against two same-run baselines.
 
 A frame is one ``KheperaEnv.step``: the motor command, pymunk's collision check, the ray
-cast, rendering the omnidirectional image with noise and lighting, the polar unwrap, the
-opponent colour transform and the receptive fields.  The baseline runs the same steps with
-the numba ray caster swapped for one pymunk ``segment_query_first`` per ray; both runs see
-the same seed and commands, so their observations must agree (checked and printed).
+cast, rendering the omnidirectional image with noise and lighting, the polar unwrap
+(``cv2.remap``), the opponent colour transform (``cv2.transform``) and the receptive fields.
+Baselines, run on the same seed and commands in the same process:
 
-    .venv/bin/python benchmarks/bench_frames.py [--frames 5000] [--baseline-frames 1000]
+- *straightforward camera*: the camera kept in ``tests/unit/camera_reference.py`` (every
+  pixel rendered with NumPy, ``rng.integers`` noise, both opponent maps), which the
+  optimised one must equal bit for bit;
+- *pymunk rays*: the optimised camera with the numba ray caster swapped for one pymunk
+  ``segment_query_first`` per ray.
 
-Prints figures only; nothing is asserted (the aim for ours is >= 3 000 frames/s).
+Observations must agree byte for byte with both (checked and printed).  Also printed: the
+camera alone (``OmniCamera.observe`` at the poses of the run).
+
+    .venv/bin/python benchmarks/bench_frames.py [--frames 10000] [--baseline-frames 2000]
+
+Prints figures only; nothing is asserted (the aims: >= 10 000 frames/s end to end,
+``KheperaEnv.step`` >= 6 000/s).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from mcng.env import KheperaEnv
 from mcng.raycast import PymunkRayCaster
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "unit"))
+from camera_reference import reference_observe
 
-def make_env(baseline: bool) -> KheperaEnv:
+
+def make_env(baseline: str | None) -> KheperaEnv:
     env = KheperaEnv(terminate_on_collision=False)
-    if baseline:
-        cam = env.camera
+    cam = env.camera
+    if baseline == "pymunk":
         cam.caster = PymunkRayCaster(env.robot.space, env.robot.shape_heights, cam.azimuths,
                                      cam.config.max_range)
+    elif baseline == "straightforward":
+        cam.observe = lambda pose, rng=None: reference_observe(cam, pose, rng)
     return env
 
 
-def run(env: KheperaEnv, actions: np.ndarray, seed: int) -> tuple[float, np.ndarray]:
-    """Frames per second over ``actions``, and the observations."""
+def run(env: KheperaEnv, actions: np.ndarray, seed: int
+        ) -> tuple[float, np.ndarray, np.ndarray]:
+    """Frames per second over ``actions``, the observations and the poses."""
     obs, _ = env.reset(seed=seed)
     out = np.empty((actions.size, obs.size), dtype=np.float32)
+    poses = np.empty((actions.size, 3))
     start = time.perf_counter()
     for t, a in enumerate(actions):
         out[t] = env.step(int(a))[0]
-    return actions.size / (time.perf_counter() - start), out
+        poses[t] = env.robot.pose
+    return actions.size / (time.perf_counter() - start), out, poses
+
+
+def camera_rate(env: KheperaEnv, poses: np.ndarray) -> float:
+    rng = np.random.default_rng(0)
+    start = time.perf_counter()
+    for pose in poses:
+        env.camera.observe(pose, rng)
+    return len(poses) / (time.perf_counter() - start)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=5000)
-    parser.add_argument("--baseline-frames", type=int, default=1000)
+    parser.add_argument("--frames", type=int, default=10_000)
+    parser.add_argument("--baseline-frames", type=int, default=2000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     actions = np.random.default_rng(args.seed).integers(0, 3, args.frames)
-
-    ours_env, base_env = make_env(False), make_env(True)
-    run(ours_env, actions[:200], args.seed)  # warm up: numba dispatch, caches
-    run(base_env, actions[:50], args.seed)
-    ours_fps, ours_obs = run(ours_env, actions, args.seed)
     n_base = min(args.baseline_frames, args.frames)
-    base_fps, base_obs = run(base_env, actions[:n_base], args.seed)
 
-    rays = ours_env.camera.config.n_azimuth
+    envs = {name: make_env(name) for name in (None, "straightforward", "pymunk")}
+    for env in envs.values():
+        run(env, actions[:100], args.seed)  # warm up: numba dispatch, caches
+    ours_fps, ours_obs, poses = run(envs[None], actions, args.seed)
+    cam_fps = camera_rate(envs[None], poses)
+    rows = []
+    for name, title in (("straightforward", "straightforward camera (tests' reference)"),
+                        ("pymunk", "pymunk query per ray")):
+        fps, obs, _ = run(envs[name], actions[:n_base], args.seed)
+        rows.append((title, fps, np.array_equal(obs, ours_obs[:n_base])))
+
+    rays = envs[None].camera.config.n_azimuth
     print(f"frames/s, end to end (move, collision check, {rays} rays, render, unwrap, "
           "colour transform, receptive fields):")
-    print(f"  ours (numba ray caster)            {ours_fps:10,.0f}   ({args.frames} frames)")
-    print(f"  baseline (pymunk query per ray)    {base_fps:10,.0f}   ({n_base} frames)")
-    print(f"  ratio ours / baseline              {ours_fps / base_fps:10.1f}")
-    same = np.array_equal(ours_obs[:n_base], base_obs)
-    print(f"  identical observations             {same!s:>10}")
+    print(f"  ours: KheperaEnv.step              {ours_fps:10,.0f}   ({args.frames} frames)")
+    print(f"  ours: the camera alone (observe)   {cam_fps:10,.0f}")
+    for title, fps, same in rows:
+        print(f"  baseline: {title:42s} {fps:8,.0f}   ({n_base} frames)  "
+              f"ours {ours_fps / fps:4.1f}x, identical observations: {same}")
+    print(f"aims: >= 10,000 frames/s end to end: {'met' if ours_fps >= 1e4 else 'NOT met'}; "
+          f"KheperaEnv.step >= 6,000/s: {'met' if ours_fps >= 6e3 else 'NOT met'}")
 
 
 if __name__ == "__main__":

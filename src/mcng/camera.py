@@ -35,6 +35,7 @@ the field at nominal lighting.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -59,7 +60,9 @@ BY_YELLOW = OBSTACLE_RGB[2] - (OBSTACLE_RGB[0] + OBSTACLE_RGB[1]) / 2.0
 # Opponent colour transform of an RGB pixel: (blue-yellow, intensity).
 OPPONENT_MATRIX = np.array([[-0.5, -0.5, 1.0], [1 / 3, 1 / 3, 1 / 3]], dtype=np.float32)
 
+_BLUE_YELLOW_ROW = OPPONENT_MATRIX[:1].copy()
 _NOISE_TABLE_BITS = 16
+_LITTLE_ENDIAN = sys.byteorder == "little"
 
 
 @dataclass(frozen=True)
@@ -172,9 +175,27 @@ def field_weights(config: CameraConfig) -> np.ndarray:
     return weights / weights.sum(axis=1, keepdims=True)
 
 
+def uniform_uint16(rng: np.random.Generator, size: int) -> np.ndarray:
+    """``rng.integers(0, 2**16, size, dtype=np.uint16)``, the same values, about twice as fast.
+
+    For the full 16-bit range NumPy fills the array from ``next_uint32`` halves (low half
+    first), and PCG64's ``next_uint32`` returns the low then the high half of each 64-bit
+    output; so on a little-endian machine the array is the raw 64-bit stream viewed as
+    uint16 whenever no half-used 32-bit word is pending in the generator and ``size`` is a
+    multiple of 4 (then none is left pending either).  Otherwise, and for other bit
+    generators, this calls ``rng.integers``.  The tests compare both over many draws.
+    """
+    bitgen = rng.bit_generator
+    if (size % 4 == 0 and _LITTLE_ENDIAN and type(bitgen) is np.random.PCG64
+            and not bitgen.state["has_uint32"]):
+        return bitgen.random_raw(size // 4).view(np.uint16)
+    return rng.integers(0, 2 ** _NOISE_TABLE_BITS, size=size, dtype=np.uint16)
+
+
 @numba.njit(cache=True)
-def _render(az_idx, tan_el, dist, heights, cam_height, palette, gain, noise_idx, noise_table,
-            out):  # pragma: no cover - compiled
+def _render(pixels, az_idx, tan_el, dist, heights, ray_rgb, cam_height, palette, gain,
+            noise_idx, noise_table, out):  # pragma: no cover - compiled
+    """Render the flat pixel indices ``pixels`` into ``out`` (flat RGB); others stay as they are."""
     n_rays = dist.size
     lo = np.empty(n_rays)
     hi = np.empty(n_rays)
@@ -185,25 +206,42 @@ def _render(az_idx, tan_el, dist, heights, cam_height, palette, gain, noise_idx,
         else:  # nothing in range (or touching): never yellow
             lo[a] = np.inf
             hi[a] = -np.inf
+    # The colours at this frame's lighting, once per frame rather than per pixel (the same
+    # products, so the same values): outside, floor, room, then each ray's shape.
+    base = np.empty((3, 3))
+    for c in range(3):
+        for ch in range(3):
+            base[c, ch] = palette[c, ch] * gain
+    shade = np.empty((n_rays, 3))
+    for a in range(n_rays):
+        for ch in range(3):
+            shade[a, ch] = ray_rgb[a, ch] * gain
     with_noise = noise_idx.size > 0
-    for p in range(az_idx.size):
+    for p in pixels:
         a = az_idx[p]
+        # Scalars, not row views: numba keeps them in registers (a row view is 3x slower).
         if a < 0:
-            cls = 0
+            c = 0
         else:
             t = tan_el[p]
             if lo[a] <= t <= hi[a]:
-                cls = 3
+                c = -1  # the shape this ray hit, in its colour
             elif t < 0.0:
-                cls = 1
+                c = 1
             else:
-                cls = 2
-        for ch in range(3):
-            v = palette[cls, ch] * gain
-            if with_noise:
-                v += noise_table[noise_idx[3 * p + ch]]
-            v = min(max(v + 0.5, 0.0), 255.0)
-            out[3 * p + ch] = np.uint8(v)
+                c = 2
+        if c < 0:
+            r, g, b = shade[a, 0], shade[a, 1], shade[a, 2]
+        else:
+            r, g, b = base[c, 0], base[c, 1], base[c, 2]
+        q = 3 * p
+        if with_noise:
+            r += noise_table[noise_idx[q]]
+            g += noise_table[noise_idx[q + 1]]
+            b += noise_table[noise_idx[q + 2]]
+        out[q] = np.uint8(min(max(r + 0.5, 0.0), 255.0))
+        out[q + 1] = np.uint8(min(max(g + 0.5, 0.0), 255.0))
+        out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
 
 
 class OmniCamera:
@@ -219,13 +257,17 @@ class OmniCamera:
         self.azimuths = column_azimuths(cfg.n_azimuth)
         self.caster = RayCaster(scenario, self.azimuths, cfg.max_range)
         self.weights = field_weights(cfg)
-        self._palette = np.array([OUTSIDE_RGB, FLOOR_RGB, BACKGROUND_RGB, OBSTACLE_RGB],
-                                 dtype=np.float64)
+        # Outside the mirror, floor, room; a shape's colour comes from its row of
+        # ``shape_rgb`` (one per ray: the colour of the shape that ray hit).
+        self._palette = np.array([OUTSIDE_RGB, FLOOR_RGB, BACKGROUND_RGB], dtype=np.float64)
+        self._ray_rgb = np.tile(np.array(OBSTACLE_RGB, dtype=np.float64), (cfg.n_azimuth, 1))
         size = cfg.image_size
         # One pixel of rim at the top elevation keeps the bilinear unwrap inside the mirror.
         self._rim = size / 2.0 - 1.0
         self._az_idx, self._tan_el = self._pixel_tables()
         self._map_x, self._map_y = self._polar_maps()
+        self._all_pixels = np.arange(size * size, dtype=np.int32)
+        self._unwrapped_pixels = self._pixels_read_by_unwrap()
         self._noise_table = (ndtri((np.arange(2 ** _NOISE_TABLE_BITS) + 0.5)
                                    / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
         self._no_noise = np.empty(0, dtype=np.uint16)
@@ -264,6 +306,23 @@ class OmniCamera:
         map_y = centre - rho[:, None] * np.cos(self.azimuths)[None, :]
         return map_x.astype(np.float32), map_y.astype(np.float32)
 
+    def _pixels_read_by_unwrap(self) -> np.ndarray:
+        """Flat indices of every pixel the bilinear unwrap can read (a safe superset).
+
+        ``cv2.remap`` reads the 2 x 2 pixels from (ix, iy) on, where ix is the map's x
+        rounded to 1/32 pixel and then floored (so floor(x) or floor(x) + 1), clamped at
+        the border; the 3 x 3 block from (floor(x), floor(y)) covers that.
+        Observations render only these; the rest of the image does not reach the fields.
+        """
+        size = self.config.image_size
+        ix = np.floor(self._map_x).astype(np.int64).ravel()
+        iy = np.floor(self._map_y).astype(np.int64).ravel()
+        needed = np.zeros((size, size), dtype=bool)
+        for oy in range(3):
+            for ox in range(3):
+                needed[np.clip(iy + oy, 0, size - 1), np.clip(ix + ox, 0, size - 1)] = True
+        return np.flatnonzero(needed.ravel()).astype(np.int32)
+
     # --- per frame ---------------------------------------------------------------------------
 
     def render(self, pose: np.ndarray | tuple[float, float, float],
@@ -273,6 +332,11 @@ class OmniCamera:
         Without ``rng`` the image is noise-free at nominal lighting.  The returned array is
         reused by the next call; copy it to keep it.
         """
+        return self._draw(pose, rng, self._all_pixels)
+
+    def _draw(self, pose: np.ndarray | tuple[float, float, float],
+              rng: np.random.Generator | None, pixels: np.ndarray) -> np.ndarray:
+        """Render ``pixels`` of the image; the random draws are those of the whole image."""
         cfg = self.config
         dist, heights = self.caster.cast(pose)
         gain, noise_idx = 1.0, self._no_noise
@@ -280,10 +344,9 @@ class OmniCamera:
             if cfg.lighting_jitter > 0:
                 gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
             if cfg.noise_std > 0:
-                noise_idx = rng.integers(0, 2 ** _NOISE_TABLE_BITS, size=self._image.size,
-                                         dtype=np.uint16)
-        _render(self._az_idx, self._tan_el, dist, heights, cfg.height, self._palette, gain,
-                noise_idx, self._noise_table, self._image.reshape(-1))
+                noise_idx = uniform_uint16(rng, self._image.size)
+        _render(pixels, self._az_idx, self._tan_el, dist, heights, self._ray_rgb, cfg.height,
+                self._palette, gain, noise_idx, self._noise_table, self._image.reshape(-1))
         return self._image
 
     def unwrap(self, image: np.ndarray) -> np.ndarray:
@@ -296,6 +359,15 @@ class OmniCamera:
         """Blue-yellow and intensity maps (float32, 0..255 scale) of an RGB panorama."""
         maps = cv2.transform(panorama.astype(np.float32), OPPONENT_MATRIX)
         return maps[..., 0], maps[..., 1]
+
+    @staticmethod
+    def _blue_yellow(panorama: np.ndarray) -> np.ndarray:
+        """The blue-yellow map alone, equal to ``opponent(panorama)[0]`` bit for bit.
+
+        B - (R + G) / 2 of integers 0..255 is a multiple of 0.5 below 2^9, exact in float32
+        whatever the order of the operations.
+        """
+        return cv2.transform(panorama.astype(np.float32), _BLUE_YELLOW_ROW)
 
     def fields(self, blue_yellow: np.ndarray) -> np.ndarray:
         """The sensory vector (n_fields,) float32 in [0, 1] from a blue-yellow map."""
@@ -312,12 +384,13 @@ class OmniCamera:
         The images are ``omni`` (RGB), ``panorama`` (RGB), ``blue_yellow`` and
         ``intensity`` (float32).
         """
+        if not return_images:  # the fast path: only what reaches the fields
+            panorama = self.unwrap(self._draw(pose, rng, self._unwrapped_pixels))
+            return self.fields(self._blue_yellow(panorama))
         image = self.render(pose, rng)
         panorama = self.unwrap(image)
         blue_yellow, intensity = self.opponent(panorama)
         values = self.fields(blue_yellow)
-        if not return_images:
-            return values
         return values, {"omni": image.copy(), "panorama": panorama,
                         "blue_yellow": blue_yellow, "intensity": intensity}
 

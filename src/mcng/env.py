@@ -126,7 +126,8 @@ class KheperaEnv(gym.Env):
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Execute a motor command; ``(obs, reward, terminated, truncated, info)``."""
-        if not self.action_space.contains(action):
+        # The plain-int test first: Discrete.contains costs as much as the robot's move.
+        if not (type(action) is int and 0 <= action < 3) and not self.action_space.contains(action):
             raise ValueError(f"invalid action {action!r}: expected 0 (left), 1 (straight) "
                              "or 2 (right)")
         action = int(action)

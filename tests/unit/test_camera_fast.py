@@ -1,0 +1,88 @@
+"""The optimised camera against the straightforward one kept in ``camera_reference.py``."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from camera_reference import reference_image, reference_observe
+
+from mcng.camera import OmniCamera, uniform_uint16
+from mcng.env import KheperaEnv
+from mcng.robot import Robot
+
+
+def poses_in_the_arena(n: int, seed: int) -> list[np.ndarray]:
+    """Random free poses, and as many touching a wall or obstacle (the last free pose of a
+    straight run into it), so that near, tall, clipped views are covered too."""
+    env = KheperaEnv(terminate_on_collision=False)
+    robot: Robot = env.robot
+    rng = np.random.default_rng(seed)
+    poses = []
+    for _ in range(n):
+        env.reset(seed=int(rng.integers(2 ** 31)))
+        poses.append(env.pose)
+        while not robot.step(1):  # drive straight until the step would collide
+            pass
+        poses.append(env.pose)
+    return poses
+
+
+def test_uniform_uint16_equals_integers_over_mixed_draws():
+    ours, theirs = np.random.default_rng(3), np.random.default_rng(3)
+    for k in range(200):
+        # Interleave the other draws the environment makes, including 32-bit ones that
+        # leave half a word pending (small-range integers) and odd sizes.
+        for rng in (ours, theirs):
+            rng.random()
+            if k % 3 == 0:
+                rng.integers(0, 3)
+        size = 27648 if k % 5 else 27646
+        np.testing.assert_array_equal(uniform_uint16(ours, size),
+                                      theirs.integers(0, 2 ** 16, size=size, dtype=np.uint16))
+    assert ours.random() == theirs.random()
+
+
+def test_unread_pixels_do_not_reach_the_panorama():
+    cam = OmniCamera(KheperaEnv().scenario)
+    rng = np.random.default_rng(0)
+    unread = np.ones(cam.config.image_size ** 2, dtype=bool)
+    unread[cam._unwrapped_pixels] = False
+    assert 0 < unread.sum() < unread.size
+    for _ in range(20):
+        image = rng.integers(0, 256, (cam.config.image_size,) * 2 + (3,), dtype=np.uint8)
+        changed = image.copy().reshape(-1, 3)
+        changed[unread] = rng.integers(0, 256, (int(unread.sum()), 3), dtype=np.uint8)
+        np.testing.assert_array_equal(cam.unwrap(image),
+                                      cam.unwrap(changed.reshape(image.shape)))
+
+
+@pytest.mark.parametrize("camera", [{}, {"noise_std": 0.0, "lighting_jitter": 0.0},
+                                    {"image_size": 64, "n_azimuth": 90, "n_radius": 16}])
+def test_observations_equal_the_straightforward_camera(camera):
+    env = KheperaEnv(camera=camera)
+    cam = env.camera
+    poses = poses_in_the_arena(25, seed=1)
+    for i, pose in enumerate(poses):
+        ours, theirs = np.random.default_rng(i), np.random.default_rng(i)
+        fast = cam.observe(pose, ours)
+        np.testing.assert_array_equal(fast, reference_observe(cam, pose, theirs))
+        assert ours.random() == theirs.random()  # the same draws, in the same order
+        full, images = cam.observe(pose, np.random.default_rng(i), return_images=True)
+        np.testing.assert_array_equal(full, fast)
+        np.testing.assert_array_equal(images["omni"],
+                                      reference_image(cam, pose, np.random.default_rng(i)))
+
+
+def test_env_steps_equal_the_straightforward_camera():
+    """A whole episode with collisions: the env's observations are the reference's."""
+    env = KheperaEnv(terminate_on_collision=False)
+    obs, _ = env.reset(seed=7)
+    actions = np.random.default_rng(7).integers(0, 3, 400)
+    shadow = np.random.default_rng()
+    collisions = 0
+    for a in actions:
+        shadow.bit_generator.state = env.np_random.bit_generator.state
+        obs, _, _, _, info = env.step(int(a))
+        collisions += info["collision"]
+        np.testing.assert_array_equal(obs, reference_observe(env.camera, env.pose, shadow))
+    assert collisions > 10
