@@ -43,8 +43,8 @@ from typing import Any
 import cv2
 import numba
 import numpy as np
-from scipy.special import ndtri
 
+from mcng.normal_quantile import ndtri
 from mcng.raycast import RayCaster
 from mcng.robot import config_from_dict
 from mcng.scenario import Scenario

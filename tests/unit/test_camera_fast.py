@@ -86,3 +86,30 @@ def test_env_steps_equal_the_straightforward_camera():
         collisions += info["collision"]
         np.testing.assert_array_equal(obs, reference_observe(env.camera, env.pose, shadow))
     assert collisions > 10
+
+
+def test_normal_quantile_equals_scipy_bit_for_bit():
+    from scipy.special import ndtri as scipy_ndtri
+
+    from mcng.normal_quantile import ndtri
+
+    table = (np.arange(2 ** 16) + 0.5) / 2 ** 16  # the camera's noise table
+    np.testing.assert_array_equal(ndtri(table), scipy_ndtri(table))
+    u = np.random.default_rng(0).random(100_000)
+    points = np.r_[u, u ** 40, 1 - u ** 40, 0.0, 1.0, 0.5, 1e-300, -0.1, 1.1]
+    np.testing.assert_array_equal(ndtri(points), scipy_ndtri(points))  # nan == nan here
+
+
+def test_env_jobs_import_no_statistics_or_plotting():
+    """The simulator's jobs start without scipy.special/stats, pandas or matplotlib (numba
+    itself imports the bare ``scipy`` package, a fraction of the cost)."""
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom mcng.env import KheperaEnv\nfrom mcng.sensorimotor import "
+            "train_online\nfrom mcng.gas import NeuralGas\nKheperaEnv().reset(seed=0)\n"
+            "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'pandas', 'matplotlib')\n"
+            "              if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"
