@@ -40,7 +40,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import yaml
-from scipy import stats
 
 from mcng.trials import trial_metrics
 
@@ -62,6 +61,7 @@ TRIAL_KEYS = ("net", "side", "seed", "start")
 
 def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
     """Wilson score interval for a binomial proportion; (nan, nan) when ``n == 0``."""
+    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
     if n == 0:
         return (np.nan, np.nan)
     if not 0 <= successes <= n:
@@ -210,6 +210,7 @@ def _paper_text(paper: Any) -> str:
 
 
 def _rate_claim(table: pd.DataFrame, claim: Mapping[str, Any], confidence: float) -> dict:
+    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
     quantity, direction = claim["quantity"], claim["direction"]
     prefix = BINARY_QUANTITIES[quantity]
     threshold = float(claim.get("threshold", 0.5))
@@ -302,6 +303,7 @@ def _compare_verdict(p_value: float, low: float, high: float, direction: str, ma
 
 
 def _compare_rates(x: np.ndarray, y: np.ndarray, direction: str, confidence: float) -> dict:
+    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
     n1, n2 = x.size, y.size
     test = "Fisher exact, one-sided; Newcombe interval of the rate difference"
     if n1 == 0 or n2 == 0:
@@ -317,6 +319,7 @@ def _compare_rates(x: np.ndarray, y: np.ndarray, direction: str, confidence: flo
 
 def _compare_values(x: np.ndarray, y: np.ndarray, direction: str, confidence: float,
                     n_bootstrap: int, rng: np.random.Generator) -> dict:
+    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
     test = "Mann-Whitney U, one-sided; Cliff's delta, bootstrap interval"
     if x.size < 2 or y.size < 2:
         return _empty_result(test, x.size, y.size)

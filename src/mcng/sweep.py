@@ -12,7 +12,6 @@ from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from mcng.behaviour import wilson_interval
 
@@ -60,6 +59,7 @@ def cochran_armitage(collisions: np.ndarray, trials: np.ndarray,
 
     Returns (z, one-sided p for a *decreasing* proportion with the score).
     """
+    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
     x, n, s = (np.asarray(a, dtype=float) for a in (collisions, trials, scores))
     p_bar = x.sum() / n.sum()
     statistic = (s * (x - n * p_bar)).sum()
@@ -80,6 +80,7 @@ def sweep_answer(table: pd.DataFrame, net: str = "mcng2", paper_n_units: int = 3
     beside it.  Trials of one seed share their trained maps, so the p-values treat trials as
     independent given the maps.
     """
+    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
     rows = table[table["net"] == net].sort_values("n_units")
     if len(rows) < 3 or paper_n_units not in set(rows["n_units"]):
         return (f"The sweep has too few sizes of {net} (or not N = {paper_n_units}) to answer "
