@@ -219,7 +219,7 @@ def _render(pixels, az_idx, tan_el, dist, heights, ray_rgb, cam_height, palette,
     with_noise = noise_idx.size > 0
     for p in pixels:
         a = az_idx[p]
-        # Scalars, not row views: numba keeps them in registers (a row view is 3x slower).
+        # Scalars, not row views: taking a row view per pixel measured twice as slow.
         if a < 0:
             c = 0
         else:
@@ -257,8 +257,9 @@ class OmniCamera:
         self.azimuths = column_azimuths(cfg.n_azimuth)
         self.caster = RayCaster(scenario, self.azimuths, cfg.max_range)
         self.weights = field_weights(cfg)
-        # Outside the mirror, floor, room; a shape's colour comes from its row of
-        # ``shape_rgb`` (one per ray: the colour of the shape that ray hit).
+        # Outside the mirror, floor, room.  A shape's colour comes from ``_ray_rgb``: per ray,
+        # the colour of the shape that ray hit (one colour for every shape today; a per-shape
+        # colour table would fill it from the ray caster's hit).
         self._palette = np.array([OUTSIDE_RGB, FLOOR_RGB, BACKGROUND_RGB], dtype=np.float64)
         self._ray_rgb = np.tile(np.array(OBSTACLE_RGB, dtype=np.float64), (cfg.n_azimuth, 1))
         size = cfg.image_size
