@@ -67,7 +67,39 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
 
 
 class KheperaEnv(gym.Env):
-    """A Khepera I with an omnidirectional camera among yellow obstacles."""
+    """A Khepera I with an omnidirectional camera among yellow obstacles.
+
+    Registered as ``mcng/Khepera-v0``: after ``import mcng.env``,
+    ``gymnasium.make("mcng/Khepera-v0", scenario=..., render_mode="rgb_array")`` builds one
+    (keyword arguments as below; ``max_episode_steps=`` adds gymnasium's time limit).
+
+    **Action space** ``Discrete(3)``: the paper's motor commands, each a turn on the spot
+    followed by a move of ``robot.step_length`` (2.1 cm): 0 turns left (the heading
+    increases by ``robot.turn_deg``, 12°, counterclockwise; the paper's φ = −12°),
+    1 goes straight, 2 turns right.
+
+    **Observation space** ``Box(0, 1, (n_fields,), float32)``: the mean yellowness of each
+    receptive field of the camera's blue–yellow map (8 by default: 4 of 15° in front,
+    4 of 75° at the sides and back; 1 means yellow fills the field at nominal lighting).
+    The image behind it is rendered, unwrapped with OpenCV and colour-transformed every
+    step (:mod:`mcng.camera`), with per-frame lighting gain and pixel noise.
+
+    **Rewards**: the paper's evaluation signal, ``reward.straight`` (1.0) for a straight step,
+    ``reward.turn`` (0.5) for a turn, ``reward.collision`` (−1.0) instead of either when the
+    move hit a wall or an obstacle (the move is then undone; the turn is kept).
+
+    **Start state**: ``reset(options={"start": name})`` places the robot at a named start of
+    the scenario (``left``, ``right``, or a safe start) with that start's goal line;
+    ``options={"pose": (x, y, heading)}`` at a given pose (refused, naming the reason, unless
+    the robot's disc is inside the arena and clear of every obstacle); with neither, at a
+    pose drawn uniformly among free poses from the seeded generator, without a goal.
+
+    **Episode end**: ``terminated`` when the robot crosses the start's goal line, or at a
+    collision if ``terminate_on_collision`` (default True); ``truncated`` is always False
+    here (no time limit of its own).
+
+    ``info`` holds ``pose`` (x, y, heading), ``collision`` and ``goal_reached``.
+    """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
 
@@ -173,3 +205,8 @@ class KheperaEnv(gym.Env):
             if not self.robot.colliding():
                 return
         raise RuntimeError(f"no collision-free pose found in {_MAX_POSE_DRAWS} draws")
+
+
+ENV_ID = "mcng/Khepera-v0"
+if ENV_ID not in gym.registry:  # importing the module twice (e.g. reloads) must not warn
+    gym.register(id=ENV_ID, entry_point=KheperaEnv)

@@ -162,3 +162,21 @@ def test_reset_refuses_poses_outside_the_arena_or_overlapping(pose, reason):
 def test_reward_settings_must_be_finite_numbers(reward, key):
     with pytest.raises(ValueError, match=rf"{key}: expected a finite number"):
         KheperaEnv(corridor(), reward=reward)
+
+
+def test_the_registered_id_makes_the_environment_and_passes_check_env():
+    import gymnasium
+
+    env = gymnasium.make("mcng/Khepera-v0", render_mode="rgb_array", max_episode_steps=5)
+    assert isinstance(env.unwrapped, KheperaEnv)
+    assert env.unwrapped.scenario.name == "paper"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        check_env(env.unwrapped)
+    env.reset(seed=0, options={"start": "right"})
+    steps = 0
+    truncated = terminated = False
+    while not (terminated or truncated):
+        _, _, terminated, truncated, _ = env.step(2)
+        steps += 1
+    assert steps <= 5  # the time limit given to make() ends the episode
