@@ -3,8 +3,10 @@
 # Every key is checked against workflow/schemas/config.schema.yaml when the workflow loads.
 
 # Independent replications: each seed has its own random walk, gases, sensorimotor learning
-# and trials. The paper's single run corresponds to the figures of the first seed.
-seeds: [0, 1, 2, 3, 4]
+# and trials. The paper's single run corresponds to the figures of the first seed. Ten seeds
+# make a verdict decidable where the effect is the paper's size (the seed is the unit of
+# replication of every behavioural test: with n seeds the smallest one-sided p-value is 2^-n).
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 
 # Arena, obstacles, start poses and goal lines (metres, radians, counterclockwise).
 scenario: data/scenarios/paper.yaml   # the old, crowded arena: --configfile config/cramped.yaml
@@ -89,6 +91,8 @@ sensorimotor:
 
 trials:
   max_steps: 150             # a trial ends at a collision, the far end, or this many steps
+  safe_steps: 20             # trials from the scenario's safe_starts (free space, between
+                             # obstacles) run this many steps; a straight run stays clear longer
   jitter:                    # further trials from perturbed starts, for statistics
     per_side: 20
     position_std: 0.02       # m
@@ -99,6 +103,12 @@ situations:                  # the sensory statistics of the random walks (mcng.
   far: 0.10                  # m: beyond this from everything, the robot is clearly in free space
   ahead_deg: 45.0            # a near obstacle within this angle of the heading is "ahead"
   histogram_edges: [0.0, 0.01, 0.02, 0.05, 0.10, 0.20, 0.40]   # m; the last bin is open
+
+behaviour:                   # the representation along a trial (the paper's account of mcNG2)
+  near: 0.10                 # m: a step is "near" the approached obstacle within this distance
+                             # of the point a straight run from the start would hit
+  free_space_front_max: 0.3  # an assembly codes free space if the mean of its prototype's
+                             # front receptive fields (|azimuth| < 45 deg) is below this
 
 magnification:               # the theory check on inputs of known density (no robot data)
   replicates: 3              # seeds per case, for the spread; the schedule is gas: above

@@ -1,92 +1,64 @@
 """Behaviour statistics over trials, and verdicts on the paper's behavioural claims.
 
 The paper shows one trial per net and start (its Figure 3).  Here every net has trials over
-seeds and jittered starts, summarised per net and side with Wilson 95 % intervals, and each
-claim of ``data/paper/behaviour_claims.yaml`` gets a plain verdict:
+seeds and jittered starts.  **The seed is the unit of replication**: a seed trains one gas and
+one set of weights that all its trials reuse, and the nets of a seed are tried from the same
+start poses with the same noise seeds.  So (see :mod:`mcng.seedstats`):
 
-* **supported** -- a one-sided test in the claimed direction rejects "no effect" at level
-  ``(1 - confidence) / 2`` (so that it agrees with the two-sided interval shown);
-* **not supported** -- the interval of the effect excludes every effect at least ``margin``
-  in the claimed direction (the data show no effect that matters, or the opposite);
-* **not decidable at this sample size** -- neither.
+* :func:`behaviour_table` gives, per net and side, the mean of the per-seed rates with a
+  bootstrap interval over seeds (``by=(..., "seed")`` gives the per-seed rows, with Wilson
+  intervals over the seed's trials);
+* every claim of ``data/paper/behaviour_claims.yaml`` is reduced to one number per seed and
+  tested over seeds with the exact sign-flip test:
 
-Tests, by the kind of claim:
+  - ``rate`` (a net collides / does not collide from a start): the seed's rate against
+    ``threshold``, for every net and side named (all must agree; the largest p-value is
+    reported, an intersection-union test needs no multiplicity correction);
+  - ``compare`` on a yes/no quantity (collided, reached_goal): the seed's rate difference,
+    group minus reference (paired: the same starts and noise seeds);
+  - ``compare`` on a numeric quantity: the seed's Cliff's delta P(X > Y) - P(X < Y) of the
+    group's trials X against the reference's Y.  A trial that never avoided has no first
+    avoidance step: it counts as avoiding later than any trial that did (+inf); other missing
+    values are dropped.
 
-* ``rate`` (a net collides / does not collide from a start): the Wilson score interval of the
-  rate against ``threshold`` for every net and side named (all must agree); the exact
-  binomial test's one-sided p-value is reported, the largest over the combinations (an
-  intersection-union test needs no multiplicity correction).
-* ``compare`` on a yes/no quantity (collided, reached_goal): Fisher's exact test, one-sided;
-  effect = rate difference (group minus reference) with Newcombe's hybrid score interval
-  (method 10, built from the two Wilson intervals).
-* ``compare`` on a numeric quantity (first avoidance step, curvature, turn fraction,
-  cumulative evaluation): Mann--Whitney U, one-sided; effect = Cliff's delta
-  P(X > Y) - P(X < Y) (group X, reference Y) with a seeded percentile-bootstrap interval.
-  A trial that never turned has no first avoidance step: it counts as avoiding later than
-  any trial that did (+inf); other missing values are dropped.
-
-Caveat: trials from one seed share the same trained gas and weights, so the tests treat
-trials as independent *given the trained maps*.  The verdicts speak about these maps; the
-per-seed table (``behaviour_table(metrics, by=("net", "side", "seed"))``) shows how much the
-maps themselves vary.
+Claims are checked when loaded (:func:`mcng.claims.load_claims`): an unknown kind, quantity,
+direction, side or key is refused with the claim's id named, before anything is computed.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 
+from mcng import approach
+from mcng.claims import (
+    BINARY_QUANTITIES,
+    SIDE_ORDER,
+    check_claim,
+    load_claims,
+    load_figure3,
+)
+from mcng.seedstats import (
+    NOT_SUPPORTED,
+    SUPPORTED,
+    UNDECIDABLE,
+    VERDICTS,
+    bootstrap_mean_interval,
+    seed_test,
+    wilson_interval,
+)
 from mcng.trials import trial_metrics
 
+__all__ = ["NOT_SUPPORTED", "SUPPORTED", "UNDECIDABLE", "VERDICTS", "check_claim",
+           "load_claims", "load_figure3", "wilson_interval"]
+
 NET_ORDER = ("ng", "mcng1", "mcng2")
-SIDE_ORDER = ("left", "right")
-SUPPORTED = "supported"
-NOT_SUPPORTED = "not supported"
-UNDECIDABLE = "not decidable at this sample size"
-# Every verdict a claim can get (mcng.checks refuses a claims table with any other).
-VERDICTS = (SUPPORTED, NOT_SUPPORTED, UNDECIDABLE)
-BINARY_QUANTITIES = {"collided": "collision", "reached_goal": "goal"}
 # A trial without any turn avoided "never": later than every trial that turned.
-_MISSING_AS = {"first_avoidance_step": np.inf}
+_MISSING_AS = {"first_avoidance_step": np.inf, "first_turn_step": np.inf}
 TRIAL_KEYS = ("net", "side", "seed", "start")
-
-
-# ---------------------------------------------------------------------- intervals
-
-
-def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
-    """Wilson score interval for a binomial proportion; (nan, nan) when ``n == 0``."""
-    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
-    if n == 0:
-        return (np.nan, np.nan)
-    if not 0 <= successes <= n:
-        raise ValueError("successes must lie in [0, n]")
-    z = stats.norm.ppf(0.5 + confidence / 2.0)
-    p = successes / n
-    denominator = 1.0 + z**2 / n
-    centre = (p + z**2 / (2 * n)) / denominator
-    half = z / denominator * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2))
-    # At 0 and n the bounds are exactly 0 and 1; the formula only gets there up to rounding.
-    low = 0.0 if successes == 0 else float(centre - half)
-    high = 1.0 if successes == n else float(centre + half)
-    return (low, high)
-
-
-def newcombe_interval(k1: int, n1: int, k2: int, n2: int,
-                      confidence: float = 0.95) -> tuple[float, float]:
-    """Newcombe's hybrid score interval (method 10) for ``k1/n1 - k2/n2``."""
-    p1, p2 = k1 / n1, k2 / n2
-    l1, u1 = wilson_interval(k1, n1, confidence)
-    l2, u2 = wilson_interval(k2, n2, confidence)
-    delta = p1 - p2
-    low = delta - np.hypot(p1 - l1, u2 - p2)
-    high = delta + np.hypot(u1 - p1, p2 - l2)
-    return (float(low), float(high))
 
 
 def cliffs_delta(x: np.ndarray, y: np.ndarray) -> float:
@@ -98,55 +70,99 @@ def cliffs_delta(x: np.ndarray, y: np.ndarray) -> float:
     return float((below.sum() - (ys.size - not_above).sum()) / (x.size * ys.size))
 
 
-def bootstrap_delta_interval(x: np.ndarray, y: np.ndarray, confidence: float,
-                             n_bootstrap: int, rng: np.random.Generator) -> tuple[float, float]:
-    """Percentile-bootstrap interval of Cliff's delta, resampling each group separately."""
-    draws = np.empty(n_bootstrap)
-    for b in range(n_bootstrap):
-        draws[b] = cliffs_delta(rng.choice(x, x.size), rng.choice(y, y.size))
-    tail = (1.0 - confidence) / 2.0
-    low, high = np.quantile(draws, [tail, 1.0 - tail])
-    return (float(low), float(high))
-
-
 # ---------------------------------------------------------------------- tables
 
 
-def trial_metrics_frame(trials: pd.DataFrame) -> pd.DataFrame:
+def trial_metrics_frame(
+    trials: pd.DataFrame,
+    scenario: Any = None,
+    robot: Mapping[str, float] | None = None,
+    free_space: Mapping[tuple[int, str], np.ndarray] | None = None,
+    near: float = 0.1,
+) -> pd.DataFrame:
     """Metrics of every trial in a long frame of trials (one row per step).
 
     ``trials`` has the trial columns of :func:`mcng.trials.run_trial` plus the keys ``net``,
-    ``side``, ``seed`` and ``start`` that identify a trial; returns one row per trial.
+    ``side``, ``seed`` and ``start`` that identify a trial; returns one row per trial.  With a
+    ``scenario`` and the ``robot``'s ``step_length`` and ``radius`` the geometry of
+    :mod:`mcng.approach` is added: ``approached`` (what a straight run from the start would
+    hit), ``hit`` (what the collision hit), and ``first_avoidance_step`` becomes the first turn
+    away from the approached obstacle.  With ``free_space[(seed, net)]`` (per assembly: does it
+    code free space) ``near_free_space_share`` is the share of the first approach's steps within
+    ``near`` metres of the hit point whose winning assembly codes free space.
     """
     keys = [k for k in TRIAL_KEYS if k in trials.columns]
-    rows = [{**dict(zip(keys, key, strict=True)), **trial_metrics(frame.sort_values("step"))}
-            for key, frame in trials.groupby(keys, sort=False)]
+    runs: dict[tuple[float, float, float], approach.StraightRun] = {}
+    rows = []
+    for key, frame in trials.groupby(keys, sort=False):
+        frame = frame.sort_values("step")
+        row = {**dict(zip(keys, key, strict=True)), **trial_metrics(frame)}
+        if scenario is not None:
+            row.update(_approach_metrics(frame, row, scenario, robot or {}, runs, free_space,
+                                         near))
+        rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _approach_metrics(frame: pd.DataFrame, row: Mapping[str, Any], scenario: Any,
+                      robot: Mapping[str, float], runs: dict, free_space: Any,
+                      near: float) -> dict[str, Any]:
+    step_length, radius = float(robot["step_length"]), float(robot["radius"])
+    pose = tuple(float(frame[c].iloc[0]) for c in ("x", "y", "heading"))
+    if pose not in runs:  # the nets of a seed share their starts
+        runs[pose] = approach.straight_run(scenario, pose, step_length, radius, 500)
+    run = runs[pose]
+    out = {"approached": run.hit, "straight_steps": run.steps,
+           "hit": approach.collision_hit(scenario, frame, step_length),
+           "first_avoidance_step": approach.first_avoidance_step(frame, run)}
+    if free_space is not None and (row.get("seed"), row.get("net")) in free_space:
+        codes_free = np.asarray(free_space[(row["seed"], row["net"])], dtype=bool)
+        mask = approach.near_steps(frame, run, near)
+        assemblies = frame["assembly"].to_numpy(int)[mask]
+        out["near_steps"] = int(mask.sum())
+        out["near_free_space_share"] = (float(codes_free[assemblies].mean()) if mask.any()
+                                        else np.nan)
+    return out
 
 
 def behaviour_table(metrics: pd.DataFrame,
                     by: Sequence[str] = ("net", "side"),
-                    confidence: float = 0.95) -> pd.DataFrame:
-    """One row per net and side (or per ``by``): rates with Wilson intervals and summaries.
+                    confidence: float = 0.95,
+                    n_bootstrap: int = 2000,
+                    seed: int = 0) -> pd.DataFrame:
+    """One row per net and side (or per ``by``): rates with intervals, and summaries.
 
-    ``median_first_avoidance_step`` is over the trials that turned at all;
+    With ``"seed"`` in ``by`` each row is one seed and its intervals are Wilson intervals over
+    the seed's trials.  Otherwise a rate is the mean of the per-seed rates and its interval a
+    bootstrap over seeds (the unit of replication); ``n_seeds`` counts them.
+    ``median_first_avoidance_step`` is over the trials that avoided at all;
     ``n_never_avoided`` counts those that did not.
     """
+    per_seed = "seed" in by
     rows = []
     for key, group in metrics.groupby(list(by), sort=False):
         row = dict(zip(by, key if isinstance(key, tuple) else (key,), strict=True))
         row["n_trials"] = len(group)
+        if not per_seed:
+            row["n_seeds"] = int(group["seed"].nunique())
         for column, prefix in BINARY_QUANTITIES.items():
             k = int(group[column].astype(bool).sum())
-            low, high = wilson_interval(k, len(group), confidence)
-            row.update({f"{prefix}s": k, f"{prefix}_rate": k / len(group),
+            if per_seed:
+                rate, (low, high) = k / len(group), wilson_interval(k, len(group), confidence)
+            else:
+                rates = group.groupby("seed")[column].mean().to_numpy(float)
+                rate = float(rates.mean())
+                low, high = bootstrap_mean_interval(rates, confidence, n_bootstrap,
+                                                    np.random.default_rng(seed))
+            row.update({f"{prefix}s": k, f"{prefix}_rate": rate,
                         f"{prefix}_low": low, f"{prefix}_high": high})
         first = group["first_avoidance_step"].astype(float)
         row["median_first_avoidance_step"] = float(first.median()) if first.notna().any() \
             else np.nan
         row["n_never_avoided"] = int(first.isna().sum())
-        for column in ("n_turns", "curvature", "cumulative_evaluation"):
-            row[f"mean_{column}"] = float(group[column].astype(float).mean())
+        for column in ("n_turns", "curvature", "cumulative_evaluation", "near_free_space_share"):
+            if column in group:
+                row[f"mean_{column}"] = float(group[column].astype(float).mean())
         rows.append(row)
     return _ordered(pd.DataFrame(rows), by)
 
@@ -165,41 +181,45 @@ def _ordered(frame: pd.DataFrame, by: Sequence[str]) -> pd.DataFrame:
     return frame.loc[order].reset_index(drop=True)
 
 
+# Receptive fields within this angle of straight ahead are the "front" fields.
+FRONT_DEG = 45.0
+
+
+def free_space_assemblies(prototypes: np.ndarray, field_azimuths_deg: Sequence[float],
+                          level: float) -> np.ndarray:
+    """Per assembly (prototype), whether it codes free space ahead: the mean of its front
+    receptive fields (|azimuth| < FRONT_DEG) is below ``level`` (1 = yellow fills a field)."""
+    azimuths = np.asarray(field_azimuths_deg, dtype=float)
+    front = np.abs((azimuths + 180.0) % 360.0 - 180.0) < FRONT_DEG
+    if not front.any():
+        raise ValueError(f"no receptive field within {FRONT_DEG} degrees of straight ahead")
+    return np.asarray(prototypes, dtype=float)[:, front].mean(axis=1) < level
+
+
 # ---------------------------------------------------------------------- claims
 
-
-def load_claims(path: str | Path) -> list[dict[str, Any]]:
-    """The ``claims`` list of a behaviour-claims YAML file."""
-    with open(path, encoding="utf-8") as handle:
-        return list(yaml.safe_load(handle)["claims"])
-
-
 def claim_verdicts(
-    table: pd.DataFrame,
     metrics: pd.DataFrame,
     claims: Iterable[Mapping[str, Any]],
     confidence: float = 0.95,
     n_bootstrap: int = 2000,
     seed: int = 0,
 ) -> pd.DataFrame:
-    """One row per claim: the test, the observed values, the effect with its interval, the
-    one-sided p-value and the verdict.
-
-    ``rate`` claims read the counts of ``table`` (from :func:`behaviour_table`); ``compare``
-    claims test the per-trial ``metrics``.  The bootstrap is seeded by ``seed``.
-    """
-    rng = np.random.default_rng(seed)
+    """One row per claim in the columns of :data:`mcng.verdicts.VERDICT_COLUMNS`: the test,
+    the unit (seed) and how many, the observed values, the effect with its interval, the
+    one-sided p-value and the verdict.  Every bootstrap draws from ``default_rng(seed)``."""
     rows = []
+    sides = [*SIDE_ORDER, *sorted(set(metrics["side"]) - set(SIDE_ORDER))]
     for claim in claims:
+        check_claim(claim, sides)
         if claim["kind"] == "rate":
-            result = _rate_claim(table, claim, confidence)
-        elif claim["kind"] == "compare":
-            result = _compare_claim(metrics, claim, confidence, n_bootstrap, rng)
+            result = _rate_claim(metrics, claim, confidence, n_bootstrap, seed)
         else:
-            raise ValueError(f"claim {claim.get('id')!r}: unknown kind {claim['kind']!r}")
+            result = _compare_claim(metrics, claim, confidence, n_bootstrap, seed)
         rows.append({"id": claim["id"], "section": claim.get("section", ""),
+                     "status": claim.get("status", "stated"),
                      "claim": " ".join(str(claim.get("text", "")).split()),
-                     "paper": _paper_text(claim.get("paper")), **result})
+                     "paper": _paper_text(claim.get("paper")), "unit": "seed", **result})
     return pd.DataFrame(rows)
 
 
@@ -207,52 +227,6 @@ def _paper_text(paper: Any) -> str:
     if isinstance(paper, Mapping):
         return "; ".join(f"{k}: {v}" for k, v in paper.items())
     return "" if paper is None else str(paper)
-
-
-def _rate_claim(table: pd.DataFrame, claim: Mapping[str, Any], confidence: float) -> dict:
-    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
-    quantity, direction = claim["quantity"], claim["direction"]
-    prefix = BINARY_QUANTITIES[quantity]
-    threshold = float(claim.get("threshold", 0.5))
-    parts, p_values, verdicts, weakest = [], [], [], None
-    for net in claim["nets"]:
-        for side in claim["sides"]:
-            row = table[(table["net"] == net) & (table["side"] == side)]
-            k, n = (int(row[f"{prefix}s"].iloc[0]), int(row["n_trials"].iloc[0])) \
-                if len(row) else (0, 0)
-            low, high = wilson_interval(k, n, confidence)
-            parts.append(f"{net} {side}: {k}/{n} [{low:.2f}, {high:.2f}]")
-            if n == 0:
-                verdicts.append(UNDECIDABLE)
-                p_values.append(np.nan)
-                continue
-            alternative = "greater" if direction == "greater" else "less"
-            p_values.append(stats.binomtest(k, n, threshold, alternative=alternative).pvalue)
-            verdicts.append(_rate_verdict(low, high, threshold, direction))
-            # The combination closest to failing carries the claim's effect.
-            rate = k / n
-            if weakest is None or (rate < weakest[0]) == (direction == "greater"):
-                weakest = (rate, low, high)
-    verdict = (NOT_SUPPORTED if NOT_SUPPORTED in verdicts
-               else SUPPORTED if all(v == SUPPORTED for v in verdicts) else UNDECIDABLE)
-    rate, low, high = weakest if weakest is not None else (np.nan,) * 3
-    return {
-        "test": f"Wilson {confidence:.0%} score interval vs {threshold:g} "
-                f"(exact binomial, one-sided, max over {len(verdicts)})",
-        "group": ", ".join(f"{n} {s}" for n in claim["nets"] for s in claim["sides"]),
-        "reference": f"rate {'>' if direction == 'greater' else '<'} {threshold:g}",
-        "observed": "; ".join(parts),
-        "effect": rate, "effect_low": low, "effect_high": high,
-        "p_value": float(np.max(p_values)) if p_values else np.nan,
-        "verdict": verdict,
-    }
-
-
-def _rate_verdict(low: float, high: float, threshold: float, direction: str) -> str:
-    if direction == "greater":
-        return SUPPORTED if low > threshold else NOT_SUPPORTED if high < threshold \
-            else UNDECIDABLE
-    return SUPPORTED if high < threshold else NOT_SUPPORTED if low > threshold else UNDECIDABLE
 
 
 def _select(metrics: pd.DataFrame, nets: Sequence[str], sides: Sequence[str]) -> pd.DataFrame:
@@ -266,80 +240,115 @@ def _values(frame: pd.DataFrame, quantity: str) -> np.ndarray:
     return values[~np.isnan(values)]
 
 
-def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
-                   n_bootstrap: int, rng: np.random.Generator) -> dict:
+def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
+                n_bootstrap: int, seed: int) -> dict:
     quantity, direction = claim["quantity"], claim["direction"]
-    if direction not in ("less", "greater"):
-        raise ValueError(f"claim {claim['id']!r}: direction must be 'less' or 'greater'")
-    sides = claim["sides"]
+    threshold = float(claim.get("threshold", 0.5))
+    parts, results = [], []
+    for net in claim["nets"]:
+        for side in claim["sides"]:
+            trials = _select(metrics, [net], [side])
+            rates = trials.groupby("seed")[quantity].mean().to_numpy(float) if len(trials) \
+                else np.array([])
+            result = seed_test(rates, threshold, direction, 0.0, confidence, n_bootstrap, seed)
+            results.append(result)
+            if result.n == 0:
+                parts.append(f"{net} {side}: no trials")
+                continue
+            above = int((rates > threshold).sum())
+            parts.append(f"{net} {side}: mean rate {result.effect:.2f} "
+                         f"[{result.low:.2f}, {result.high:.2f}], above {threshold:g} in "
+                         f"{above} of {result.n} seeds")
+    verdicts = [r.verdict for r in results]
+    verdict = (NOT_SUPPORTED if NOT_SUPPORTED in verdicts
+               else SUPPORTED if all(v == SUPPORTED for v in verdicts) else UNDECIDABLE)
+    # The combination closest to failing carries the claim's effect.
+    weakest = max(results, key=lambda r: -np.inf if np.isnan(r.p_value) else r.p_value) \
+        if any(not np.isnan(r.p_value) for r in results) else results[0]
+    return {
+        "test": f"per-seed rate vs {threshold:g}: exact sign-flip test over seeds, one-sided "
+                f"(max over {len(results)}); bootstrap interval over seeds",
+        "unit_count": min(r.n for r in results),
+        "group": ", ".join(f"{n} {s}" for n in claim["nets"] for s in claim["sides"]),
+        "reference": f"rate {'>' if direction == 'greater' else '<'} {threshold:g}",
+        "observed": "; ".join(parts),
+        "effect": weakest.effect, "effect_low": weakest.low, "effect_high": weakest.high,
+        "p_value": float(np.nanmax([r.p_value for r in results]))
+        if any(not np.isnan(r.p_value) for r in results) else np.nan,
+        "verdict": verdict,
+    }
+
+
+def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
+                   n_bootstrap: int, seed: int) -> dict:
+    quantity, direction, sides = claim["quantity"], claim["direction"], claim["sides"]
     group = _select(metrics, claim["nets"], sides)
     reference = _select(metrics, claim["reference"], sides)
-    side_text = "+".join(sides)
-    base = {"group": f"{'+'.join(claim['nets'])} ({side_text})",
-            "reference": f"{'+'.join(claim['reference'])} ({side_text})"}
-    if quantity in BINARY_QUANTITIES:
-        result = _compare_rates(group[quantity].astype(bool).to_numpy(),
-                                reference[quantity].astype(bool).to_numpy(), direction,
-                                confidence)
-    else:
-        result = _compare_values(_values(group, quantity), _values(reference, quantity),
-                                 direction, confidence, n_bootstrap, rng)
-    low, high = result["effect_low"], result["effect_high"]
+    binary = quantity in BINARY_QUANTITIES
+    effects, texts = [], []
+    for s in sorted(set(group["seed"]) & set(reference["seed"])):
+        x = group[group["seed"] == s]
+        y = reference[reference["seed"] == s]
+        if binary:
+            gx, gy = x[quantity].astype(float).mean(), y[quantity].astype(float).mean()
+            effects.append(gx - gy)
+            texts.append(f"{gx:.2f}/{gy:.2f}")
+        else:
+            vx, vy = _values(x, quantity), _values(y, quantity)
+            if vx.size and vy.size:
+                effects.append(cliffs_delta(vx, vy))
     margin = float(claim.get("margin", 0.1))
-    alpha = (1.0 - confidence) / 2.0
-    result["verdict"] = _compare_verdict(result["p_value"], low, high, direction, margin, alpha)
-    return {**base, **result}
-
-
-def _compare_verdict(p_value: float, low: float, high: float, direction: str, margin: float,
-                     alpha: float) -> str:
-    if np.isnan(p_value):
-        return UNDECIDABLE
-    if p_value < alpha:
-        return SUPPORTED
-    # No effect of at least `margin` in the claimed direction is compatible with the data.
-    ruled_out = low > -margin if direction == "less" else high < margin
-    return NOT_SUPPORTED if ruled_out else UNDECIDABLE
-
-
-def _compare_rates(x: np.ndarray, y: np.ndarray, direction: str, confidence: float) -> dict:
-    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
-    n1, n2 = x.size, y.size
-    test = "Fisher exact, one-sided; Newcombe interval of the rate difference"
-    if n1 == 0 or n2 == 0:
-        return _empty_result(test, n1, n2)
-    k1, k2 = int(x.sum()), int(y.sum())
-    _, p_value = stats.fisher_exact([[k1, n1 - k1], [k2, n2 - k2]], alternative=direction)
-    low, high = newcombe_interval(k1, n1, k2, n2, confidence)
-    return {"test": test, "n_group": n1, "n_reference": n2,
-            "observed": f"{k1}/{n1} = {k1 / n1:.2f} vs {k2}/{n2} = {k2 / n2:.2f}",
-            "effect": k1 / n1 - k2 / n2, "effect_low": low, "effect_high": high,
-            "p_value": float(p_value)}
-
-
-def _compare_values(x: np.ndarray, y: np.ndarray, direction: str, confidence: float,
-                    n_bootstrap: int, rng: np.random.Generator) -> dict:
-    from scipy import stats  # here, not at the top: 0.8 s, and most importers never test
-    test = "Mann-Whitney U, one-sided; Cliff's delta, bootstrap interval"
-    if x.size < 2 or y.size < 2:
-        return _empty_result(test, x.size, y.size)
-    if np.all(x == x[0]) and np.all(y == x[0]):
-        # Identical constant samples: no evidence either way, the effect is exactly zero.
-        p_value = 1.0
+    result = seed_test(np.array(effects), 0.0, direction, margin, confidence, n_bootstrap, seed)
+    side_text = "+".join(sides)
+    if binary:
+        test = "per-seed rate difference (paired: same starts)"
+        observed = (f"rate {group[quantity].astype(float).mean():.2f} vs "
+                    f"{reference[quantity].astype(float).mean():.2f}; per seed "
+                    + (", ".join(texts) if texts else "none"))
     else:
-        p_value = stats.mannwhitneyu(x, y, alternative=direction).pvalue
-    low, high = bootstrap_delta_interval(x, y, confidence, n_bootstrap, rng)
-    return {"test": test, "n_group": x.size, "n_reference": y.size,
-            "observed": f"median {_median_text(x)} vs {_median_text(y)}",
-            "effect": cliffs_delta(x, y), "effect_low": low, "effect_high": high,
-            "p_value": float(p_value)}
+        test = "per-seed Cliff's delta of the trials"
+        observed = (f"median {_median_text(_values(group, quantity))} vs "
+                    f"{_median_text(_values(reference, quantity))}; "
+                    f"delta > 0 in {sum(e > 0 for e in effects)}, < 0 in "
+                    f"{sum(e < 0 for e in effects)} of {len(effects)} seeds")
+    return {
+        "test": f"{test}: exact sign-flip test over seeds, one-sided; bootstrap interval over "
+                f"seeds; margin {margin:g}",
+        "unit_count": result.n,
+        "group": f"{'+'.join(claim['nets'])} ({side_text})",
+        "reference": f"{'+'.join(claim['reference'])} ({side_text})",
+        "observed": observed,
+        "effect": result.effect, "effect_low": result.low, "effect_high": result.high,
+        "p_value": result.p_value, "verdict": result.verdict,
+    }
 
 
 def _median_text(values: np.ndarray) -> str:
+    if values.size == 0:
+        return "n/a"
     median = float(np.median(values))
     return "never" if np.isinf(median) else f"{median:.3g}"
 
 
-def _empty_result(test: str, n1: int, n2: int) -> dict:
-    return {"test": test, "n_group": n1, "n_reference": n2, "observed": "too few trials",
-            "effect": np.nan, "effect_low": np.nan, "effect_high": np.nan, "p_value": np.nan}
+# ---------------------------------------------------------------------- Figure 3, counted
+
+
+def figure3_counts(metrics: pd.DataFrame, figure3: Mapping[str, Mapping[str, str]]
+                   ) -> pd.DataFrame:
+    """For the nominal starts (``start`` 0): in how many seeds each net does what the paper's
+    Figure 3 shows (``figure3[net][side]`` is 'collision' or 'pass')."""
+    nominal = metrics[metrics["start"] == 0]
+    rows = []
+    for net, sides in figure3.items():
+        for side, outcome in sides.items():
+            trials = nominal[(nominal["net"] == net) & (nominal["side"] == side)]
+            if trials.empty:
+                continue
+            collided = trials["collided"].astype(bool)
+            as_paper = int(collided.sum() if outcome == "collision" else (~collided).sum())
+            verb = "collides" if outcome == "collision" else "passes"
+            rows.append({"net": net, "side": side, "paper": outcome,
+                         "seeds_as_paper": as_paper, "n_seeds": len(trials),
+                         "summary": f"{net} {verb} from the {side}: {as_paper} of "
+                                    f"{len(trials)} seeds"})
+    return _ordered(pd.DataFrame(rows), ("net", "side"))

@@ -92,9 +92,13 @@ DIMENSION = Layout("correlation dimension", "dimension", {
 })
 
 
-# The trial records (data/processed/seed{S}/trials_{net}.csv) of mcng.trials.run_trial_set.
+# The trial records (data/processed/seed{S}/trials_{net}.csv) of mcng.trials.run_trial_set:
+# ``side`` is left, right or the name of one of the scenario's safe starts; after the pose,
+# command and outcome come the F sensory values of the step, sensor_0 ... sensor_{F-1}.
+SENSORY_PREFIX = "sensor_"
 TRIALS_COLUMNS = ("side", "start", "step", "x", "y", "heading", "command", "assembly", "reward",
-                  "collision", "goal_reached")
+                  "collision", "goal_reached",
+                  *(f"{SENSORY_PREFIX}{i}" for i in range(KNOWN_DIMS["F"])))
 
 
 class IntermediateError(RuntimeError):

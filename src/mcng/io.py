@@ -113,3 +113,27 @@ def save_figure(path: str | os.PathLike[str], figure: Any, dpi: int = 120) -> No
     metadata = {"Software": None} if suffix == "png" else {"Creator": None, "Date": None}
     with atomic_path(path) as tmp:
         figure.savefig(tmp, format=suffix, dpi=dpi, metadata=metadata, bbox_inches="tight")
+
+
+def save_animation(path: str | os.PathLike[str], figure: Any, draw: Any, n_frames: int,
+                   fps: int, dpi: int) -> None:
+    """Save ``n_frames`` frames of ``figure`` as a GIF with matplotlib's PillowWriter,
+    atomically; ``draw(i)`` updates the figure to frame ``i`` before it is grabbed.
+
+    Pillow picks the format from the file name, so the frames go to a ``.gif`` beside the
+    temporary file first.  (The writer is driven directly rather than through
+    ``FuncAnimation.save``, which renders every frame twice.)
+    """
+    from matplotlib.animation import PillowWriter
+
+    with atomic_path(path) as tmp:
+        gif = tmp.with_suffix(".gif")
+        try:
+            writer = PillowWriter(fps=fps)
+            with writer.saving(figure, str(gif), dpi):
+                for index in range(n_frames):
+                    draw(index)
+                    writer.grab_frame()
+            os.replace(gif, tmp)
+        finally:
+            gif.unlink(missing_ok=True)

@@ -222,3 +222,33 @@ def magnification_table(
         kwargs = {"random_state": random_state, **defaults, **case}
         rows.append(measure_magnification(**kwargs).as_row())
     return pd.DataFrame(rows)
+
+
+def magnification_verdicts(table: pd.DataFrame) -> list[dict]:
+    """The theory's claim α' = α(m + 1), case by case and rule by rule (within
+    ±THEORY_TOLERANCE), as rows in the columns of :data:`mcng.verdicts.VERDICT_COLUMNS`; the
+    unit is the replicate.  Every row of the table is judged; the test says whether the theory
+    is claimed to hold on it (:func:`theory_claimed`)."""
+    rows = []
+    claimed = theory_claimed(table).to_numpy()
+    for row, on_claim in zip(table.itertuples(index=False), claimed, strict=True):
+        error = abs(row.alpha_measured - row.alpha_theory)
+        where = ("the theory is claimed to hold here" if on_claim
+                 else "outside the cases the theory is claimed for")
+        rows.append({
+            "id": f"magnification_{row.control}_lambda{row.lambda_final:g}_{row.dim}d_m{row.m:g}",
+            "section": "4 (theory)",
+            "claim": (f"Magnification exponent α' = α(m+1) in {row.dim}-D with m = {row.m:g}, "
+                      f"{row.control} rule, λ_f = {row.lambda_final:g}"),
+            "paper": f"α' = {row.alpha_theory:.3f}",
+            "test": f"mean over replicates within ±{THEORY_TOLERANCE:g} of the theory ({where})",
+            "unit": "replicate", "unit_count": int(row.replicates),
+            "observed": f"measured {row.alpha_measured:.3f} ± {row.alpha_std:.3f}, theory "
+                        f"{row.alpha_theory:.3f}; entropy {row.entropy:.4f} of "
+                        f"{row.entropy_max:.4f}; {100 * row.capped_fraction:.2f} % of steps at "
+                        "the cap",
+            "effect": float(row.alpha_measured), "effect_low": np.nan, "effect_high": np.nan,
+            "p_value": np.nan,
+            "verdict": "supported" if error <= THEORY_TOLERANCE else "not supported",
+        })
+    return rows

@@ -24,7 +24,6 @@ import pandas as pd
 import yaml
 
 from mcng.magnification import THEORY_TOLERANCE
-from mcng.sweep import sweep_answer
 
 PACKAGES = ("numpy", "scipy", "pymunk", "opencv-python-headless", "pandas", "matplotlib",
             "numba", "gymnasium", "snakemake", "mcng")
@@ -71,6 +70,7 @@ class ReportInputs:
     repository: Path | None = None
     extra_claims: list[Claim] = field(default_factory=list)
     scenario_description: str = ""
+    animations: Mapping[str, Path] = field(default_factory=dict)
 
 
 def image_data_uri(path: Path) -> str:
@@ -115,77 +115,18 @@ def verdict_html(verdict: str) -> str:
     return f'<span class="verdict {css}">{html.escape(verdict)}</span>'
 
 
-def entropy_claims(entropy: pd.DataFrame) -> list[Claim]:
-    """Table 1's claims: controlled entropy above the plain NG's and close to H_max."""
-    claims = []
-    for row in entropy.itertuples(index=False):
-        above = int(row.seeds_controlled_above)
-        verdict = ("supported" if above == row.n_seeds else
-                   "not supported" if above == 0 else "partly supported")
-        ng_text = ("" if not row.compared_with else
-                   f" against {row.compared_with}")
-        claims.append(Claim(
-            claim=(f"Magnification control raises the winner entropy ({row.net_controlled}, "
-                   f"{row.control} rule, {row.n_units} neurons, {row.steps} steps){ng_text}; "
-                   "paper: "
-                   f"{_fmt(row.paper_entropy_controlled)} vs NG {_fmt(row.paper_entropy_ng)}, "
-                   f"H_max {_fmt(row.h_max)}."),
-            verdict=verdict,
-            evidence=(f"higher in {above} of {row.n_seeds} seeds; controlled "
-                      f"{_fmt(row.entropy_controlled_mean)} ± {_fmt(row.entropy_controlled_sd)}"
-                      f" (m = {_fmt(row.m_mean, 3)})"
-                      + (f", NG {_fmt(row.entropy_ng_mean)} ± {_fmt(row.entropy_ng_sd)}"
-                         if row.net_ng else "")),
-        ))
-    return claims
-
-
-def magnification_claims(magnification: pd.DataFrame) -> list[Claim]:
-    """The theory's claim α' = α(m + 1), case by case and rule by rule (±THEORY_TOLERANCE)."""
-    claims = []
-    for row in magnification.itertuples(index=False):
-        error = abs(row.alpha_measured - row.alpha_theory)
-        verdict = "supported" if error <= THEORY_TOLERANCE else "not supported"
-        claims.append(Claim(
-            claim=(f"Magnification exponent α' = α(m+1) in {row.dim}-D with m = {row.m:g}, "
-                   f"{row.control} rule, λ_f = {row.lambda_final:g}"),
-            verdict=verdict,
-            evidence=(f"measured {_fmt(row.alpha_measured, 3)}, theory "
-                      f"{_fmt(row.alpha_theory, 3)}; entropy {_fmt(row.entropy, 4)} of "
-                      f"{_fmt(row.entropy_max, 4)}; {_fmt(100 * row.capped_fraction, 2)} % of "
-                      "steps at the cap"),
-        ))
-    return claims
-
-
-def behaviour_claims(claims: pd.DataFrame) -> list[Claim]:
-    """The behavioural claims as judged by :func:`mcng.behaviour.claim_verdicts`."""
+def claims_from_table(claims: pd.DataFrame) -> list[Claim]:
+    """The rows of ``claims.csv`` (every stage's verdicts, :mod:`mcng.verdicts`) as shown in the
+    summary; the verdicts are the stages', the report decides nothing."""
     out = []
-    for row in claims.to_dict("records"):
-        evidence = str(row.get("evidence", ""))
-        test = str(row.get("test", ""))
-        out.append(Claim(claim=str(row.get("claim", row.get("id", ""))),
-                         verdict=str(row["verdict"]),
-                         evidence=f"{evidence} ({test})" if test else evidence))
-    return out
-
-
-def representation_claims(representation: pd.DataFrame) -> list[Claim]:
-    """Section 6's premise: the controlled nets put more units on rare, critical views."""
-    out = []
-    for row in representation.to_dict("records"):
-        if not isinstance(row.get("reference"), str) or not row["reference"]:
-            continue
-        out.append(Claim(
-            claim=(f"The controlled net {row['net']} puts more units on rare, critical (near) "
-                   f"views than {row['reference']} (section 6: magnification control "
-                   "\"emphasizes situations with a low probability\")."),
-            verdict=str(row["verdict"]),
-            evidence=(f"units coding near views {row['observed']} (pooled over seeds; "
-                      f"difference {_fmt(row['effect'], 3)}, 95 % interval "
-                      f"{_fmt(row['effect_low'], 3)} to {_fmt(row['effect_high'], 3)}, "
-                      f"p = {_fmt(row['p_value'], 3)}); near views are "
-                      f"{_fmt(row['data_share_near'], 3)} of the frames")))
+    for row in claims.astype(object).where(claims.notna(), "").to_dict("records"):
+        status = f" [{row['status']}]" if row.get("status") == "implied" else ""
+        unit = (f"{int(row['unit_count'])} {row['unit']}s" if row.get("unit_count") != ""
+                else "")
+        evidence = "; ".join(part for part in (str(row.get("observed", "")), unit,
+                                              str(row.get("test", ""))) if part)
+        out.append(Claim(claim=f"{row.get('claim') or row['id']}{status}",
+                         verdict=str(row["verdict"]), evidence=evidence))
     return out
 
 
@@ -223,28 +164,20 @@ def world_section(inputs: ReportInputs) -> list[str]:
     ]
 
 
-def sweep_claim(sweep: pd.DataFrame) -> Claim:
-    """The paper's explanation of mcNG2's collisions, "too few neurons", put to the sweep."""
-    answer = sweep_answer(sweep)
-    verdict = ("supported" if answer.startswith("Yes") else
-               "not supported" if answer.startswith("No") else "not decidable at this "
-               "sample size")
-    return Claim(claim="mcNG2's collisions are caused by too few neurons (5.2): with more "
-                       "neurons it should collide less.", verdict=verdict, evidence=answer)
-
-
 def sweep_section(inputs: ReportInputs) -> list[str]:
     """The neuron-count sweep, when the run had one."""
     if "sweep" not in inputs.tables:
         return []
     sweep = pd.read_csv(inputs.tables["sweep"])
+    claims = pd.read_csv(inputs.tables["claims"])
+    answer = " ".join(claims.loc[claims["source"] == "sweep", "observed"].astype(str))
     return [
         "<h2>Sweep: the number of neurons</h2>",
         "<p>The paper blames mcNG2's collisions on too few neurons. Every net trained with "
         f"{', '.join(str(n) for n in sorted(sweep['n_units'].unique()))} neurons, through the "
         "sensorimotor stage and the trials: entropy over seeds, collision rate over all "
         "trials.</p>",
-        f"<p><strong>Answer.</strong> {html.escape(sweep_answer(sweep))}</p>",
+        f"<p><strong>Answer.</strong> {html.escape(answer)}</p>",
         csv_table_html(inputs.tables["sweep"], "reports/tables/sweep.csv"),
         figure_html(inputs.figures["sweep"], "Winner entropy relative to ln N and collision "
                     "rate (Wilson 95 %) against the number of neurons."),
@@ -257,6 +190,27 @@ def _fmt(value: Any, digits: int = 4) -> str:
     except (TypeError, ValueError):
         return str(value)
     return "n/a" if number != number else f"{number:.{digits}f}"
+
+
+def gif_data_uri(path: Path) -> str:
+    """The GIF at ``path`` as a ``data:`` URI."""
+    return "data:image/gif;base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
+
+
+def animation_section(inputs: ReportInputs) -> list[str]:
+    """Figure 3, alive: one animation per net of the first seed's nominal trials."""
+    if not inputs.animations:
+        return []
+    cells = "".join(
+        f'<figure><img src="{gif_data_uri(path)}" alt="Animated trials of {html.escape(net)}">'
+        f"<figcaption>{html.escape(net)}</figcaption></figure>"
+        for net, path in inputs.animations.items())
+    return ["<h3>Figure 3, alive</h3>",
+            f"<p>The nominal trials of seed {inputs.figure_seed}, step by step: the robot in "
+            "the arena (left), the sensory vector it sees and the prototype of the winning "
+            "assembly as the paper's octagons (dark = yellow obstacle, light = free space; "
+            "'free space' marks an assembly whose front fields are light), and the "
+            "evaluation signal so far (below).</p>", cells]
 
 
 def claims_html(claims: Sequence[Claim]) -> str:
@@ -373,13 +327,7 @@ def render_report(inputs: ReportInputs) -> str:
     """The whole report page as an HTML string."""
     t, f = inputs.tables, inputs.figures
     entropy = pd.read_csv(t["entropy"])
-    claims = (entropy_claims(entropy)
-              + magnification_claims(pd.read_csv(t["magnification"]))
-              + behaviour_claims(pd.read_csv(t["claims"]))
-              + representation_claims(pd.read_csv(t["representation"]))
-              + list(inputs.extra_claims))
-    if "sweep" in t:
-        claims.append(sweep_claim(pd.read_csv(t["sweep"])))
+    claims = claims_from_table(pd.read_csv(t["claims"])) + list(inputs.extra_claims)
     n_seeds = len(inputs.seeds)
     seed = inputs.figure_seed
     sections = [
@@ -392,8 +340,11 @@ def render_report(inputs: ReportInputs) -> str:
         f"scenario <strong>{html.escape(Path(str(inputs.config.get('scenario', ''))).stem)}"
         "</strong>.</p>",
         "<h2>Summary: the paper's claims</h2>",
-        "<p>Each claim with the replication's verdict. Where the replication disagrees with the"
-        " paper, the verdict says so; that is a result.</p>",
+        "<p>Each claim with the replication's verdict, as the table stages decided it "
+        "(<code>reports/tables/claims.csv</code>). Claims marked [implied] follow from what "
+        "the paper says rather than being said. The unit of every behavioural test is the "
+        "seed (a seed's trials share its trained maps); where the replication disagrees with "
+        "the paper, the verdict says so; that is a result.</p>",
         claims_html(claims),
         "<h2>Table 1: winner entropy</h2>",
         "<p>Entropy H = −Σ p<sub>i</sub> ln p<sub>i</sub> (nats) of the winner distribution, "
@@ -438,16 +389,23 @@ def render_report(inputs: ReportInputs) -> str:
         figure_html(f["trials"], f"Trials from the left and the right start for each net (seed "
                     f"{seed}): positions at every step, and the evaluation signal per step "
                     "below; collisions marked."),
-        "<h3>Behaviour over all seeds and starts</h3>",
-        csv_table_html(t["behaviour"], "reports/tables/behaviour.csv"),
-        figure_html(f["behaviour_stats"], "Collision rates with Wilson 95 % intervals, per net "
-                    "and start side."),
+        *animation_section(inputs),
+        "<h3>The paper's single trials, counted</h3>",
+        f"<p>From the nominal starts, in how many of the {n_seeds} seeds each net does what "
+        "the paper's Figure 3 shows.</p>",
+        csv_table_html(t["figure3_counts"], "reports/tables/figure3_counts.csv"),
         "<h3>Per seed</h3>",
-        "<p>The trials of one seed share its trained gas and weights, so the tests above speak "
-        "about these maps; the spread between seeds shows how much the maps themselves vary."
-        "</p>",
+        "<p>The seed is the unit of replication: its trials share its trained gas and weights."
+        " Rates per net, side and seed, with Wilson 95 % intervals over the seed's trials "
+        "(side <em>safe</em>: the scenario's safe starts).</p>",
         csv_table_html(t["behaviour_by_seed"], "reports/tables/behaviour_by_seed.csv"),
-        "<h3>The behavioural claims in detail</h3>",
+        "<h3>Behaviour over seeds</h3>",
+        "<p>Per net and side, the mean of the per-seed rates with a bootstrap 95 % interval "
+        "over seeds.</p>",
+        csv_table_html(t["behaviour"], "reports/tables/behaviour.csv"),
+        figure_html(f["behaviour_stats"], "Collision rates (mean over seeds) with bootstrap "
+                    "95 % intervals over seeds, per net and start side."),
+        "<h3>Every claim in detail</h3>",
         csv_table_html(t["claims"], "reports/tables/claims.csv"),
         *sweep_section(inputs),
         "<h2>The world and the camera</h2>",

@@ -85,20 +85,30 @@ class Obstacle:
 
     def distance_to(self, x: float, y: float) -> float:
         """Distance from a point to the footprint; negative inside (depth for a cylinder)."""
+        return self.nearest_point(x, y)[0]
+
+    def nearest_point(self, x: float, y: float) -> tuple[float, tuple[float, float]]:
+        """Distance to the footprint (negative inside) and the nearest point of its outline."""
         if self.shape == "cylinder":
-            return math.hypot(x - self.center[0], y - self.center[1]) - float(self.radius)
+            cx, cy = self.center
+            r, gap = float(self.radius), math.hypot(x - cx, y - cy)
+            if gap == 0.0:
+                return -r, (cx + r, cy)
+            return gap - r, (cx + (x - cx) * r / gap, cy + (y - cy) * r / gap)
         corners = self.polygon()
         edges = np.roll(corners, -1, axis=0) - corners
-        gap = min(_point_segment_distance((x, y), a, e) for a, e in
-                  zip(corners, edges, strict=True))
+        gap, point = min((_point_segment_nearest((x, y), a, e) for a, e in
+                          zip(corners, edges, strict=True)), key=lambda item: item[0])
         # Counterclockwise polygon: inside means left of every edge.
         cross = edges[:, 0] * (y - corners[:, 1]) - edges[:, 1] * (x - corners[:, 0])
-        return -gap if np.all(cross > 0) else gap
+        return (-gap if np.all(cross > 0) else gap), point
 
 
-def _point_segment_distance(p: tuple[float, float], a: np.ndarray, e: np.ndarray) -> float:
-    t = np.clip(((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / float(e @ e), 0.0, 1.0)
-    return math.hypot(p[0] - a[0] - t * e[0], p[1] - a[1] - t * e[1])
+def _point_segment_nearest(p: tuple[float, float], a: np.ndarray,
+                           e: np.ndarray) -> tuple[float, tuple[float, float]]:
+    t = float(np.clip(((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / float(e @ e), 0.0, 1.0))
+    qx, qy = float(a[0] + t * e[0]), float(a[1] + t * e[1])
+    return math.hypot(p[0] - qx, p[1] - qy), (qx, qy)
 
 
 @dataclass(frozen=True)
@@ -114,6 +124,7 @@ class Scenario:
     name: str = "scenario"
     description: str = field(default="", compare=False)
     start_clearance: float = field(default=DEFAULT_START_CLEARANCE, compare=False)
+    # Starts in free space or between obstacles, without a goal: "safe situations".
     safe_starts: dict[str, tuple[float, float, float]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -145,11 +156,19 @@ class Scenario:
 
     def clearance(self, x: float, y: float) -> tuple[float, str]:
         """Distance from a point to the nearest wall or obstacle footprint, and what it is."""
-        walls = {"the left wall": x, "the right wall": self.width - x,
-                 "the bottom wall": y, "the top wall": self.height - y}
-        items = [(d, name) for name, d in walls.items()]
-        items += [(ob.distance_to(x, y), f"obstacle {ob.label}") for ob in self.obstacles]
-        return min(items)
+        distance, what, _ = self.nearest(x, y)
+        return distance, what
+
+    def nearest(self, x: float, y: float) -> tuple[float, str, tuple[float, float]]:
+        """The nearest wall or obstacle: distance, what it is, and its point nearest (x, y)."""
+        items = [(x, "the left wall", (0.0, y)),
+                 (self.width - x, "the right wall", (self.width, y)),
+                 (y, "the bottom wall", (x, 0.0)),
+                 (self.height - y, "the top wall", (x, self.height))]
+        for ob in self.obstacles:
+            distance, point = ob.nearest_point(x, y)
+            items.append((distance, f"obstacle {ob.label}", point))
+        return min(items, key=lambda item: (item[0], item[1]))
 
 
 def _validate(sc: Scenario) -> None:
@@ -166,6 +185,9 @@ def _validate(sc: Scenario) -> None:
     for key in ("starts", "safe_starts"):
         for name, pose in getattr(sc, key).items():
             _validate_pose(sc, f"{key}[{name!r}]", pose)
+    clash = sorted(set(sc.starts) & set(sc.safe_starts))
+    if clash:
+        raise ScenarioError(f"safe_starts[{clash[0]!r}]: a start of that name exists already")
     for name, x in sc.goals.items():
         if name not in sc.starts:
             raise ScenarioError(f"goals[{name!r}]: no start of that name; starts: "

@@ -26,8 +26,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from mcng.behaviour import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE, newcombe_interval
 from mcng.scenario import Scenario
+from mcng.seedstats import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE, newcombe_interval
 
 FREE, AHEAD, SIDE, WALL = "free space", "obstacle ahead", "obstacle at the side", "wall"
 KINDS = (FREE, AHEAD, SIDE, WALL)
@@ -242,3 +242,30 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
                                                    "verdict")}
         rows.append({**row, **verdict})
     return pd.DataFrame(rows)
+
+
+def representation_verdicts(table: pd.DataFrame) -> list[dict[str, Any]]:
+    """The verdict rows of :func:`representation_table` (controlled nets only) in the columns
+    of :data:`mcng.verdicts.VERDICT_COLUMNS`, for the ``claims`` stage; the unit is the trained
+    unit (neuron), pooled over seeds."""
+    rows = []
+    for row in table.to_dict("records"):
+        if not isinstance(row.get("reference"), str) or not row["reference"]:
+            continue
+        rows.append({
+            "id": f"representation_{row['net']}_more_near_units_than_{row['reference']}",
+            "section": "6",
+            "claim": (f"The controlled net {row['net']} puts more units on rare, critical (near) "
+                      f"views than {row['reference']}."),
+            "paper": "magnification control \"emphasizes situations with a low probability\"",
+            "test": ("units coding near views, pooled over seeds: Fisher exact, one-sided; "
+                     "Newcombe interval of the share difference"),
+            "unit": "unit", "unit_count": int(row["units"]),
+            "group": row["net"], "reference": row["reference"],
+            "observed": (f"units coding near views {row['observed']} over {row['seeds']} seeds; "
+                         f"near views are {row['data_share_near']:.3f} of the frames"),
+            "effect": row["effect"], "effect_low": row["effect_low"],
+            "effect_high": row["effect_high"], "p_value": row["p_value"],
+            "verdict": row["verdict"],
+        })
+    return rows

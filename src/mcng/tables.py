@@ -125,3 +125,42 @@ def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
         })
     return pd.DataFrame(rows).sort_values(["n_units", "steps", "net_controlled"],
                                           kind="stable").reset_index(drop=True)
+
+
+def entropy_verdicts(by_seed: pd.DataFrame, table: pd.DataFrame,
+                     confidence: float = 0.95) -> list[dict[str, Any]]:
+    """Table 1's claim, per controlled net: magnification control raises the winner entropy.
+
+    Rows in the columns of :data:`mcng.verdicts.VERDICT_COLUMNS`.  The unit is the seed: the
+    per-seed difference controlled minus plain (the two share initial prototypes and input
+    order, a paired design), tested with the exact sign-flip test over seeds.
+    """
+    from mcng.seedstats import seed_test
+
+    rows = []
+    for row in table.itertuples(index=False):
+        if not row.compared_with:
+            continue
+        paired = by_seed[by_seed["net"] == row.net_controlled].merge(
+            by_seed[by_seed["net"] == row.compared_with], on="seed", suffixes=("_mc", "_ng"))
+        result = seed_test((paired["entropy_mc"] - paired["entropy_ng"]).to_numpy(), 0.0,
+                           "greater", 0.0, confidence)
+        rows.append({
+            "id": f"entropy_{row.net_controlled}_above_{row.compared_with}", "section": "Table 1",
+            "claim": f"Magnification control raises the winner entropy ({row.net_controlled}, "
+                     f"{row.control} rule, λ_f = {row.lambda_final:g}, {row.n_units} neurons, "
+                     f"{row.steps} steps, against {row.compared_with}).",
+            # The paper's values stand beside its own (literal) rule only.
+            "paper": (f"{row.paper_entropy_controlled:.4f} vs NG {row.paper_entropy_ng:.4f}; "
+                      f"H_max {row.h_max:.4f}" if pd.notna(row.paper_entropy_controlled)
+                      else f"no value for the {row.control} rule; H_max {row.h_max:.4f}"),
+            "test": "per-seed entropy difference (paired: same initial prototypes and inputs): "
+                    "exact sign-flip test over seeds, one-sided; bootstrap interval",
+            "unit": "seed", "unit_count": result.n,
+            "group": row.net_controlled, "reference": row.compared_with,
+            "observed": f"higher in {row.seeds_controlled_above} of {row.n_seeds} seeds; "
+                        f"controlled {row.entropy_controlled_mean:.4f}, m = {row.m_mean:.3f}",
+            "effect": result.effect, "effect_low": result.low, "effect_high": result.high,
+            "p_value": result.p_value, "verdict": result.verdict,
+        })
+    return rows

@@ -20,11 +20,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from mcng.intermediates import SENSORY_PREFIX
 from mcng.sensorimotor import SensorimotorArchitecture
 
 STRAIGHT = 1
 TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
                  "goal_reached")
+# Columns sensor_0, sensor_1, ... after TRIAL_COLUMNS: the sensory vector of the step
+# (declared in mcng.intermediates.TRIALS_COLUMNS).
 
 
 def run_trial(
@@ -43,14 +46,16 @@ def run_trial(
     """
     observation, info = env.reset(seed=seed, options=dict(options))
     assembly = classify(observation)
-    rows = [_row(0, _start_pose(info, options), None, assembly, np.nan, False, False)]
+    rows = [_row(0, _start_pose(info, options), None, assembly, np.nan, False, False,
+                 observation)]
     for step in range(1, max_steps + 1):
         command = architecture.select_reactive(assembly, depth)
         observation, reward, terminated, truncated, info = env.step(command)
         assembly = classify(observation)
         collision = bool(info.get("collision", False))
         goal = bool(info.get("goal_reached", False))
-        rows.append(_row(step, info["pose"], command, assembly, float(reward), collision, goal))
+        rows.append(_row(step, info["pose"], command, assembly, float(reward), collision, goal,
+                         observation))
         if collision or goal or terminated or truncated:
             break
     return _frame(rows)
@@ -64,15 +69,24 @@ def _start_pose(info: Mapping[str, Any], options: Mapping[str, Any]) -> Sequence
 
 
 def _row(step: int, pose: Sequence[float], command: int | None, assembly: int, reward: float,
-         collision: bool, goal: bool) -> dict[str, Any]:
+         collision: bool, goal: bool, observation: np.ndarray) -> dict[str, Any]:
     x, y, heading = (float(v) for v in pose)
+    # What the robot saw: the animation of Figure 3 shows it beside the winning prototype.
+    sensed = {f"{SENSORY_PREFIX}{i}": float(v)
+              for i, v in enumerate(np.asarray(observation, dtype=float).ravel())}
     return {"step": step, "x": x, "y": y, "heading": heading, "command": command,
             "assembly": int(assembly), "reward": reward, "collision": collision,
-            "goal_reached": goal}
+            "goal_reached": goal, **sensed}
+
+
+def sensory_columns(frame: pd.DataFrame) -> list[str]:
+    """The columns of a trial frame that hold the sensory vector, in field order."""
+    columns = [c for c in frame.columns if c.startswith(SENSORY_PREFIX)]
+    return sorted(columns, key=lambda c: int(c[len(SENSORY_PREFIX):]))
 
 
 def _frame(rows: list[dict[str, Any]]) -> pd.DataFrame:
-    frame = pd.DataFrame(rows, columns=list(TRIAL_COLUMNS))
+    frame = pd.DataFrame(rows, columns=list(rows[0]))
     # Nullable integers: step 0 has no command.
     frame["command"] = frame["command"].astype("Int64")
     return frame.astype({"step": np.int64, "assembly": np.int64, "collision": bool,
@@ -110,26 +124,33 @@ def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
 
     * ``collided``, ``reached_goal`` -- how it ended;
     * ``steps`` -- commands executed;
-    * ``first_avoidance_step`` -- 1-based step of the first non-straight command, NaN if none;
+    * ``first_turn_step`` -- 1-based step of the first non-straight command, NaN if none
+      (``first_avoidance_step`` is the same here; :mod:`mcng.approach` refines it to the first
+      turn away from the obstacle ahead when the scenario is known);
     * ``n_turns`` -- non-straight commands; ``turn_fraction`` -- their share of the commands
       (NaN for an empty trial);
-    * ``path_length`` -- metres travelled (sum of the step displacements);
-    * ``curvature`` -- mean absolute heading change per metre travelled,
-      ``sum |wrap(delta heading)| / path_length`` in rad/m (NaN if the robot never moved);
+    * ``path_length`` -- metres travelled before any collision (sum of the step displacements);
+    * ``curvature`` -- mean absolute heading change per metre travelled before any collision,
+      ``sum |wrap(delta heading)| / path_length`` in rad/m over the steps before the colliding
+      one (NaN if the robot never moved): a last-moment turn into a wall is not the path;
     * ``cumulative_evaluation`` -- sum of the evaluation signal.
     """
     moves = trial_frame.iloc[1:]
     commands = moves["command"].to_numpy(dtype=float, na_value=np.nan)
     turning = commands != STRAIGHT
     first_turn = moves["step"].to_numpy()[turning]
-    xy = trial_frame[["x", "y"]].to_numpy(dtype=float)
+    collided = bool(trial_frame["collision"].any())
+    path = trial_frame.iloc[:-1] if collided else trial_frame
+    xy = path[["x", "y"]].to_numpy(float)
     path_length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
-    heading_change = float(np.abs(_wrap(np.diff(trial_frame["heading"].to_numpy(float)))).sum())
+    heading_change = float(np.abs(_wrap(np.diff(path["heading"].to_numpy(float)))).sum())
+    first = float(first_turn[0]) if first_turn.size else np.nan
     return {
-        "collided": bool(trial_frame["collision"].any()),
+        "collided": collided,
         "reached_goal": bool(trial_frame["goal_reached"].any()),
         "steps": len(moves),
-        "first_avoidance_step": float(first_turn[0]) if first_turn.size else np.nan,
+        "first_turn_step": first,
+        "first_avoidance_step": first,
         "n_turns": int(turning.sum()),
         "turn_fraction": float(turning.mean()) if turning.size else np.nan,
         "path_length": path_length,
@@ -175,7 +196,7 @@ def run_trial_set(
     architecture: SensorimotorArchitecture,
     classify: Callable[[np.ndarray], int],
     starts_by_side: Mapping[str, np.ndarray],
-    max_steps: int,
+    max_steps: int | Mapping[str, int],
     depth: int = 1,
     seed: int = 0,
     progress: Any = None,
@@ -183,6 +204,7 @@ def run_trial_set(
     """Every trial from every start, in one long frame with ``side`` and ``start`` columns.
 
     ``start`` 0 is the nominal start of the side (the paper's trial), 1... the jittered ones.
+    ``max_steps`` may differ per side (a mapping side -> steps), e.g. for short safe trials.
     Trial ``k`` resets the environment with seed ``seed + k`` so that its sensor noise does not
     depend on how long the trials before it ran.
     """
@@ -190,8 +212,12 @@ def run_trial_set(
     done = 0
     for side, starts in starts_by_side.items():
         for start, pose in enumerate(starts):
-            options = {"start": side, "pose": tuple(float(v) for v in pose)}
-            frame = run_trial(env, architecture, classify, options, max_steps, depth,
+            # A named start brings its goal line; other starts (safe ones) have none.
+            options = {"pose": tuple(float(v) for v in pose)}
+            if side in env.scenario.starts:
+                options["start"] = side
+            steps = max_steps[side] if isinstance(max_steps, Mapping) else max_steps
+            frame = run_trial(env, architecture, classify, options, steps, depth,
                               seed=seed + done)
             frames.append(frame.assign(side=side, start=start))
             done += 1
@@ -199,5 +225,5 @@ def run_trial_set(
                 progress.update(done)
     if progress is not None:
         progress.close()
-    columns = ["side", "start", *TRIAL_COLUMNS]
-    return pd.concat(frames, ignore_index=True)[columns]
+    trials = pd.concat(frames, ignore_index=True)
+    return trials[["side", "start", *TRIAL_COLUMNS, *sensory_columns(trials)]]

@@ -1,4 +1,4 @@
-"""Wilson and Newcombe intervals against published values; tables; claim verdicts; figures."""
+"""Behaviour tables and claim verdicts with the seed as the unit; Figure 3 counted; figures."""
 
 from __future__ import annotations
 
@@ -8,58 +8,27 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats
 
 from mcng.behaviour import (
     NOT_SUPPORTED,
     SUPPORTED,
     UNDECIDABLE,
     behaviour_table,
+    check_claim,
     claim_verdicts,
     cliffs_delta,
+    figure3_counts,
+    free_space_assemblies,
     load_claims,
-    newcombe_interval,
+    load_figure3,
     trial_metrics_frame,
     wilson_interval,
 )
 from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
+from mcng.verdicts import VERDICT_COLUMNS, merge_verdicts, verdict_frame
 
 CLAIMS = Path(__file__).resolve().parents[2] / "data" / "paper" / "behaviour_claims.yaml"
-
-
-# ---------------------------------------------------------------------- intervals
-
-
-@pytest.mark.parametrize(("k", "n", "low", "high"), [
-    # Newcombe (1998), Statistics in Medicine 17:857, Table I, Wilson score method.
-    (81, 263, 0.2553, 0.3662),
-    (15, 148, 0.0624, 0.1605),
-    (0, 20, 0.0, 0.1611),
-    (1, 29, 0.0061, 0.1718),
-])
-def test_wilson_interval_matches_published_values(k, n, low, high):
-    got = wilson_interval(k, n)
-    assert got == (pytest.approx(low, abs=6e-5), pytest.approx(high, abs=6e-5))
-
-
-def test_wilson_interval_edge_cases():
-    assert all(np.isnan(wilson_interval(0, 0)))
-    low, high = wilson_interval(10, 10)
-    assert high == 1.0 and 0.69 < low < 0.73
-    assert wilson_interval(5, 10, 0.99)[0] < wilson_interval(5, 10, 0.95)[0]
-    with pytest.raises(ValueError):
-        wilson_interval(11, 10)
-
-
-@pytest.mark.parametrize(("counts", "low", "high"), [
-    # Newcombe (1998), Statistics in Medicine 17:873, Table II, method 10.
-    ((56, 70, 48, 80), 0.0524, 0.3339),
-    ((9, 10, 3, 10), 0.1705, 0.8090),
-    ((5, 56, 0, 29), -0.0381, 0.1926),
-    ((0, 10, 0, 20), -0.1611, 0.2775),
-])
-def test_newcombe_interval_matches_published_values(counts, low, high):
-    assert newcombe_interval(*counts) == (pytest.approx(low, abs=6e-5),
-                                          pytest.approx(high, abs=6e-5))
 
 
 def test_cliffs_delta_counts_pairs_and_treats_inf_as_latest():
@@ -70,58 +39,276 @@ def test_cliffs_delta_counts_pairs_and_treats_inf_as_latest():
     assert cliffs_delta(np.array([np.inf]), np.array([1.0, 2.0])) == 1.0
 
 
+# ---------------------------------------------------------------------- constructed trials
+
+
+def seed_trials(net, side, rates, per_seed=20, first=8.0, curvature=2.0, shift=0.0):
+    """Metrics of ``per_seed`` trials in each seed; seed s collides at rate ``rates[s]``.
+
+    Numeric quantities rise with the trial index (plus ``shift``), the same in every seed.
+    """
+    rows = []
+    for seed, rate in enumerate(rates):
+        collided = np.arange(per_seed) < round(rate * per_seed)
+        k = np.arange(per_seed, dtype=float)
+        rows.append(pd.DataFrame({
+            "net": net, "side": side, "seed": seed, "start": np.arange(per_seed),
+            "collided": collided, "reached_goal": ~collided, "steps": 40,
+            "first_avoidance_step": first + k / per_seed + shift,
+            "n_turns": 5, "turn_fraction": 0.2 + 0.01 * k,
+            "curvature": curvature + 0.1 * k / per_seed + shift,
+            "cumulative_evaluation": 30.0 - 10.0 * collided,
+        }))
+    return pd.concat(rows, ignore_index=True)
+
+
+def paper_like_metrics(n_seeds=10, per_seed=12):
+    """NG collides from the right, mcNG1 from neither side, mcNG2 from both; mcNG1 avoids
+    earlier than NG, mcNG2 later; the controlled nets move less curved."""
+    rng = np.random.default_rng(0)
+
+    def rates(centre):
+        return np.clip(centre + rng.uniform(-0.1, 0.1, n_seeds), 0.0, 1.0)
+
+    parts = []
+    for side, ng_rate in (("left", 0.1), ("right", 0.8)):
+        parts.append(seed_trials("ng", side, rates(ng_rate), per_seed, 11.0, 2.5))
+        parts.append(seed_trials("mcng1", side, rates(0.1), per_seed, 7.0, 1.6))
+        parts.append(seed_trials("mcng2", side, rates(0.9), per_seed, 13.0, 1.5))
+    metrics = pd.concat(parts, ignore_index=True)
+    metrics.loc[metrics.net == "mcng2", "turn_fraction"] -= 0.15
+    return metrics
+
+
+def compare_claim(quantity, direction="less", nets=("mcng1",), reference=("ng",),
+                  sides=("right",), margin=0.1):
+    return {"id": f"{quantity}_{direction}", "kind": "compare", "quantity": quantity,
+            "nets": list(nets), "reference": list(reference), "sides": list(sides),
+            "direction": direction, "margin": margin, "text": "t", "paper": {"ng": 11}}
+
+
+def rate_claim(nets, sides, direction="greater", threshold=0.5, claim_id=None):
+    return {"id": claim_id or f"rate_{direction}", "kind": "rate", "quantity": "collided",
+            "nets": list(nets), "sides": list(sides), "direction": direction,
+            "threshold": threshold}
+
+
+def verdicts(metrics, claims):
+    out = claim_verdicts(metrics, claims, n_bootstrap=500)
+    return dict(zip(out["id"], out["verdict"], strict=True)), out
+
+
 # ---------------------------------------------------------------------- tables
 
 
-def trials(net, side, n, collision_rate, first, rng, curvature_mean=2.0, turn_fraction=0.3):
-    """Constructed trial metrics: the first round(collision_rate * n) trials collide."""
-    collided = np.arange(n) < round(collision_rate * n)
-    first = np.broadcast_to(np.asarray(first, dtype=float), (n,))
-    return pd.DataFrame({
-        "net": net, "side": side, "seed": np.arange(n) % 5, "start": np.arange(n),
-        "collided": collided, "reached_goal": [not c for c in collided], "steps": 40,
-        "first_avoidance_step": first, "n_turns": 5,
-        "turn_fraction": rng.normal(turn_fraction, 0.02, n),
-        "curvature": rng.normal(curvature_mean, 0.3, n),
-        "cumulative_evaluation": 30.0 - 10.0 * np.array(collided),
-    })
-
-
-def paper_like_metrics(n=60, seed=0):
-    """NG and mcNG2 collide often and avoid late; mcNG1 rarely collides and avoids early."""
-    rng = np.random.default_rng(seed)
-    parts = []
-    for side in ("left", "right"):
-        parts.append(trials("ng", side, n, 0.8, rng.integers(9, 14, n), rng, 2.5))
-        parts.append(trials("mcng1", side, n, 0.05, rng.integers(5, 9, n), rng, 1.6))
-        parts.append(trials("mcng2", side, n, 1.0, rng.integers(11, 16, n), rng, 1.5, 0.05))
-    return pd.concat(parts, ignore_index=True)
-
-
-def test_behaviour_table_counts_rates_and_order():
-    metrics = paper_like_metrics(n=20)
-    metrics.loc[(metrics.net == "ng") & (metrics.side == "left"), "first_avoidance_step"] = \
-        [np.nan] * 5 + [4.0] * 15
-    shuffled = metrics.sample(frac=1.0, random_state=1)
-    table = behaviour_table(shuffled)
+def test_behaviour_table_averages_seeds_and_keeps_per_seed_rows():
+    metrics = paper_like_metrics(n_seeds=4, per_seed=10)
+    table = behaviour_table(metrics.sample(frac=1.0, random_state=1))
     assert list(zip(table.net, table.side, strict=True)) == [
         ("ng", "left"), ("ng", "right"), ("mcng1", "left"), ("mcng1", "right"),
         ("mcng2", "left"), ("mcng2", "right")]
-    ng_left = table.iloc[0]
-    assert ng_left.n_trials == 20 and ng_left.collisions == 16 and ng_left.collision_rate == 0.8
-    assert (ng_left.collision_low, ng_left.collision_high) == wilson_interval(16, 20)
-    assert ng_left.goals == 4
-    assert ng_left.median_first_avoidance_step == 4.0 and ng_left.n_never_avoided == 5
-    assert table.iloc[4].collision_rate == 1.0
+    ng_right = table.iloc[1]
+    per_seed_rates = metrics[(metrics.net == "ng") & (metrics.side == "right")] \
+        .groupby("seed")["collided"].mean()
+    assert ng_right.n_seeds == 4 and ng_right.n_trials == 40
+    assert ng_right.collision_rate == pytest.approx(per_seed_rates.mean())
+    assert ng_right.collision_low <= ng_right.collision_rate <= ng_right.collision_high
+    # The interval is over seeds: no wider than the seeds' own range.
+    assert per_seed_rates.min() <= ng_right.collision_low
+    assert ng_right.collision_high <= per_seed_rates.max()
     per_seed = behaviour_table(metrics, by=("net", "side", "seed"))
-    assert len(per_seed) == 6 * 5 and per_seed.n_trials.sum() == len(metrics)
+    assert len(per_seed) == 6 * 4 and per_seed.n_trials.sum() == len(metrics)
+    row = per_seed.iloc[0]
+    assert (row.collision_low, row.collision_high) == wilson_interval(row.collisions,
+                                                                      row.n_trials)
+
+
+# ---------------------------------------------------------------------- the unit is the seed
+
+
+def test_pooling_would_call_a_clustered_effect_significant_the_seed_test_does_not():
+    """One seed's maps collide always, three seeds' maps as often as NG: pooled over trials a
+    Fisher test calls mcNG1 worse at any level, over seeds it is one seed of four (p = 1/2)."""
+    metrics = pd.concat([seed_trials("mcng1", "right", [1.0, 0.5, 0.5, 0.5], 21),
+                         seed_trials("ng", "right", [0.0, 0.5, 0.5, 0.5], 21)])
+    group, ref = (metrics[metrics.net == n]["collided"] for n in ("mcng1", "ng"))
+    pooled = stats.fisher_exact([[group.sum(), (~group).sum()], [ref.sum(), (~ref).sum()]],
+                                alternative="greater").pvalue
+    assert pooled < 0.001
+    verdict, out = verdicts(metrics, [compare_claim("collided", "greater")])
+    assert out["p_value"].iloc[0] == pytest.approx(0.5)
+    assert verdict["collided_greater"] == UNDECIDABLE
+    assert out["unit"].iloc[0] == "seed" and out["unit_count"].iloc[0] == 4
+
+
+@pytest.mark.parametrize(("n_seeds", "expected"), [(5, UNDECIDABLE), (6, SUPPORTED)])
+def test_borderline_p_for_every_claim_kind(n_seeds, expected):
+    """Every seed on the claimed side: p = 2^-n, 1/32 misses the 2.5 % level, 1/64 makes it,
+    for a rate claim, a rate comparison and a numeric comparison alike."""
+    high, low = [0.8] * n_seeds, [0.2] * n_seeds
+    metrics = pd.concat([seed_trials("mcng1", "right", low, 10, first=7.0),
+                         seed_trials("ng", "right", high, 10, first=11.0)])
+    claims = [rate_claim(["ng"], ["right"]),
+              compare_claim("collided"),
+              compare_claim("first_avoidance_step")]
+    verdict, out = verdicts(metrics, claims)
+    assert list(out["p_value"]) == pytest.approx([2.0 ** -n_seeds] * 3)
+    assert set(verdict.values()) == {expected}
+    assert list(out["unit_count"]) == [n_seeds] * 3
+
+
+def test_collision_comparison_not_supported_when_equal_in_every_seed():
+    equal = pd.concat([seed_trials("mcng1", "right", [0.5] * 10, 20),
+                       seed_trials("ng", "right", [0.5] * 10, 20)])
+    verdict, out = verdicts(equal, [compare_claim("collided")])
+    assert verdict["collided_less"] == NOT_SUPPORTED
+    assert out["effect_low"].iloc[0] == out["effect_high"].iloc[0] == 0.0
+
+
+def test_first_avoidance_never_counts_as_latest():
+    metrics = paper_like_metrics()
+    claim = compare_claim("first_avoidance_step")
+    verdict, out = verdicts(metrics, [claim])
+    assert verdict[claim["id"]] == SUPPORTED and out["effect"].iloc[0] == -1.0
+    never = metrics.copy()
+    never.loc[never.net == "mcng1", "first_avoidance_step"] = np.nan
+    verdict, out = verdicts(never, [claim])
+    assert verdict[claim["id"]] == NOT_SUPPORTED and out["effect"].iloc[0] == 1.0
+
+
+def test_pooled_and_per_net_claims_differ_when_the_nets_do():
+    """mcNG2 collides more than NG, mcNG1 less: pooled they cancel, one at a time they do not."""
+    metrics = pd.concat([seed_trials("ng", side, [0.5] * 8, 10) for side in ("left", "right")]
+                        + [seed_trials("mcng1", side, [0.1] * 8, 10) for side in ("left", "right")]
+                        + [seed_trials("mcng2", side, [0.9] * 8, 10)
+                           for side in ("left", "right")])
+    both = ["left", "right"]
+    claims = [dict(compare_claim("collided", nets=("mcng1", "mcng2"), sides=both), id="pooled"),
+              dict(compare_claim("collided", nets=("mcng1",), sides=both), id="mcng1"),
+              dict(compare_claim("collided", nets=("mcng2",), sides=both), id="mcng2")]
+    verdict, out = verdicts(metrics, claims)
+    assert verdict == {"pooled": NOT_SUPPORTED, "mcng1": SUPPORTED, "mcng2": NOT_SUPPORTED}
+    assert out["effect"].tolist() == pytest.approx([0.0, -0.4, 0.4])
+
+
+def test_the_sides_filter_selects_the_sides_data():
+    """NG collides from the right and not from the left: the same claim flips with `sides`."""
+    metrics = pd.concat([seed_trials("ng", "right", [0.9] * 8, 10),
+                         seed_trials("ng", "left", [0.1] * 8, 10)])
+    right = rate_claim(["ng"], ["right"], claim_id="right")
+    left = rate_claim(["ng"], ["left"], claim_id="left")
+    both = rate_claim(["ng"], ["left", "right"], claim_id="both")
+    verdict, out = verdicts(metrics, [right, left, both])
+    assert verdict == {"right": SUPPORTED, "left": NOT_SUPPORTED, "both": NOT_SUPPORTED}
+    assert out["effect"].tolist() == pytest.approx([0.9, 0.1, 0.1])  # the weakest combination
+
+
+def test_rate_claims_on_absent_nets_are_undecidable():
+    metrics = paper_like_metrics(n_seeds=6)
+    verdict, out = verdicts(metrics, [rate_claim(["ghost"], ["right"])])
+    assert verdict["rate_greater"] == UNDECIDABLE and "no trials" in out["observed"].iloc[0]
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    ({"direction": "lower"}, r"claim 'rate_greater': direction must be one of"),
+    ({"kind": "ratio"}, r"claim 'rate_greater': kind must be one of"),
+    ({"sides": ["middle"]}, r"claim 'rate_greater': unknown side 'middle'"),
+    ({"sides": "right"}, r"claim 'rate_greater': sides must be a non-empty list"),
+    ({"quantity": "curvature"}, r"claim 'rate_greater': quantity must be one of"),
+    ({"threshold": 1.5}, r"claim 'rate_greater': threshold must be a number in \(0, 1\)"),
+    ({"status": "rumoured"}, r"claim 'rate_greater': status must be one of"),
+    ({"margin": 0.1}, r"claim 'rate_greater': unknown key 'margin' for kind 'rate'"),
+])
+def test_malformed_claims_are_refused_naming_the_claim(edit, message):
+    claim = {**rate_claim(["ng"], ["right"]), **edit}
+    with pytest.raises(ValueError, match=message):
+        check_claim(claim)
+    with pytest.raises(ValueError, match=message):
+        claim_verdicts(paper_like_metrics(n_seeds=2, per_seed=2), [claim])
+
+
+def test_a_claims_file_with_an_unknown_direction_is_refused_on_load(tmp_path):
+    text = CLAIMS.read_text().replace("direction: greater", "direction: upward", 1)
+    path = tmp_path / "claims.yaml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=r"claim 'ng_collides_right': direction"):
+        load_claims(path)
+
+
+def test_verdicts_are_deterministic_given_the_seed():
+    metrics = paper_like_metrics(n_seeds=20, per_seed=5)  # 20 seeds: random sign flips
+    claims = [compare_claim("curvature"), compare_claim("first_avoidance_step")]
+    a = claim_verdicts(metrics, claims, n_bootstrap=300, seed=4)
+    b = claim_verdicts(metrics, claims, n_bootstrap=300, seed=4)
+    pd.testing.assert_frame_equal(a, b)
+
+
+def test_the_paper_claims_file_is_complete_and_evaluates():
+    claims = load_claims(CLAIMS)
+    ids = [c["id"] for c in claims]
+    assert len(ids) == len(set(ids)) >= 20
+    by_id = {c["id"]: c for c in claims}
+    # Item 4 of the issue: the implied claims and the untested stated ones are encoded.
+    assert by_id["ng_passes_left"]["status"] == "implied"
+    assert by_id["mcng1_passes_left"]["status"] == "implied"
+    assert by_id["safe_situations_collision_free"]["sides"] == ["safe"]
+    assert set(by_id["safe_situations_collision_free"]["nets"]) == {"ng", "mcng1", "mcng2"}
+    assert by_id["mcng2_codes_the_wall_as_free_space_right"]["quantity"] == \
+        "near_free_space_share"
+    for net in ("mcng1", "mcng2"):
+        for claim_id in (f"{net}_less_curved", f"{net}_better_evaluated",
+                         f"{net}_fewer_collisions"):
+            assert by_id[claim_id]["nets"] == [net]
+    metrics = paper_like_metrics()
+    metrics["near_free_space_share"] = np.where(metrics["net"] == "mcng2", 0.8, 0.1)
+    metrics = pd.concat([metrics, seed_trials("ng", "safe", [0.0] * 10, 4),
+                         seed_trials("mcng1", "safe", [0.0] * 10, 4),
+                         seed_trials("mcng2", "safe", [0.0] * 10, 4)], ignore_index=True)
+    out = verdict_frame("behaviour", claim_verdicts(metrics, claims, n_bootstrap=200)
+                        .to_dict("records"))
+    assert list(out["id"]) == ids and list(out.columns) == list(VERDICT_COLUMNS)
+    verdict = dict(zip(out["id"], out["verdict"], strict=True))
+    # The constructed data follow the paper, so its claims come out supported.
+    for claim_id in ("ng_collides_right", "mcng1_avoids_right", "ng_passes_left",
+                     "mcng1_passes_left", "mcng1_collides_less_than_ng_right",
+                     "mcng1_avoids_earlier_than_ng_right", "mcng2_collides_both_starts",
+                     "mcng2_turns_rarely", "mcng2_avoids_later_than_mcng1_right",
+                     "mcng1_less_curved", "mcng2_less_curved", "safe_situations_collision_free",
+                     "mcng2_codes_the_wall_as_free_space_right"):
+        assert verdict[claim_id] == SUPPORTED, claim_id
+    assert verdict["mcng2_fewer_collisions"] == NOT_SUPPORTED
+
+
+def test_figure3_counts_seeds_doing_what_the_paper_shows():
+    metrics = pd.concat([seed_trials("ng", "right", [1.0, 0.0, 1.0], 3),
+                         seed_trials("ng", "left", [0.0, 0.0, 1.0], 3)])
+    # Only start 0 counts: seed_trials makes start 0 collide whenever the rate is above 0.
+    counts = figure3_counts(metrics, load_figure3(CLAIMS))
+    assert counts["summary"].tolist() == ["ng passes from the left: 2 of 3 seeds",
+                                          "ng collides from the right: 2 of 3 seeds"]
+
+
+def test_free_space_assemblies_read_the_front_fields():
+    azimuths = [22.5, 7.5, -7.5, -22.5, -67.5, -142.5, 142.5, 67.5]
+    prototypes = np.array([[0.1] * 4 + [0.9] * 4, [0.6] * 4 + [0.0] * 4])
+    assert free_space_assemblies(prototypes, azimuths, 0.3).tolist() == [True, False]
+
+
+def test_merged_verdicts_refuse_a_repeated_id():
+    a = verdict_frame("entropy", [{"id": "x", "verdict": SUPPORTED}])
+    b = verdict_frame("sweep", [{"id": "x", "verdict": SUPPORTED}])
+    with pytest.raises(ValueError, match="'x' appears in more than one"):
+        merge_verdicts([a, b])
+    with pytest.raises(ValueError, match="unknown column 'verdikt'"):
+        verdict_frame("entropy", [{"id": "y", "verdikt": SUPPORTED}])
+    assert merge_verdicts([a])["source"].tolist() == ["entropy"]
 
 
 def test_trial_metrics_frame_gives_one_row_per_trial():
     step = {"x": 0.0, "y": 0.0, "heading": 0.0, "assembly": 0, "collision": False,
             "goal_reached": False}
     rows = []
-    for start in ("nominal", 0):
+    for start in (1, 0):
         for k, command in enumerate([pd.NA, 1, 0, 1]):
             rows.append({"net": "ng", "side": "left", "seed": 0, "start": start, "step": k,
                          "command": command, "reward": np.nan if k == 0 else 1.0,
@@ -133,133 +320,6 @@ def test_trial_metrics_frame_gives_one_row_per_trial():
     assert list(metrics["first_avoidance_step"]) == [2.0, 2.0]
     assert list(metrics["steps"]) == [3, 3]
     assert set(metrics.columns) >= {"net", "side", "seed", "start", "collided", "curvature"}
-
-
-# ---------------------------------------------------------------------- verdicts
-
-
-def compare_claim(quantity, direction="less", nets=("mcng1",), reference=("ng",),
-                  sides=("right",)):
-    return {"id": f"{quantity}_{direction}", "kind": "compare", "quantity": quantity,
-            "nets": list(nets), "reference": list(reference), "sides": list(sides),
-            "direction": direction, "margin": 0.1, "text": "t", "paper": {"ng": 11}}
-
-
-def verdicts(metrics, claims):
-    out = claim_verdicts(behaviour_table(metrics), metrics, claims, n_bootstrap=500)
-    return dict(zip(out["id"], out["verdict"], strict=True)), out
-
-
-def test_collision_comparison_verdicts():
-    metrics = paper_like_metrics()
-    claims = [compare_claim("collided"), compare_claim("collided", "greater")]
-    verdict, out = verdicts(metrics, claims)
-    assert verdict == {"collided_less": SUPPORTED, "collided_greater": NOT_SUPPORTED}
-    assert out["test"].iloc[0].startswith("Fisher")
-    assert out["effect"].iloc[0] == pytest.approx(3 / 60 - 48 / 60)
-    # Three trials a side cannot decide a 1/3 vs 2/3 difference.
-    small = pd.concat([trials("mcng1", "right", 3, 1 / 3, 7, np.random.default_rng(0)),
-                       trials("ng", "right", 3, 2 / 3, 11, np.random.default_rng(1))])
-    assert verdicts(small, claims[:1])[0]["collided_less"] == UNDECIDABLE
-    # Equal rates in many trials rule out a reduction by the margin (0.1): not supported.
-    equal = pd.concat([trials("mcng1", "right", 400, 0.5, 7, np.random.default_rng(2)),
-                       trials("ng", "right", 400, 0.5, 11, np.random.default_rng(3))])
-    verdict, out = verdicts(equal, claims[:1])
-    assert verdict["collided_less"] == NOT_SUPPORTED and out["effect_low"].iloc[0] > -0.1
-
-
-def test_first_avoidance_verdicts_and_never_avoiding_trials():
-    metrics = paper_like_metrics()
-    claim = compare_claim("first_avoidance_step")
-    verdict, out = verdicts(metrics, [claim])
-    assert verdict[claim["id"]] == SUPPORTED
-    assert out["test"].iloc[0].startswith("Mann-Whitney") and out["effect"].iloc[0] < -0.9
-    # The same distribution in both nets: an effect of 0.1 in Cliff's delta is ruled out.
-    same = metrics.copy()
-    rng = np.random.default_rng(5)
-    same["first_avoidance_step"] = rng.integers(5, 15, len(same)).astype(float)
-    same = pd.concat([same] * 4, ignore_index=True)
-    same["first_avoidance_step"] = rng.integers(5, 15, len(same)).astype(float)
-    assert verdicts(same, [claim])[0][claim["id"]] == NOT_SUPPORTED
-    # mcNG1 never turns: "never" is later than step 11, so "earlier" is not supported.
-    never = metrics.copy()
-    never.loc[never.net == "mcng1", "first_avoidance_step"] = np.nan
-    verdict, out = verdicts(never, [claim])
-    assert verdict[claim["id"]] == NOT_SUPPORTED and out["effect"].iloc[0] == 1.0
-    # Two trials each, overlapping: not decidable.
-    tiny = pd.concat([trials("mcng1", "right", 2, 0.0, [7, 12], rng),
-                      trials("ng", "right", 2, 0.0, [11, 8], rng)])
-    assert verdicts(tiny, [claim])[0][claim["id"]] == UNDECIDABLE
-
-
-def test_pooled_curvature_and_collision_claims():
-    metrics = paper_like_metrics()
-    pooled = {"nets": ("mcng1", "mcng2"), "reference": ("ng",), "sides": ("left", "right")}
-    claims = [compare_claim("curvature", **pooled), compare_claim("collided", **pooled)]
-    verdict, out = verdicts(metrics, claims)
-    assert verdict["curvature_less"] == SUPPORTED
-    assert out["n_group"].iloc[0] == 240 and out["n_reference"].iloc[0] == 120
-    # mcNG2 always collides, mcNG1 rarely: pooled 126/240 vs NG's 96/120.
-    assert verdict["collided_less"] == SUPPORTED
-    assert out["effect"].iloc[1] == pytest.approx(126 / 240 - 96 / 120)
-
-
-def rate_claim(net_sides, direction="greater", threshold=0.5):
-    nets = sorted({n for n, _ in net_sides})
-    sides = sorted({s for _, s in net_sides})
-    return {"id": f"rate_{direction}", "kind": "rate", "quantity": "collided", "nets": nets,
-            "sides": sides, "direction": direction, "threshold": threshold}
-
-
-def test_rate_verdicts_need_every_side():
-    metrics = paper_like_metrics()
-    both = rate_claim([("mcng2", "left"), ("mcng2", "right")])
-    verdict, out = verdicts(metrics, [both])
-    assert verdict["rate_greater"] == SUPPORTED and out["p_value"].iloc[0] < 1e-10
-    mixed = metrics.copy()
-    left = (mixed.net == "mcng2") & (mixed.side == "left")
-    mixed.loc[left, "collided"] = np.arange(left.sum()) % 2 == 0  # 30/60
-    assert verdicts(mixed, [both])[0]["rate_greater"] == UNDECIDABLE
-    mixed.loc[left, "collided"] = np.arange(left.sum()) % 10 == 0  # 6/60
-    assert verdicts(mixed, [both])[0]["rate_greater"] == NOT_SUPPORTED
-    low = rate_claim([("mcng1", "right")], direction="less")
-    assert verdicts(metrics, [low])[0]["rate_less"] == SUPPORTED
-    absent = rate_claim([("ghost", "right")])
-    assert verdicts(metrics, [absent])[0]["rate_greater"] == UNDECIDABLE
-
-
-def test_verdicts_are_deterministic_given_the_seed():
-    metrics = paper_like_metrics(n=15)
-    claims = [compare_claim("curvature"), compare_claim("first_avoidance_step")]
-    table = behaviour_table(metrics)
-    a = claim_verdicts(table, metrics, claims, n_bootstrap=300, seed=4)
-    b = claim_verdicts(table, metrics, claims, n_bootstrap=300, seed=4)
-    pd.testing.assert_frame_equal(a, b)
-
-
-def test_the_paper_claims_file_is_complete_and_evaluates():
-    claims = load_claims(CLAIMS)
-    ids = [c["id"] for c in claims]
-    assert len(ids) == len(set(ids)) >= 8
-    for claim in claims:
-        assert {"section", "text", "kind", "quantity", "nets", "sides", "direction",
-                "paper"} <= set(claim)
-        assert claim["kind"] in ("rate", "compare")
-        assert set(claim["nets"]) <= {"ng", "mcng1", "mcng2"}
-    by_id = {c["id"]: c for c in claims}
-    assert by_id["mcng1_avoids_earlier_than_ng_right"]["paper"] == {"ng_right": 11,
-                                                                    "mcng1_right": 7}
-    metrics = paper_like_metrics()
-    out = claim_verdicts(behaviour_table(metrics), metrics, claims, n_bootstrap=200)
-    assert list(out["id"]) == ids
-    assert set(out["verdict"]) <= {SUPPORTED, NOT_SUPPORTED, UNDECIDABLE}
-    # The constructed data follow the paper, so its specific claims come out supported.
-    verdict = dict(zip(out["id"], out["verdict"], strict=True))
-    for claim_id in ("ng_collides_right", "mcng1_avoids_right",
-                     "mcng1_collides_less_than_ng_right", "mcng1_avoids_earlier_than_ng_right",
-                     "mcng2_collides_both_starts", "mcng2_turns_rarely",
-                     "controlled_less_curved"):
-        assert verdict[claim_id] == SUPPORTED, claim_id
 
 
 # ---------------------------------------------------------------------- figures
@@ -285,7 +345,8 @@ def test_figures_draw_one_column_per_net():
     # 8 body circles per start in each arena panel.
     assert sum(len(c.get_paths()) for c in figure.axes[0].collections) == 16
     plt.close(figure)
-    stats_figure = figure_behaviour_stats(behaviour_table(paper_like_metrics(n=10)))
+    table = behaviour_table(paper_like_metrics(n_seeds=3, per_seed=4))
+    stats_figure = figure_behaviour_stats(table)
     assert len(stats_figure.axes) == 2
     plt.close(stats_figure)
 
@@ -299,3 +360,28 @@ def test_five_nets_wrap_onto_a_second_row_of_three():
     assert len(figure.axes) == 12  # 2 rows of 3 nets, arena and evaluation each
     assert sum(not ax.axison for ax in figure.axes) == 2  # the empty sixth place
     plt.close(figure)
+
+
+def test_animation_writes_a_small_gif_with_a_frame_per_step(tmp_path):
+    from PIL import Image
+
+    from mcng.figures.animation import animate_trials
+    from mcng.scenario import default_scenario_path, load_scenario
+
+    azimuths = [22.5, 7.5, -7.5, -22.5, -67.5, -142.5, 142.5, 67.5]
+    widths = [15.0] * 4 + [75.0] * 4
+    by_side = {}
+    for side in ("right", "left"):
+        frame = fake_trial(side).iloc[:4].copy()
+        for i in range(8):
+            frame[f"sensor_{i}"] = np.linspace(0.0, 1.0, len(frame))
+        by_side[side] = frame
+    path = tmp_path / "trial.gif"
+    prototypes = np.full((3, 8), 0.5)
+    frames = animate_trials(path, by_side, load_scenario(default_scenario_path()), prototypes,
+                            np.array([True, False, False]), azimuths, widths, "NG")
+    assert frames == 8
+    with Image.open(path) as gif:
+        assert gif.format == "GIF" and gif.n_frames == 8
+    assert path.stat().st_size < 400_000
+    assert list(tmp_path.iterdir()) == [path]  # no temporary file left behind

@@ -3,7 +3,8 @@
 import numpy as np
 import pandas as pd
 
-from mcng.report import Claim, claims_html, csv_table_html, entropy_claims, table1_html
+from mcng.report import Claim, claims_from_table, claims_html, csv_table_html, table1_html
+from mcng.verdicts import verdict_frame
 
 
 def entropy_frame(above):
@@ -30,8 +31,15 @@ def test_table1_puts_ours_beside_the_papers():
     assert "5 / 5" in page
 
 
-def test_entropy_verdicts_follow_the_seeds():
-    verdicts = [entropy_claims(entropy_frame(k))[0].verdict for k in (5, 3, 0)]
-    assert verdicts == ["supported", "partly supported", "not supported"]
-    page = claims_html([Claim("c", "not supported", "n")])
+def test_the_summary_renders_the_stages_verdicts_without_deciding():
+    claims = verdict_frame("behaviour", [
+        {"id": "a", "claim": "NG passes from the left", "status": "implied",
+         "verdict": "not supported", "unit": "seed", "unit_count": 10, "observed": "0.9",
+         "test": "sign-flip"},
+        {"id": "b", "claim": "", "verdict": "supported", "unit": "replicate", "unit_count": 3}])
+    rows = claims_from_table(claims)
+    assert [r.verdict for r in rows] == ["not supported", "supported"]
+    assert rows[0].claim == "NG passes from the left [implied]" and rows[1].claim == "b"
+    assert rows[0].evidence == "0.9; 10 seeds; sign-flip"
+    page = claims_html([*rows, Claim("c", "not supported", "n")])
     assert 'class="verdict not-supported"' in page

@@ -174,3 +174,24 @@ def test_error_names_the_file(tmp_path):
 
 def test_from_dict_matches_file():
     assert scenario_from_dict(raw_cramped(), default_name="cramped") == load_scenario(CRAMPED)
+
+
+def test_safe_starts_are_clear_for_twenty_straight_steps():
+    """The "safe situations" of every packaged scenario: a straight run from each safe start
+    does not collide for 20 steps of the Khepera (2.1 cm, radius 2.75 cm)."""
+    from mcng.approach import straight_run
+
+    for sc in (load_scenario(default_scenario_path()), load_scenario(CRAMPED)):
+        assert len(sc.safe_starts) >= 3 and not set(sc.safe_starts) & set(sc.starts)
+        for name, pose in sc.safe_starts.items():
+            run = straight_run(sc, pose, 0.021, 0.0275, 20)
+            assert run.steps is None, f"{sc.name} {name}: hits {run.hit} after {run.steps} steps"
+
+
+def test_nearest_point_of_a_box_and_a_cylinder():
+    box = Obstacle("B", "box", (0.0, 0.0), 0.1, size=(0.2, 0.1))
+    distance, point = box.nearest_point(0.3, 0.0)
+    assert distance == pytest.approx(0.2) and point == pytest.approx((0.1, 0.0))
+    cylinder = Obstacle("C", "cylinder", (1.0, 1.0), 0.1, radius=0.1)
+    distance, point = cylinder.nearest_point(1.0, 1.5)
+    assert distance == pytest.approx(0.4) and point == pytest.approx((1.0, 1.1))

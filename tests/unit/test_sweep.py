@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from mcng.config import ConfigError, base_net, net_settings, sweep_nets
-from mcng.sweep import sweep_answer, sweep_table
+from mcng.sweep import sweep_table, sweep_verdict
 
 CONFIG = {
     "gas": {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5,
@@ -27,21 +27,28 @@ def test_sweep_adds_size_variants_and_keeps_the_configured_nets():
     assert list(sweep_nets({**CONFIG, "sweep": {"n_units": []}})) == ["ng", "mcng2"]
 
 
-def tables(collisions_by_size):
+def tables(collisions_by_size, n_seeds=2, per_seed=20):
+    """Sweep inputs: in every seed, ``collisions_by_size[N]`` of ``per_seed`` trials collide
+    (a list gives one count per seed)."""
     entropy_rows, trial_rows = [], []
     for n_units, collided in collisions_by_size.items():
         name = "mcng2" if n_units == 30 else f"mcng2_n{n_units}"
-        for seed in (0, 1):
+        counts = collided if isinstance(collided, list) else [collided] * n_seeds
+        for seed, count in enumerate(counts):
             entropy_rows.append({"seed": seed, "net": name, "n_units": n_units,
                                  "entropy": np.log(n_units) - 0.1 * (seed + 1)})
-        trial_rows += [{"net": name, "collided": k < collided, "reached_goal": k >= collided}
-                       for k in range(40)]
+            trial_rows += [{"net": name, "seed": seed, "side": ("left", "right")[k % 2],
+                            "collided": k < count, "reached_goal": k >= count}
+                           for k in range(per_seed)]
+        # Safe-start trials are not part of the sweep's collision rate.
+        trial_rows.append({"net": name, "seed": 0, "side": "safe", "collided": True,
+                           "reached_goal": False})
     base = {("mcng2" if n == 30 else f"mcng2_n{n}"): "mcng2" for n in collisions_by_size}
     return pd.DataFrame(entropy_rows), pd.DataFrame(trial_rows), base
 
 
 def test_sweep_table_rows_per_size():
-    table = sweep_table(*tables({30: 30, 10: 38, 80: 4}))
+    table = sweep_table(*tables({30: 15, 10: 19, 80: 2}))
     assert list(table["n_units"]) == [10, 30, 80]
     row = table[table["n_units"] == 80].iloc[0]
     assert row["collision_rate"] == pytest.approx(0.1) and row["n_trials"] == 40
@@ -49,21 +56,34 @@ def test_sweep_table_rows_per_size():
     assert row["entropy_mean"] == pytest.approx(np.log(80) - 0.15)
 
 
-@pytest.mark.parametrize(("collisions", "start"), [
-    ({10: 38, 30: 30, 80: 4}, "Yes"),
-    ({10: 30, 30: 30, 80: 29}, "No: the collision rate"),
-    ({10: 5, 30: 5, 80: 35}, "No, the opposite"),
+def answer(collisions, n_seeds=6):
+    entropy, metrics, base = tables(collisions, n_seeds)
+    return sweep_verdict(sweep_table(entropy, metrics, base), metrics)
+
+
+@pytest.mark.parametrize(("collisions", "n_seeds", "verdict", "start"), [
+    ({10: 19, 30: 15, 80: 2}, 6, "supported", "Yes"),
+    # The same trend in five seeds: p = 1/32, not below 2.5 %: not decidable.
+    ({10: 19, 30: 15, 80: 2}, 5, "not decidable at this sample size", "Not decidable"),
+    ({10: 15, 30: 15, 80: 15}, 6, "not supported", "No:"),
+    ({10: 2, 30: 2, 80: 18}, 6, "not supported", "No:"),
     # The largest net beats the paper's size, but only because N = 30 is the worst: no trend.
-    ({10: 12, 20: 12, 30: 30, 50: 12, 80: 12}, "No: the collision rate"),
+    ({10: 6, 20: 6, 30: 15, 50: 6, 80: 6}, 6, "not supported", "No:"),
+    # Pooled over trials a clear fall, but it comes from one seed of six: not decidable.
+    ({10: [20, 10, 10, 10, 10, 10], 30: [10] * 6, 80: [0, 10, 10, 10, 10, 10]}, 6,
+     "not decidable at this sample size", "Not decidable"),
 ])
-def test_sweep_answer(collisions, start):
-    answer = sweep_answer(sweep_table(*tables(collisions)))
-    assert answer.startswith(start), answer
-    assert "N = 80 against N = 30" in answer
+def test_sweep_verdict_treats_the_seed_as_the_unit(collisions, n_seeds, verdict, start):
+    row = answer(collisions, n_seeds)
+    assert row["verdict"] == verdict, row["observed"]
+    assert row["observed"].startswith(start), row["observed"]
+    assert row["unit"] == "seed" and row["unit_count"] == n_seeds
+    assert "N = 80 against N = 30" in row["observed"]
 
 
-def test_sweep_answer_needs_three_sizes():
-    assert "too few sizes" in sweep_answer(sweep_table(*tables({30: 3, 80: 2})))
+def test_sweep_verdict_needs_three_sizes():
+    row = answer({30: 3, 80: 2})
+    assert "too few sizes" in row["observed"] and row["verdict"].startswith("not decidable")
 
 
 def test_cochran_armitage_against_a_known_value():

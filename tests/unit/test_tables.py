@@ -61,3 +61,48 @@ def test_the_papers_values_stand_beside_the_papers_rule_only():
     # The plain net's paper value belongs to the NG column of every row of its size.
     assert table.loc["mc1_smoothed", "paper_entropy_ng"] == 3.1
     assert table.loc["mc1_smoothed", "compared_with"] == "ng"
+
+
+def test_entropy_verdicts_are_paired_over_seeds():
+    from mcng.tables import entropy_table, entropy_verdicts
+
+    def by_seed(n_seeds, above):
+        rows = []
+        for seed in range(n_seeds):
+            common = {"seed": seed, "n_units": 30, "steps": 100, "lambda_final": 0.01,
+                      "d_gp": 4.0, "h_max": np.log(30), "capped_fraction": 0.0,
+                      "rate_ratio": 1.0}
+            rows.append({**common, "net": "ng", "control": "none", "m": 0.0,
+                         "entropy": 3.30})
+            rows.append({**common, "net": "mcng1", "control": "literal", "m": 0.5,
+                         "entropy": 3.35 if seed < above else 3.25})
+        return pd.DataFrame(rows)
+
+    paper = pd.DataFrame({"n_units": [30], "steps": [100], "entropy_ng": [3.1],
+                          "entropy_controlled": [3.3]})
+    verdicts = {}
+    for n_seeds, above in ((6, 6), (5, 5), (6, 0)):
+        frame = by_seed(n_seeds, above)
+        rows = entropy_verdicts(frame, entropy_table(frame, paper))
+        verdicts[(n_seeds, above)] = rows[0]["verdict"]
+        assert rows[0]["unit"] == "seed" and rows[0]["unit_count"] == n_seeds
+    # Six of six seeds higher: p = 1/64; five of five: 1/32, not below 2.5 %.
+    assert verdicts == {(6, 6): "supported", (5, 5): "not decidable at this sample size",
+                        (6, 0): "not supported"}
+
+
+def test_every_control_rule_gets_its_own_entropy_verdict():
+    from mcng.tables import entropy_verdicts
+    from mcng.verdicts import merge_verdicts, verdict_frame
+
+    even, skewed = np.full(30, 4), np.r_[np.full(29, 1), 100]
+    records = [record(s, "ng", skewed, 100, "none") for s in range(6)]
+    records += [record(s, net, even, 100, control) for s in range(6)
+                for net, control in (("mc1", "literal"), ("mc1_smoothed", "smoothed"))]
+    by_seed = entropy_by_seed(records)
+    rows = entropy_verdicts(by_seed, entropy_table(by_seed, PAPER))
+    assert [row["id"] for row in rows] == ["entropy_mc1_above_ng",
+                                           "entropy_mc1_smoothed_above_ng"]
+    assert "literal rule" in rows[0]["claim"] and "smoothed rule" in rows[1]["claim"]
+    assert rows[0]["paper"].startswith("3.3000") and "smoothed rule" in rows[1]["paper"]
+    assert len(merge_verdicts([verdict_frame("entropy", rows)])) == 2

@@ -156,10 +156,13 @@ def test_trial_metrics_on_a_hand_made_trial():
     m = trial_metrics(hand_made_frame())
     assert m["collided"] is True and m["reached_goal"] is False
     assert m["steps"] == 5
-    assert m["first_avoidance_step"] == 3.0
+    assert m["first_avoidance_step"] == 3.0 and m["first_turn_step"] == 3.0
     assert m["n_turns"] == 2 and m["turn_fraction"] == pytest.approx(0.4)
     assert m["path_length"] == pytest.approx(4.0)
-    assert m["curvature"] == pytest.approx(np.pi / 4.0)  # two quarter turns over 4 m
+    # One quarter turn over 4 m: the turn of the colliding step 5 is not part of the path.
+    assert m["curvature"] == pytest.approx(np.pi / 8.0)
+    without_collision = hand_made_frame().assign(collision=False)
+    assert trial_metrics(without_collision)["curvature"] == pytest.approx(np.pi / 4.0)
     assert m["cumulative_evaluation"] == pytest.approx(2.5)
 
 
@@ -184,3 +187,20 @@ def test_jittered_starts_statistics_and_determinism():
     assert np.rad2deg(dh.std()) == pytest.approx(5.0, rel=0.05)
     again = jittered_starts(nominal, 4000, 0.02, 5.0, np.random.default_rng(1))
     np.testing.assert_array_equal(poses, again)
+
+
+def test_trial_sets_from_safe_starts_have_no_goal_and_their_own_length():
+    from mcng.env import KheperaEnv
+    from mcng.sensorimotor import SensorimotorArchitecture
+    from mcng.trials import run_trial_set, sensory_columns
+
+    env = KheperaEnv(terminate_on_collision=True)
+    architecture = SensorimotorArchitecture(4, random_state=0)
+    starts = {"left": np.array([env.scenario.starts["left"]]),
+              "safe": np.array(list(env.scenario.safe_starts.values()))}
+    trials = run_trial_set(env, architecture, lambda v: 0, starts, {"left": 6, "safe": 3})
+    ends = trials.groupby(["side", "start"])["step"].max()
+    assert ends.loc["safe"].tolist() == [3] * len(env.scenario.safe_starts)
+    assert not trials.loc[trials.side == "safe", "goal_reached"].any()
+    assert len(sensory_columns(trials)) == 8
+    assert trials[sensory_columns(trials)].to_numpy().min() >= 0.0

@@ -28,8 +28,9 @@ from mcng.io import load_npz
 pytestmark = pytest.mark.workflow
 
 TABLES = ["entropy.csv", "entropy_by_seed.csv", "magnification.csv", "behaviour.csv",
-          "behaviour_by_seed.csv", "claims.csv", "trial_metrics.csv", "sensory.csv",
-          "clearance_histogram.csv", "representation.csv", "representation_by_seed.csv"]
+          "behaviour_by_seed.csv", "figure3_counts.csv", "claims.csv", "trial_metrics.csv",
+          "sensory.csv", "clearance_histogram.csv", "representation.csv",
+          "representation_by_seed.csv"]
 
 
 def output_digests(workspace: Path) -> dict[str, tuple[float, str]]:
@@ -130,18 +131,41 @@ def test_report_is_self_contained_and_its_tables_match_the_csv_files(small_run):
     parser = _TableParser()
     parser.feed(page)
     assert parser.references, "the report embeds its figures"
-    assert all(ref.startswith("data:image/png;base64,") or ref.startswith("#")
+    assert all(ref.startswith(("data:image/png;base64,", "data:image/gif;base64,", "#"))
                for ref in parser.references), [r[:60] for r in parser.references]
+    assert sum(ref.startswith("data:image/gif") for ref in parser.references) == 3
     assert "url(" not in page and "@import" not in page
     for name in set(TABLES) - {"trial_metrics.csv"}:
         with open(small_run / "reports/tables" / name, encoding="utf-8", newline="") as handle:
             assert parser.tables[name] == list(csv.reader(handle)), name
     for section in ("Summary", "Table 1", "Correlation dimension", "magnification theory",
                     "Figure 2", "Figure 3", "camera", "sensory statistics", "Provenance",
-                    "Package versions",
-                    "Stage run times", "Configuration"):
+                    "Package versions", "Stage run times", "Configuration", "Figure 3, alive",
+                    "The paper's single trials, counted"):
         assert section in page, section
     assert "scenario <strong>paper</strong>" in page  # the report names the world it ran
+
+
+def test_the_claims_table_holds_every_stages_verdicts_with_unit_and_count(small_run):
+    import csv
+
+    with open(small_run / "reports/tables/claims.csv", encoding="utf-8", newline="") as handle:
+        claims = {row["id"]: row for row in csv.DictReader(handle)}
+    assert {row["source"] for row in claims.values()} == {"entropy", "magnification",
+                                                          "behaviour", "representation"}
+    # Issue 9's verdict, one row per controlled net against its plain counterpart.
+    representation = [row for row in claims.values() if row["source"] == "representation"]
+    assert len(representation) == len(CONTROLLED_NETS)
+    assert all(row["unit"] == "unit" for row in representation)
+    # Item 4 of issue 11: the implied and so far untested claims, each with a verdict.
+    for claim_id, status in (("ng_passes_left", "implied"), ("mcng1_passes_left", "implied"),
+                             ("safe_situations_collision_free", "stated"),
+                             ("mcng2_codes_the_wall_as_free_space_right", "stated")):
+        row = claims[claim_id]
+        assert row["status"] == status and row["unit"] == "seed"
+        assert row["unit_count"] == "2"  # the small config's two seeds
+        assert row["verdict"] in ("supported", "not supported",
+                                  "not decidable at this sample size"), row
 
 
 def test_a_finished_run_has_nothing_to_do(copy_of_small_run):
@@ -156,7 +180,7 @@ def edit_overlay(workspace: Path, edit: dict) -> str:
 
 PER_NET_STAGES = ["train_gas", "train_sensorimotor", "trials"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
-                "sensory_statistics", "report", "all"]
+                "sensory_statistics", "animations", "claims", "report", "all"]
 SEEDS = (0, 1)
 LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
@@ -185,11 +209,12 @@ RERUNS = {
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials", ALL_NETS)
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "report", "all")]),
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
+                             "report", "all")]),
     "the magnification check": (
         {"magnification": {"replicates": 2}},
         MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
-        + [("magnification_check", ""), ("report", ""), ("all", "")]),
+        + [("magnification_check", ""), ("claims", ""), ("report", ""), ("all", "")]),
     "the smoothed nets' schedule": (
         {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
         [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)]
@@ -246,6 +271,18 @@ def test_a_damaged_intermediate_is_named_in_the_log_of_the_stage_that_reads_it(
     assert "Traceback" in log and "IntermediateError" in log, log
     assert f"{gas.relative_to(workspace)}: damaged trained gas" in log
     assert "delete data/interim/seed0/gas_ng.npz and run the workflow again" in log
+
+
+def test_a_claim_with_an_unknown_direction_is_refused_before_any_job(copy_of_small_run):
+    workspace = copy_of_small_run
+    claims = workspace / "data/paper/behaviour_claims.yaml"
+    claims.write_text(claims.read_text().replace("direction: greater", "direction: up", 1))
+    before = output_digests(workspace)
+    result = snakemake(workspace, "-j2", check=False, timeout=120)
+    message = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "claim 'ng_collides_right': direction must be one of" in message, message[-2000:]
+    assert "Job " not in message and output_digests(workspace) == before
 
 
 def table_bytes(workspace: Path) -> dict[str, bytes]:
@@ -325,7 +362,8 @@ def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
                            "config/sweep-neurons.yaml")
     new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
     expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)]
-    expected += [(r, "") for r in TABLE_STAGES if r not in ("gas_figures", "behaviour_figures")]
+    expected += [(r, "") for r in TABLE_STAGES
+                 if r not in ("gas_figures", "behaviour_figures", "animations")]
     # The figures show the configured nets; they rerun only because their tables change.
     expected += [("gas_figures", ""), ("behaviour_figures", ""), ("sweep_table", "")]
     assert planned == sorted(expected)

@@ -7,6 +7,7 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 
 from snakemake.exceptions import WorkflowError
 
+from mcng.claims import load_claims, load_figure3
 from mcng.config import (ConfigError, base_net, net_settings, plain_counterparts, sweep_nets,
                          validate_config)
 from mcng.nets import needs_dimension
@@ -18,6 +19,14 @@ try:
 except ConfigError as error:
     # Refuse before any job is planned, so nothing already computed is touched.
     raise WorkflowError(str(error)) from None
+
+CLAIMS = "data/paper/behaviour_claims.yaml"
+try:
+    # A claim with an unknown kind, quantity, direction or side is refused here, by its id.
+    load_claims(os.path.join(workflow.basedir, CLAIMS))
+    load_figure3(os.path.join(workflow.basedir, CLAIMS))
+except ValueError as error:
+    raise WorkflowError(f"{CLAIMS}: {error}") from None
 
 if workflow.is_main_process:
     # A run killed hard (SIGKILL, out of memory, power cut) leaves Snakemake's locks behind;
@@ -78,3 +87,7 @@ TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
 # The magnification check's cases under one control rule and one end of the schedule: one job
 # each, so that the rules and schedules run in parallel.
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"
+# Each judging stage writes its verdicts here; the claims stage merges them into claims.csv.
+VERDICTS = "reports/tables/verdicts/{source}.csv"
+VERDICT_SOURCES = (["entropy", "magnification", "behaviour", "representation"]
+                   + (["sweep"] if SWEEP else []))

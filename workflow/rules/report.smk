@@ -34,6 +34,7 @@ rule magnification_check:
         code=code("magnification_check"),
     output:
         table="reports/tables/magnification.csv",
+        verdicts=VERDICTS.format(source="magnification"),
         figure="reports/figures/magnification.png",
     log:
         "logs/magnification_check.log",
@@ -51,6 +52,7 @@ rule entropy_table:
     output:
         table="reports/tables/entropy.csv",
         by_seed="reports/tables/entropy_by_seed.csv",
+        verdicts=VERDICTS.format(source="entropy"),
     params:
         seeds=SEEDS,
         nets=NETS,
@@ -86,16 +88,22 @@ rule gas_figures:
 rule behaviour_table:
     input:
         trials=expand(TRIALS, seed=SEEDS, net=NETS),
-        claims="data/paper/behaviour_claims.yaml",
+        gases=expand(GAS, seed=SEEDS, net=NETS),
+        scenario=config["scenario"],
+        claims=CLAIMS,
         code=code("behaviour_table"),
     output:
         metrics="reports/tables/trial_metrics.csv",
         table="reports/tables/behaviour.csv",
         by_seed="reports/tables/behaviour_by_seed.csv",
-        claims="reports/tables/claims.csv",
+        figure3="reports/tables/figure3_counts.csv",
+        verdicts=VERDICTS.format(source="behaviour"),
     params:
         seeds=SEEDS,
         nets=NETS,
+        robot=config["robot"],
+        fields=config["camera"]["receptive_fields"],
+        behaviour=config["behaviour"],
     log:
         "logs/behaviour_table.log",
     benchmark:
@@ -125,6 +133,28 @@ rule behaviour_figures:
         "../scripts/behaviour_figures.py"
 
 
+rule animations:
+    input:
+        trials=expand(TRIALS, seed=FIGURE_SEED, net=FIGURE_NETS),
+        gases=expand(GAS, seed=FIGURE_SEED, net=FIGURE_NETS),
+        scenario=config["scenario"],
+        code=code("animations"),
+    output:
+        expand("reports/figures/trial_{net}.gif", net=FIGURE_NETS),
+    params:
+        nets=FIGURE_NETS,
+        seed=FIGURE_SEED,
+        fields=config["camera"]["receptive_fields"],
+        behaviour=config["behaviour"],
+        body_diameter=config["robot"]["body_diameter"],
+    log:
+        "logs/animations.log",
+    benchmark:
+        "logs/benchmarks/animations.tsv"
+    script:
+        "../scripts/animations.py"
+
+
 rule sweep_table:
     input:
         by_seed="reports/tables/entropy_by_seed.csv",
@@ -132,6 +162,7 @@ rule sweep_table:
         code=code("sweep_table"),
     output:
         table="reports/tables/sweep.csv",
+        verdicts=VERDICTS.format(source="sweep"),
         figure="reports/figures/sweep.png",
     params:
         base_nets={net: base_net(config, net) for net in NETS},
@@ -143,19 +174,36 @@ rule sweep_table:
         "../scripts/sweep_table.py"
 
 
+rule claims:
+    input:
+        # Every stage's verdicts; one more source of verdicts is one more entry here.
+        sources=[VERDICTS.format(source=source) for source in VERDICT_SOURCES],
+        code=code("claims"),
+    output:
+        "reports/tables/claims.csv",
+    log:
+        "logs/claims.log",
+    benchmark:
+        "logs/benchmarks/claims.tsv"
+    script:
+        "../scripts/claims.py"
+
+
 rule report:
     input:
         sweep=["reports/tables/sweep.csv", "reports/figures/sweep.png"] if SWEEP else [],
         tables=multiext("reports/tables/", "entropy.csv", "entropy_by_seed.csv",
                         "magnification.csv", "behaviour.csv", "behaviour_by_seed.csv",
-                        "claims.csv", "sensory.csv", "clearance_histogram.csv",
-                        "representation.csv", "representation_by_seed.csv"),
+                        "figure3_counts.csv", "claims.csv", "sensory.csv",
+                        "clearance_histogram.csv", "representation.csv",
+                        "representation_by_seed.csv"),
         dimensions=expand(DIMENSION, seed=SEEDS),
         figures=multiext("reports/figures/", "scenario.png", "camera_pipeline.png",
                          "prototypes.png", "entropy_traces.png", "magnification.png",
                          "trials.png", "behaviour_stats.png", "sensory_statistics.png"),
         correlation_sum=f"reports/figures/seed{FIGURE_SEED}/correlation_sum.png",
         scenario=config["scenario"],
+        animations=expand("reports/figures/trial_{net}.gif", net=FIGURE_NETS),
         code=code("report"),
     output:
         "reports/report.html",

@@ -13,6 +13,7 @@ rule sensory_statistics:
         histogram="reports/tables/clearance_histogram.csv",
         by_seed="reports/tables/representation_by_seed.csv",
         table="reports/tables/representation.csv",
+        verdicts=VERDICTS.format(source="representation"),
         figure="reports/figures/sensory_statistics.png",
     params:
         seeds=SEEDS,

@@ -7,7 +7,7 @@ description: >
 type: object
 additionalProperties: false
 required: [seeds, scenario, robot, camera, reward, collect, dimension, gas, nets, sensorimotor, trials,
-           situations, magnification, sweep]
+           situations, behaviour, magnification, sweep]
 
 $defs:
   positive_number: {type: number, exclusiveMinimum: 0}
@@ -143,9 +143,10 @@ properties:
   trials:
     type: object
     additionalProperties: false
-    required: [max_steps, jitter]
+    required: [max_steps, safe_steps, jitter]
     properties:
       max_steps: {type: integer, minimum: 1, maximum: 100000}
+      safe_steps: {type: integer, minimum: 1, maximum: 100000}
       jitter:
         type: object
         additionalProperties: false
@@ -168,6 +169,14 @@ properties:
         type: array
         minItems: 2
         items: {type: number, minimum: 0, maximum: 10}
+  behaviour:
+    description: how the behaviour stage reads the representation along a trial
+    type: object
+    additionalProperties: false
+    required: [near, free_space_front_max]
+    properties:
+      near: {type: number, exclusiveMinimum: 0, maximum: 1}
+      free_space_front_max: {type: number, exclusiveMinimum: 0, maximum: 1}
 
   magnification:
     description: the check of the magnification theory on inputs of known density

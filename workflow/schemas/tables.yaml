@@ -54,24 +54,26 @@ tables:
       replicates: int
       capped_fraction: float
       units_fitted: float
-  behaviour:          # one row per net and start side, over all seeds and starts
+  behaviour:          # one row per net and start side: means of per-seed rates, intervals over seeds
     columns:
       net: str
       side: str
       n_trials: int
+      n_seeds: int
       collisions: int
       collision_rate: float
-      collision_low: float
-      collision_high: float
+      collision_low: float?
+      collision_high: float?
       goals: int
       goal_rate: float
-      goal_low: float
-      goal_high: float
+      goal_low: float?
+      goal_high: float?
       median_first_avoidance_step: float?
       n_never_avoided: int
       mean_n_turns: float
       mean_curvature: float?
       mean_cumulative_evaluation: float
+      mean_near_free_space_share: float?
   behaviour_by_seed:  # the same per net, start side and seed
     columns:
       net: str
@@ -91,14 +93,19 @@ tables:
       mean_n_turns: float
       mean_curvature: float?
       mean_cumulative_evaluation: float
-  claims:             # the paper's behavioural claims with their verdicts
+      mean_near_free_space_share: float?
+  claims:             # every stage's verdicts on the paper's claims (mcng.verdicts)
     columns:
+      source: str
       id: str
       section: str
+      status: str
       claim: str
-      paper: str
-      test: str
-      group: str
+      paper: str?
+      test: str?
+      unit: str
+      unit_count: int
+      group: str?
       reference: str?
       observed: str
       effect: float?
@@ -106,8 +113,14 @@ tables:
       effect_high: float?
       p_value: float?
       verdict: str
-      n_group: int?
-      n_reference: int?
+  figure3_counts:     # the paper's single trials: in how many seeds a net does what Figure 3 shows
+    columns:
+      net: str
+      side: str
+      paper: str
+      seeds_as_paper: int
+      n_seeds: int
+      summary: str
   trial_metrics:      # one row per trial
     columns:
       net: str
@@ -117,12 +130,18 @@ tables:
       collided: bool
       reached_goal: bool
       steps: int
+      first_turn_step: float?
       first_avoidance_step: float?
       n_turns: int
       turn_fraction: float?
       path_length: float
       curvature: float?
       cumulative_evaluation: float
+      approached: str?
+      straight_steps: float?
+      hit: str?
+      near_steps: int?
+      near_free_space_share: float?
   sweep:              # the neuron-count sweep (only in runs with sweep.n_units set)
     optional: true
     columns:

@@ -12,7 +12,9 @@ with stage_log(snakemake.log[0]) as log:
     trials_by_net = {}
     for net, path in zip(snakemake.params.nets, snakemake.input.trials, strict=True):
         trials = load_trials(path)
-        nominal = trials[trials["start"] == 0]
+        # The paper's Figure 3: the nominal runs from the left and the right start (not the
+        # safe starts' short trials).
+        nominal = trials[(trials["start"] == 0) & trials["side"].isin(["left", "right"])]
         trials_by_net[net] = {side: frame.drop(columns=["side", "start"])
                               for side, frame in nominal.groupby("side", sort=False)}
     scenario = load_scenario(snakemake.input.scenario)

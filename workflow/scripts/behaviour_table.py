@@ -1,28 +1,48 @@
-"""Stage behaviour_table: behaviour statistics over all seeds and starts, and claim verdicts."""
+"""Stage behaviour_table: behaviour over seeds and starts, Figure 3 counted, claim verdicts."""
 
 import itertools
 
 import pandas as pd
 
-from mcng.behaviour import behaviour_table, claim_verdicts, load_claims, trial_metrics_frame
-from mcng.intermediates import load_trials
+from mcng.behaviour import (
+    behaviour_table,
+    claim_verdicts,
+    figure3_counts,
+    free_space_assemblies,
+    load_claims,
+    load_figure3,
+    trial_metrics_frame,
+)
+from mcng.intermediates import GAS, load_intermediate, load_trials
 from mcng.io import write_csv
+from mcng.scenario import load_scenario
 from mcng.stagelog import stage_log
+from mcng.verdicts import verdict_frame
 
-seeds_and_nets = itertools.product(snakemake.params.seeds, snakemake.params.nets)
+params = snakemake.params
 with stage_log(snakemake.log[0]) as log:
-    trials = pd.concat(
-        [load_trials(path).assign(seed=seed, net=net)
-         for (seed, net), path in zip(seeds_and_nets, snakemake.input.trials, strict=True)],
-        ignore_index=True)
-    metrics = trial_metrics_frame(trials)
+    claims = load_claims(snakemake.input.claims)  # refused here, before any work, if malformed
+    figure3 = load_figure3(snakemake.input.claims)
+    keys = list(itertools.product(params.seeds, params.nets))
+    trials = pd.concat([load_trials(path).assign(seed=seed, net=net)
+                        for (seed, net), path in zip(keys, snakemake.input.trials, strict=True)],
+                       ignore_index=True)
+    azimuths = [field["azimuth_deg"] for field in params.fields]
+    free_space = {key: free_space_assemblies(load_intermediate(path, GAS)["prototypes"],
+                                             azimuths, params.behaviour["free_space_front_max"])
+                  for key, path in zip(keys, snakemake.input.gases, strict=True)}
+    robot = {"step_length": params.robot["step_length"],
+             "radius": params.robot["body_diameter"] / 2.0}
+    metrics = trial_metrics_frame(trials, load_scenario(snakemake.input.scenario), robot,
+                                  free_space, params.behaviour["near"])
     table = behaviour_table(metrics)
-    # Trials of one seed share its trained maps: the per-seed rows show how much maps vary.
     by_seed = behaviour_table(metrics, by=("net", "side", "seed"))
-    verdicts = claim_verdicts(table, metrics, load_claims(snakemake.input.claims))
+    counts = figure3_counts(metrics, figure3)
+    verdicts = verdict_frame("behaviour", claim_verdicts(metrics, claims).to_dict("records"))
     write_csv(snakemake.output.metrics, metrics)
     write_csv(snakemake.output.table, table)
     write_csv(snakemake.output.by_seed, by_seed)
-    write_csv(snakemake.output.claims, verdicts)
-    log.write(f"{len(metrics)} trials\n{table.to_string()}\n"
+    write_csv(snakemake.output.figure3, counts)
+    write_csv(snakemake.output.verdicts, verdicts)
+    log.write(f"{len(metrics)} trials\n{table.to_string()}\n{counts.to_string()}\n"
               f"{verdicts[['id', 'verdict']].to_string()}\n")

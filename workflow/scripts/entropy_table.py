@@ -1,4 +1,4 @@
-"""Stage entropy_table: Table 1 over all seeds, beside the paper's values."""
+"""Stage entropy_table: Table 1 over all seeds, beside the paper's values, and its verdicts."""
 
 import itertools
 
@@ -7,7 +7,8 @@ import pandas as pd
 from mcng.intermediates import GAS, load_intermediate
 from mcng.io import write_csv
 from mcng.stagelog import stage_log
-from mcng.tables import entropy_by_seed, entropy_table
+from mcng.tables import entropy_by_seed, entropy_table, entropy_verdicts
+from mcng.verdicts import verdict_frame
 
 seeds_and_nets = itertools.product(snakemake.params.seeds, snakemake.params.nets)
 with stage_log(snakemake.log[0]) as log:
@@ -17,6 +18,8 @@ with stage_log(snakemake.log[0]) as log:
     ]
     by_seed = entropy_by_seed(records)
     table = entropy_table(by_seed, pd.read_csv(snakemake.input.paper))
+    verdicts = verdict_frame("entropy", entropy_verdicts(by_seed, table))
     write_csv(snakemake.output.by_seed, by_seed)
     write_csv(snakemake.output.table, table)
-    log.write(table.to_string() + "\n")
+    write_csv(snakemake.output.verdicts, verdicts)
+    log.write(table.to_string() + "\n" + verdicts[["id", "verdict"]].to_string() + "\n")

@@ -2,9 +2,10 @@
 
 from mcng.io import write_csv
 from mcng.magnification import magnification_table
+from mcng.stagelog import stage_log
 
 wildcards = snakemake.wildcards
-with open(snakemake.log[0], "w", encoding="utf-8") as log:
+with stage_log(snakemake.log[0]) as log:
     cases = [{**case, "control": wildcards.control,
               "lambda_final": float(wildcards.lambda_final)}
              for case in snakemake.params.cases]

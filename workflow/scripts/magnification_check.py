@@ -4,10 +4,14 @@ import pandas as pd
 
 from mcng.figures.gas import figure_magnification
 from mcng.io import save_figure, write_csv
+from mcng.magnification import magnification_verdicts
 from mcng.stagelog import stage_log
+from mcng.verdicts import verdict_frame
 
 with stage_log(snakemake.log[0]) as log:
     table = pd.concat([pd.read_csv(path) for path in snakemake.input.cases], ignore_index=True)
     write_csv(snakemake.output.table, table)
+    write_csv(snakemake.output.verdicts,
+              verdict_frame("magnification", magnification_verdicts(table)))
     save_figure(snakemake.output.figure, figure_magnification(table))
     log.write(table.to_string() + "\n")

@@ -12,6 +12,7 @@ inputs = snakemake.input
 tables = {Path(path).stem: Path(path) for path in inputs.tables}
 figures = {Path(path).stem: Path(path) for path in inputs.figures}
 figures["correlation_sum"] = Path(inputs.correlation_sum)
+animations = {Path(path).stem.removeprefix("trial_"): Path(path) for path in inputs.animations}
 for path in map(Path, inputs.sweep):
     (tables if path.suffix == ".csv" else figures)["sweep"] = path
 with stage_log(snakemake.log[0]) as log:
@@ -20,6 +21,7 @@ with stage_log(snakemake.log[0]) as log:
         tables=tables, figures=figures, dimensions=dimensions,
         seeds=list(snakemake.params.config["seeds"]), figure_seed=snakemake.params.seed,
         config=snakemake.params.config, benchmarks=Path(snakemake.params.benchmarks),
+        animations=animations,
         repository=Path(snakemake.scriptdir).parent.parent,
         scenario_description=load_scenario(inputs.scenario).description,
     ))

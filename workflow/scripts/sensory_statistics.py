@@ -16,9 +16,11 @@ from mcng.situations import (
     placement_table,
     prototype_placement,
     representation_table,
+    representation_verdicts,
     sensory_table,
 )
 from mcng.stagelog import stage_log
+from mcng.verdicts import verdict_frame
 
 params = snakemake.params
 settings = params.settings
@@ -44,6 +46,8 @@ with stage_log(snakemake.log[0]) as log:
     write_csv(snakemake.output.histogram, histogram)
     write_csv(snakemake.output.by_seed, by_seed)
     write_csv(snakemake.output.table, table)
+    write_csv(snakemake.output.verdicts,
+              verdict_frame("representation", representation_verdicts(table)))
     # The figure's units: every seed's prototypes of the configured nets.
     units = {net: np.concatenate([
         prototype_placement(r["prototypes"], r["observations"], r["clearance"],

@@ -1,15 +1,20 @@
-"""Stage sweep_table: entropy and collision rate against the number of neurons."""
+"""Stage sweep_table: entropy and collision rate against the number of neurons, and the
+verdict on the paper's "too few neurons"."""
 
 import pandas as pd
 
 from mcng.figures.sweep import figure_sweep
 from mcng.io import save_figure, write_csv
 from mcng.stagelog import stage_log
-from mcng.sweep import sweep_answer, sweep_table
+from mcng.sweep import sweep_table, sweep_verdict
+from mcng.verdicts import verdict_frame
 
 with stage_log(snakemake.log[0]) as log:
-    table = sweep_table(pd.read_csv(snakemake.input.by_seed),
-                        pd.read_csv(snakemake.input.metrics), snakemake.params.base_nets)
+    metrics = pd.read_csv(snakemake.input.metrics)
+    table = sweep_table(pd.read_csv(snakemake.input.by_seed), metrics,
+                        snakemake.params.base_nets)
+    verdict = verdict_frame("sweep", [sweep_verdict(table, metrics)])
     write_csv(snakemake.output.table, table)
+    write_csv(snakemake.output.verdicts, verdict)
     save_figure(snakemake.output.figure, figure_sweep(table))
-    log.write(table.to_string() + "\n" + sweep_answer(table) + "\n")
+    log.write(table.to_string() + "\n" + verdict["observed"].iloc[0] + "\n")

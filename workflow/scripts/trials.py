@@ -1,5 +1,7 @@
 """Stage trials: one net's trials from the left and right starts and from jittered starts."""
 
+import numpy as np
+
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
 from mcng.intermediates import GAS, SENSORIMOTOR, load_intermediate
@@ -28,9 +30,14 @@ with stage_log(snakemake.log[0]) as log:
     starts = {side: trial_starts(env.scenario, side, jitter["per_side"], jitter["position_std"],
                                  jitter["heading_std_deg"], env.robot_config.radius, rng)
               for side in ("left", "right")}
+    max_steps = {side: settings["max_steps"] for side in starts}
+    if env.scenario.safe_starts:
+        # "Safe situations" (free space, between obstacles): short trials, one per safe start.
+        starts["safe"] = np.array(list(env.scenario.safe_starts.values()))
+        max_steps["safe"] = settings["safe_steps"]
     n_trials = sum(len(poses) for poses in starts.values())
     trials = run_trial_set(env, architecture, classifier_from_gas(gas), starts,
-                           settings["max_steps"], depth=snakemake.params.depth,
+                           max_steps, depth=snakemake.params.depth,
                            seed=stream_int(seed, "trials"),
                            progress=Progress(n_trials, f"{net} seed {seed} trials", stream=log))
     write_csv(snakemake.output[0], trials)

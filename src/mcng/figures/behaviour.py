@@ -58,7 +58,7 @@ def figure_trials(
     for index, net in enumerate(nets):
         row, column = divmod(index, n_cols)
         top, bottom = axes[2 * row, column], axes[2 * row + 1, column]
-        _draw_arena(top, scenario)
+        draw_arena(top, scenario)
         for side, frame in trials_by_net[net].items():
             _draw_path(top, frame, _side_colour(side), body_diameter / 2.0)
             _draw_evaluation(bottom, frame, _side_colour(side), side)
@@ -75,7 +75,8 @@ def figure_trials(
     return figure
 
 
-def _draw_arena(ax: Axes, scenario: Any) -> None:
+def draw_arena(ax: Axes, scenario: Any) -> None:
+    """The arena from above filling ``ax``, without ticks (nothing with ``scenario`` None)."""
     if scenario is not None:
         # Imported here: the arena drawing lives with the scenario code.
         from mcng.figures.world import draw_scenario
@@ -112,7 +113,7 @@ def _draw_evaluation(ax: Axes, frame: pd.DataFrame, colour: str, side: str) -> N
 
 
 def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
-    """Collision and goal rates per net and side with Wilson intervals (from
+    """Collision and goal rates per net and side with their intervals (from
     :func:`mcng.behaviour.behaviour_table`)."""
     nets = _net_order(list(dict.fromkeys(table["net"])))
     sides = list(dict.fromkeys(table["side"]))
@@ -132,7 +133,7 @@ def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
                       [NET_LABELS.get(n, n).replace(" ", "\n") for n in nets])
         ax.set_xlim(-0.5, len(nets) - 0.5)
         ax.set_ylim(-0.03, 1.03)
-        ax.set_title(f"{title} (Wilson 95 % interval)")
+        ax.set_title(f"{title} (95 % interval)")
     axes[0].set_ylabel("fraction of trials")
     axes[0].legend(loc="best", fontsize="small")
     figure.tight_layout()

@@ -1,0 +1,122 @@
+"""Figure 3, alive: a trial step by step, with what the robot sees and how it represents it.
+
+Each frame shows the arena from above with the path so far and the robot's body, beside it
+two of the paper's octagons -- the sensory vector of the step and the prototype of the
+winning assembly (marked when it codes free space) -- and underneath the evaluation signal so
+far.  Written as a GIF with matplotlib's ``PillowWriter`` (Pillow comes with matplotlib), small
+enough to embed in the report: a low resolution and a few frames per second.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.patches import Circle
+
+from mcng.figures.behaviour import draw_arena
+from mcng.figures.octagon import draw_octagon
+from mcng.io import save_animation
+from mcng.trials import sensory_columns
+
+SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
+# A long trial is shown every k-th step so that it takes at most this many frames (the GIF
+# stays small and quick to make; the first and the last step are always shown).
+MAX_FRAMES_PER_TRIAL = 50
+
+
+def _octagon_patches(ax: Any, azimuths: Sequence[float], widths: Sequence[float],
+                     title: str) -> list[Any]:
+    before = len(ax.patches)
+    draw_octagon(ax, np.zeros(len(azimuths)), azimuths, widths)
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_ylim(-1.1, 1.1)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title(title, fontsize=8)
+    return list(ax.patches[before:])
+
+
+def _set_grey(patches: Sequence[Any], values: np.ndarray) -> None:
+    for patch, value in zip(patches, np.clip(values, 0.0, 1.0), strict=True):
+        grey = 1.0 - float(value)
+        patch.set_facecolor((grey, grey, grey))
+
+
+def animate_trials(
+    path: str | Path,
+    trials_by_side: Mapping[str, pd.DataFrame],
+    scenario: Any,
+    prototypes: np.ndarray,
+    free_space: np.ndarray,
+    field_azimuths_deg: Sequence[float],
+    field_widths_deg: Sequence[float],
+    title: str,
+    body_radius: float = 0.0275,
+    fps: int = 4,
+    dpi: int = 72,
+) -> int:
+    """Write the trials of ``trials_by_side`` one after the other as a GIF (atomically);
+    return the number of frames.
+
+    ``trials_by_side[side]`` is a trial frame with the sensory columns of
+    :func:`mcng.trials.run_trial`; ``prototypes[assembly]`` and ``free_space[assembly]`` give
+    the winning assembly's prototype and whether it codes free space.
+    """
+    figure = plt.figure(figsize=(7.2, 3.6))
+    grid = figure.add_gridspec(2, 3, height_ratios=[1.3, 1.0], width_ratios=[1.6, 1.0, 1.0])
+    arena = figure.add_subplot(grid[:, 0])
+    seen_ax, proto_ax = figure.add_subplot(grid[0, 1]), figure.add_subplot(grid[0, 2])
+    signal = figure.add_subplot(grid[1, 1:])
+    draw_arena(arena, scenario)
+    seen = _octagon_patches(seen_ax, field_azimuths_deg, field_widths_deg, "sensory vector")
+    proto = _octagon_patches(proto_ax, field_azimuths_deg, field_widths_deg, "winning assembly")
+    (trace,) = arena.plot([], [], color="tab:gray", linewidth=1.2)
+    body = Circle((0.0, 0.0), body_radius, facecolor="none", edgecolor="black", linewidth=1.2)
+    arena.add_patch(body)
+    (bars,) = signal.plot([], [], marker="o", markersize=3, linewidth=1.0)
+    signal.axhline(0.0, color="0.7", linewidth=0.6)
+    signal.set_ylim(-1.25, 1.25)
+    signal.set_ylabel("evaluation", fontsize=8)
+    signal.tick_params(labelsize=7)
+    label = figure.suptitle(title, fontsize=9)
+    frames = [(side, k) for side, trial in trials_by_side.items()
+              for k in _shown_steps(len(trial))]
+    longest = max(len(trial) for trial in trials_by_side.values())
+    signal.set_xlim(0, longest)
+
+    def draw(index: int) -> None:
+        side, k = frames[index]
+        trial = trials_by_side[side]
+        row = trial.iloc[k]
+        colour = SIDE_COLOURS.get(side, "tab:gray")
+        trace.set_data(trial["x"].iloc[:k + 1], trial["y"].iloc[:k + 1])
+        trace.set_color(colour)
+        body.center = (float(row["x"]), float(row["y"]))
+        body.set_edgecolor("crimson" if bool(row["collision"]) else "black")
+        _set_grey(seen, trial[sensory_columns(trial)].iloc[k].to_numpy(float))
+        assembly = int(row["assembly"])
+        _set_grey(proto, prototypes[assembly])
+        free = " (free space)" if free_space[assembly] else ""
+        proto_ax.set_title(f"assembly {assembly}{free}", fontsize=8)
+        moves = trial.iloc[1:k + 1]
+        bars.set_data(moves["step"], moves["reward"])
+        bars.set_color(colour)
+        label.set_text(f"{title}: {side} start, step {int(row['step'])}"
+                       + (" — collision" if bool(row["collision"]) else ""))
+
+    save_animation(path, figure, draw, len(frames), fps, dpi)
+    plt.close(figure)
+    return len(frames)
+
+
+def _shown_steps(n_rows: int) -> list[int]:
+    stride = max(1, -(-n_rows // MAX_FRAMES_PER_TRIAL))
+    shown = list(range(0, n_rows, stride))
+    if shown[-1] != n_rows - 1:
+        shown.append(n_rows - 1)
+    return shown

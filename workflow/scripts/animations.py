@@ -1,0 +1,29 @@
+"""Stage animations: Figure 3, alive -- one GIF per net of the first seed's nominal trials."""
+
+from mcng.behaviour import free_space_assemblies
+from mcng.figures.animation import animate_trials
+from mcng.figures.behaviour import NET_LABELS
+from mcng.intermediates import GAS, load_intermediate, load_trials
+from mcng.scenario import load_scenario
+from mcng.stagelog import stage_log
+
+params = snakemake.params
+azimuths = [field["azimuth_deg"] for field in params.fields]
+widths = [field["width_deg"] for field in params.fields]
+with stage_log(snakemake.log[0]) as log:
+    scenario = load_scenario(snakemake.input.scenario)
+    for net, trials_path, gas_path, out in zip(params.nets, snakemake.input.trials,
+                                               snakemake.input.gases, snakemake.output,
+                                               strict=True):
+        trials = load_trials(trials_path)
+        nominal = trials[trials["start"] == 0]
+        # The right start first: the paper's account of mcNG2 is about it.
+        by_side = {side: nominal[nominal["side"] == side].reset_index(drop=True)
+                   for side in ("right", "left") if side in set(nominal["side"])}
+        prototypes = load_intermediate(gas_path, GAS)["prototypes"]
+        frames = animate_trials(
+            out, by_side, scenario, prototypes,
+            free_space_assemblies(prototypes, azimuths, params.behaviour["free_space_front_max"]),
+            azimuths, widths, title=f"{NET_LABELS.get(net, net)}, seed {params.seed}",
+            body_radius=params.body_diameter / 2.0)
+        log.write(f"{net}: {frames} frames -> {out}\n")

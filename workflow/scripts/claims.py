@@ -1,0 +1,13 @@
+"""Stage claims: every stage's verdicts in one table, reports/tables/claims.csv."""
+
+import pandas as pd
+
+from mcng.io import write_csv
+from mcng.stagelog import stage_log
+from mcng.verdicts import merge_verdicts
+
+with stage_log(snakemake.log[0]) as log:
+    claims = merge_verdicts([pd.read_csv(path, keep_default_na=False, na_values=[""])
+                             for path in snakemake.input.sources])
+    write_csv(snakemake.output[0], claims)
+    log.write(claims[["source", "id", "verdict"]].to_string() + "\n")
