@@ -133,7 +133,9 @@ def test_report_is_self_contained_and_its_tables_match_the_csv_files(small_run):
     assert parser.references, "the report embeds its figures"
     assert all(ref.startswith(("data:image/png;base64,", "data:image/gif;base64,", "#"))
                for ref in parser.references), [r[:60] for r in parser.references]
-    assert sum(ref.startswith("data:image/gif") for ref in parser.references) == 3
+    # One animation per configured net.
+    gifs = sum(ref.startswith("data:image/gif") for ref in parser.references)
+    assert gifs == len(ALL_NETS)
     assert "url(" not in page and "@import" not in page
     for name in set(TABLES) - {"trial_metrics.csv"}:
         with open(small_run / "reports/tables" / name, encoding="utf-8", newline="") as handle:
