@@ -89,3 +89,11 @@ def test_wilson_interval_edge_cases():
     assert wilson_interval(5, 10, 0.99)[0] < wilson_interval(5, 10, 0.95)[0]
     with pytest.raises(ValueError, match="11 of 10"):
         wilson_interval(11, 10)
+
+
+def test_newcombe_interval_gives_newcombes_textbook_value():
+    from mcng.seedstats import newcombe_interval
+
+    # Newcombe (1998), Statistics in Medicine 17, 873, Table II example (a): 56/70 - 48/80.
+    low, high = newcombe_interval(56, 70, 48, 80)
+    assert (low, high) == pytest.approx((0.0524, 0.3339), abs=5e-4)

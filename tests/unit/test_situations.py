@@ -124,3 +124,22 @@ def test_representation_table_judges_only_controlled_nets():
     assert table["net"].tolist() == ["ng", "mcng1"]
     assert table["verdict"].tolist() == ["", SUPPORTED]
     assert table.loc[1, "units_near"] == 23 and table.loc[1, "units"] == 60
+
+
+def test_representation_verdicts_are_claims_rows_for_the_controlled_nets_only():
+    import pandas as pd
+
+    from mcng.situations import representation_table, representation_verdicts
+    from mcng.verdicts import merge_verdicts, verdict_frame
+
+    by_seed = pd.DataFrame([
+        {"net": net, "seed": seed, "units_near": near, "n_units": 30, "data_share_near": 0.1,
+         "median_unit_clearance": 0.2, "qe_near": 0.1, "qe_free": 0.05}
+        for seed in (0, 1) for net, near in (("ng", 3), ("mcng1", 12))])
+    table = representation_table(by_seed, {"ng": None, "mcng1": "ng"})
+    rows = representation_verdicts(table)
+    assert [row["id"] for row in rows] == ["representation_mcng1_more_near_units_than_ng"]
+    assert rows[0]["unit"] == "unit" and rows[0]["unit_count"] == 60
+    assert rows[0]["verdict"] == table.loc[table["net"] == "mcng1", "verdict"].iloc[0]
+    merged = merge_verdicts([verdict_frame("representation", rows)])
+    assert merged["source"].tolist() == ["representation"]
