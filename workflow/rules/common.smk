@@ -89,5 +89,5 @@ TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"
 # Each judging stage writes its verdicts here; the claims stage merges them into claims.csv.
 VERDICTS = "reports/tables/verdicts/{source}.csv"
-VERDICT_SOURCES = (["entropy", "magnification", "behaviour", "representation"]
+VERDICT_SOURCES = (["entropy", "behaviour", "representation", "magnification"]
                    + (["sweep"] if SWEEP else []))
