@@ -1,13 +1,16 @@
-"""Tests of mcng.gas: equivalence with the numpy reference, validation, stability, entropy."""
+"""Tests of mcng.gas: equivalence with the numpy reference and with main's frozen kernels
+(``gas_baseline.py``), validation, stability, entropy."""
 
 from __future__ import annotations
 
 import math
 
+import gas_baseline
 import numpy as np
 import pytest
 from ng_reference import robot_like_data, train_reference
 
+from mcng import gas as gas_module
 from mcng.gas import NeuralGas, draw_indices, winner_entropy
 
 SCHEDULE = {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5, "eps_final": 0.005}
@@ -246,3 +249,121 @@ def test_from_prototypes_classifies_like_the_fitted_gas():
     np.testing.assert_array_equal(restored.predict(X), gas.predict(X))
     with pytest.raises(ValueError, match="prototypes"):
         NeuralGas.from_prototypes(np.full((3, 2), np.nan))
+
+
+# -- the optimised kernels against main's, frozen in gas_baseline.py: bit for bit ----------
+
+# The nearest-prototype kernel's name (it may become public).
+_WINNERS = "winners" if hasattr(gas_module, "winners") else "_winners"
+
+
+def _fit(X, *, baseline, monkeypatch, **params):
+    """A fit with the current kernels, or with the frozen baseline's in their place."""
+    with monkeypatch.context() as patch:
+        if baseline:
+            patch.setattr(gas_module, "_train_kernel", gas_baseline._train_kernel)
+            patch.setattr(gas_module, _WINNERS, gas_baseline._winners)
+        return NeuralGas(**params).fit(X)
+
+
+def _assert_same_fit(new, old):
+    assert new.prototypes_.tobytes() == old.prototypes_.tobytes()  # bits, not just values
+    np.testing.assert_array_equal(new.winner_counts_, old.winner_counts_)
+    np.testing.assert_array_equal(new.entropy_trace_, old.entropy_trace_)
+    np.testing.assert_array_equal(new.log_density_, old.log_density_)
+    assert new.capped_fraction_ == old.capped_fraction_
+    assert new.rate_ratio_ == old.rate_ratio_
+
+
+def _dataset(name: str) -> np.ndarray:
+    from mcng.magnification import sample_ramp
+
+    rng = np.random.default_rng(7)
+    if name == "ramp-1d":
+        return sample_ramp(rng, 2000, 1)
+    if name == "ramp-2d":
+        return sample_ramp(rng, 2000, 2)
+    if name == "robot-8d":
+        return robot_like_data(3000, seed=3)
+    if name == "ties-2d":
+        # Points on a coarse grid, each many times: inputs on prototypes (distance 0),
+        # duplicated initial prototypes and many exactly equal distances.
+        return rng.integers(0, 5, (600, 2)) / 4.0
+    raise ValueError(name)
+
+
+@pytest.mark.parametrize("control", ["none", "literal", "smoothed"])
+@pytest.mark.parametrize(("lambda_initial", "lambda_final"),
+                         [(15.0, 0.01), (10.0, 1.0), (3.0, 0.1)])
+@pytest.mark.parametrize("dataset", ["ramp-1d", "ramp-2d", "robot-8d", "ties-2d"])
+def test_fit_is_bit_identical_to_the_baseline_kernel(control, lambda_initial, lambda_final,
+                                                      dataset, monkeypatch):
+    X = _dataset(dataset)
+    d = 3.0 if dataset == "robot-8d" else float(X.shape[1])
+    params = {"n_units": 30, "steps": 4000, "control": control, "entropy_checkpoints": 6,
+              "lambda_initial": lambda_initial, "lambda_final": lambda_final, "random_state": 5}
+    if control != "none":
+        params |= {"m": 2.0 / d, "d_eff": d}
+    new = _fit(X, baseline=False, monkeypatch=monkeypatch, **params)
+    old = _fit(X, baseline=True, monkeypatch=monkeypatch, **params)
+    _assert_same_fit(new, old)
+    if control == "smoothed":  # the control really ran
+        assert np.isfinite(new.log_density_).any()
+    if control != "none":
+        assert new.rate_ratio_ != 1.0
+
+
+@pytest.mark.parametrize("control", ["none", "literal", "smoothed"])
+@pytest.mark.parametrize(("n_units", "dataset"),
+                         [(1, "ramp-2d"), (7, "robot-8d"), (8, "ramp-1d"), (41, "robot-8d"),
+                          (60, "ramp-2d"), (60, "ties-2d")])
+def test_fit_is_bit_identical_for_any_number_of_units(control, n_units, dataset, monkeypatch):
+    """N = 1, N below and at the lane width, and N larger than the ranking cutoff
+    ⌈46 λ⌉ + 1 for most of the schedule (λ_f = 0.01), so both ranking paths run."""
+    X = _dataset(dataset)
+    params = {"n_units": n_units, "steps": 3000, "control": control, "entropy_checkpoints": 3,
+              "random_state": 2}
+    if control != "none":
+        params |= {"m": 1.0, "d_eff": 2.0}
+    _assert_same_fit(_fit(X, baseline=False, monkeypatch=monkeypatch, **params),
+                     _fit(X, baseline=True, monkeypatch=monkeypatch, **params))
+
+
+@pytest.mark.parametrize("mode", [0, 1, 2])
+def test_kernel_state_is_bit_identical_in_segments(mode, robot):
+    """The kernels themselves, trained in two segments: prototypes, the control's state,
+    capped steps and log-rate sums all equal the baseline's."""
+    X = np.ascontiguousarray(robot[:2000], dtype=np.float64)
+    n_units, steps = 30, 5000
+    init_idx, sample_idx = draw_indices(len(X), n_units, steps, 9)
+    results = []
+    for kernel in (gas_module._train_kernel, gas_baseline._train_kernel):
+        W = X[init_idx].copy()
+        state = [np.full(n_units, -n_units if mode == 2 else -1, dtype=np.int64),
+                 np.zeros(n_units, dtype=np.int64), np.zeros(n_units), np.zeros(n_units),
+                 np.zeros(n_units)]
+        sums = [kernel(X, sample_idx, W, t0, t1, steps - 1.0, 15.0, 0.01, 0.5, 0.005, mode,
+                       2 / 3 if mode else 0.0, 3.0, 0.9, 0.05, -0.3, *state)
+                for t0, t1 in ((0, 2300), (2300, steps))]
+        results.append((W, state, sums))
+    (W_new, state_new, sums_new), (W_old, state_old, sums_old) = results
+    assert W_new.tobytes() == W_old.tobytes()
+    for a, b in zip(state_new, state_old, strict=True):
+        assert a.tobytes() == b.tobytes()
+    assert sums_new == sums_old
+
+
+@pytest.mark.parametrize(("n_units", "dim"), [(1, 1), (5, 2), (8, 8), (30, 8), (33, 3), (60, 2)])
+def test_winners_are_identical_to_the_baseline_including_ties(n_units, dim):
+    rng = np.random.default_rng(100 * n_units + dim)
+    W = rng.random((n_units, dim))
+    if n_units > 2:
+        W[n_units - 1] = W[1]  # a duplicated prototype: the lower index wins
+    X = rng.random((3000, dim))
+    X[:n_units] = W  # inputs on prototypes
+    winners = getattr(gas_module, _WINNERS)
+    for X_, W_ in ((X, W), (np.round(X * 4) / 4, np.round(W * 4) / 4)):  # grid: many ties
+        new = winners(X_, W_)
+        np.testing.assert_array_equal(new, gas_baseline._winners(X_, W_))
+        d2 = ((X_[:, None, :] - W_[None]) ** 2).sum(axis=2)
+        np.testing.assert_array_equal(new, d2.argmin(axis=1))  # argmin: the first minimum
