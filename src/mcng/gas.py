@@ -60,10 +60,21 @@ absorb steps; ``eps0`` above sets that scale.
 Performance
 -----------
 The loop is compiled with numba (``fastmath`` off, so the result is the same on every run).
-Neighbours whose weight exp(−k/λ) is below 1e-20 are skipped: only the nearest
-``K = ⌈46 λ⌉`` units are ranked (a partial insertion sort), which late in training means the
-winner and a few neighbours.  Their updates would change a prototype by less than 1e-20 of
-its distance to the input, far below what any result here can see.
+Neighbours whose weight exp(−k/λ) is below 1e-20 are skipped: only the ranks k whose weight
+q^k (q = exp(−1/λ), a running product) is at least 1e-20 move, at most ``⌈46 λ⌉ + 1``
+units, which late in training means the winner and a few neighbours.  Their updates would
+change a prototype by less than 1e-20 of its distance to the input, far below what any
+result here can see.
+
+The kernel keeps the prototypes transposed, one lane per unit (padded to a multiple of 8
+lanes that sit at +inf), so that the loops over the units vectorise.  No sum is reordered:
+every distance, rank, rate and update is the one a scalar loop computes, bit for bit (the
+tests compare with main's kernel as it was, kept in ``tests/unit/gas_baseline.py``).  The
+winner is the lowest index of the smallest distance, found branch-free.  When 8 or more
+units move, all are ranked by counting (rank_i = #{j: d_j < d_i} + #{j < i: d_j = d_i}, the
+ranks of the stable sort: N² comparisons without a branch) and every lane is updated under a
+mask; with fewer, a partial insertion sort finds them.  The figures are measured by
+``benchmarks/bench_gas.py`` against that baseline (README, "Tests, checks and benchmarks").
 """
 
 from __future__ import annotations
@@ -80,6 +91,12 @@ _H_CUTOFF = 1e-20
 _H_CUTOFF_LOG = -math.log(_H_CUTOFF)
 # Floor of the smoothed distance power, so log(D̄_s) stays finite on repeated inputs.
 _DIST_FLOOR = 1e-300
+# The kernels keep the units in lanes, padded to a multiple of this (8 doubles: one AVX-512
+# or two AVX2 registers), so that the loops over units vectorise without a remainder.
+_LANES = 8
+# With at least this many units moving, rank them all by counting (branch-free, N² compares
+# that vectorise); with fewer, the partial insertion sort's few steps are cheaper.
+_COUNT_MIN = 8
 # How many of the first inputs calibrate the literal rule's ε₀ (see literal_reference_bracket).
 _CALIBRATION_INPUTS = 5000
 
@@ -123,34 +140,36 @@ def _train_kernel(
     ``mode`` is 0 (no control), 1 (smoothed) or 2 (literal); ``log_eps0_scale`` is
     log(ε₀(t) / ε(t)) of the literal rule.  The per-neuron arrays carry the control state
     between calls, so training in segments gives the same result as training in one call.
+    (``log_p`` of a unit without an estimate is set to 0 on entry; it is not read otherwise.)
     """
     n_units, dim = W.shape
+    n_lanes = _lanes(n_units)
     half_d = 0.5 * d_eff
     log_eps_max = math.log(eps_max)
-    dist2 = np.empty(n_units)
+    WT = _lane_layout(W, n_lanes)
+    dist2 = np.empty(n_lanes)
     order = np.empty(n_units, dtype=np.int64)
+    keys = np.empty(n_units)
+    rank = np.empty(n_units, dtype=np.int64)
+    # Per lane: the neighbourhood weight of this step, −1 for a unit that does not move.
+    gain = np.full(n_lanes, -1.0)
+    weights = np.empty(n_units)
+    n_known = _start_estimates(wins, log_p)
     capped = 0
     sum_log_ratio = 0.0
     for t in range(t_start, t_stop):
-        v = X[sample_idx[t]]
+        row = sample_idx[t]
         frac = t / t_last
         lam = lambda_initial * (lambda_final / lambda_initial) ** frac
         eps_t = eps_initial * (eps_final / eps_initial) ** frac
-        for i in range(n_units):
-            acc = 0.0
-            for j in range(dim):
-                diff = v[j] - W[i, j]
-                acc += diff * diff
-            dist2[i] = acc
-        n_ranked = min(n_units, math.ceil(_H_CUTOFF_LOG * lam) + 1)
-        _partial_order(dist2, order, n_ranked)
-        s = order[0]
+        _lane_distances(X, row, WT, dist2)
+        s = _lane_argmin(dist2)
 
         rate = eps_t
         if mode == 1:
-            rate, was_capped = _local_rate(
+            rate, was_capped, n_known = _local_rate(
                 s, t, dist2[s], eps_t, m, half_d, log_eps_max, smoothing,
-                last_win, wins, mean_dt, mean_dist, log_p,
+                last_win, wins, mean_dt, mean_dist, log_p, n_known,
             )
             capped += was_capped
         elif mode == 2:
@@ -162,39 +181,161 @@ def _train_kernel(
             # Floored so that a rate that underflows (m < 0) keeps the sum finite.
             sum_log_ratio += math.log(max(rate, _DIST_FLOOR)) - math.log(eps_t)
 
+        # The weights exp(−k/λ) of ranks k = 0, 1, … as the running product of
+        # q = exp(−1/λ), up to the first one below the cutoff: these ranks move.
+        n_ranked = min(n_units, math.ceil(_H_CUTOFF_LOG * lam) + 1)
         q = math.exp(-1.0 / lam)
         h = 1.0
+        n_moved = 0
         for k in range(n_ranked):
-            i = order[k]
-            c = rate * h
-            for j in range(dim):
-                W[i, j] += c * (v[j] - W[i, j])
+            weights[k] = h
+            n_moved += 1
             h *= q
             if h < _H_CUTOFF:
                 break
+
+        if n_moved >= _COUNT_MIN:
+            # Many units move: rank all of them by counting and update every lane.
+            _ranks_by_counting(dist2, rank)
+            for i in range(n_units):
+                k = rank[i]
+                gain[i] = weights[k] if k < n_moved else -1.0
+            for j in range(dim):
+                vj = X[row, j]
+                for i in range(n_lanes):
+                    w = WT[j, i]
+                    g = gain[i]
+                    moved = w + (rate * g) * (vj - w)
+                    WT[j, i] = moved if g >= 0.0 else w
+        else:
+            # A few units move: the winner, and the next nearest by insertion.
+            order[0] = s
+            if n_moved > 1:
+                _partial_order(dist2, order, keys, n_moved)
+            for k in range(n_moved):
+                i = order[k]
+                c = rate * weights[k]
+                for j in range(dim):
+                    WT[j, i] += c * (X[row, j] - WT[j, i])
+    for i in range(n_units):
+        for j in range(dim):
+            W[i, j] = WT[j, i]
     return capped, sum_log_ratio
 
 
 @njit(cache=True)
-def _partial_order(dist2: np.ndarray, order: np.ndarray, n_ranked: int) -> None:
+def _lanes(n_units: int) -> int:
+    """Lanes for ``n_units`` units: rounded up to a whole number of SIMD registers."""
+    return (n_units + _LANES - 1) // _LANES * _LANES
+
+
+@njit(cache=True)
+def _lane_layout(W: np.ndarray, n_lanes: int) -> np.ndarray:
+    """``W`` transposed (features × lanes); the padding lanes sit at infinity, so that their
+    squared distance is +inf and they never win nor rank before a unit."""
+    n_units, dim = W.shape
+    WT = np.full((dim, n_lanes), np.inf)
+    for i in range(n_units):
+        for j in range(dim):
+            WT[j, i] = W[i, j]
+    return WT
+
+
+@njit(cache=True, inline="always")
+def _lane_distances(X: np.ndarray, row: int, WT: np.ndarray, dist2: np.ndarray) -> None:
+    """Squared distances of ``X[row]`` to every lane, summed over the features in order
+    (0.0 + d₀² + d₁² + …, as a scalar loop per unit sums them), a feature at a time over all
+    lanes so that the loop vectorises without reordering any sum."""
+    dim, n_lanes = WT.shape
+    for i in range(n_lanes):
+        dist2[i] = 0.0
+    for j in range(dim):
+        vj = X[row, j]
+        for i in range(n_lanes):
+            diff = vj - WT[j, i]
+            dist2[i] += diff * diff
+
+
+@njit(cache=True, inline="always")
+def _lane_argmin(dist2: np.ndarray) -> int:
+    """Index of the smallest of ``dist2`` (non-negative or +inf), the lowest on ties.
+
+    Branch-free: the bit patterns of non-negative doubles order as the values do, and an
+    integer minimum vectorises (a floating-point one does not without fastmath)."""
+    bits = dist2.view(np.int64)
+    n_lanes = bits.shape[0]
+    smallest = bits[0]
+    for i in range(1, n_lanes):
+        smallest = min(smallest, bits[i])
+    s = n_lanes
+    for i in range(n_lanes):
+        s = min(s, i if bits[i] == smallest else n_lanes)
+    return s
+
+
+@njit(cache=True)
+def _ranks_by_counting(dist2: np.ndarray, rank: np.ndarray) -> None:
+    """Stable ranks of the first ``rank.shape[0]`` of ``dist2`` (the units; the rest are
+    +inf padding): rank_i = #{j: d_j < d_i} + #{j < i: d_j = d_i}, the inverse permutation
+    of ``numpy.argsort(kind="stable")``.
+
+    The strict counts vectorise; their sum is n(n−1)/2 exactly when no two units tie, and
+    only then is the tie term needed.
+    """
+    n_units = rank.shape[0]
+    n_lanes = dist2.shape[0]
+    total = 0
+    for i in range(n_units):
+        di = dist2[i]
+        r = 0
+        for j in range(n_lanes):
+            r += dist2[j] < di
+        rank[i] = r
+        total += r
+    if total != n_units * (n_units - 1) // 2:
+        for i in range(n_units):
+            di = dist2[i]
+            for j in range(i):
+                rank[i] += dist2[j] == di
+
+
+@njit(cache=True)
+def _partial_order(dist2: np.ndarray, order: np.ndarray, keys: np.ndarray, n_ranked: int) -> None:
     """Put the indices of the ``n_ranked`` smallest ``dist2`` into ``order[:n_ranked]``, sorted.
 
-    A stable insertion sort (strict ``<``): equal distances keep the lower index first, like
-    ``numpy.argsort(kind="stable")``.
+    ``dist2`` holds one distance per unit (``order.shape[0]`` of them) and may be padded
+    after them.  A stable insertion sort (strict ``<``): equal distances keep the lower index
+    first, like ``numpy.argsort(kind="stable")``.  ``keys`` keeps the sorted distances beside
+    ``order``, so that a comparison needs no indirect load.
     """
-    n_units = dist2.shape[0]
     filled = 0
-    for i in range(n_units):
+    for i in range(order.shape[0]):
         d = dist2[i]
-        if filled == n_ranked and not d < dist2[order[filled - 1]]:
+        if filled == n_ranked and not d < keys[filled - 1]:
             continue
         pos = filled if filled < n_ranked else n_ranked - 1
-        while pos > 0 and d < dist2[order[pos - 1]]:
+        while pos > 0 and d < keys[pos - 1]:
             order[pos] = order[pos - 1]
+            keys[pos] = keys[pos - 1]
             pos -= 1
         order[pos] = i
+        keys[pos] = d
         if filled < n_ranked:
             filled += 1
+
+
+@njit(cache=True)
+def _start_estimates(wins: np.ndarray, log_p: np.ndarray) -> int:
+    """Set ``log_p`` of the units without an estimate (fewer than 2 wins) to 0, so that the
+    sum of ``log_p`` in index order equals the sum over the units that have one (adding 0.0
+    to a sum that starts at +0.0 changes nothing); return how many have one."""
+    n_known = 0
+    for i in range(wins.shape[0]):
+        if wins[i] >= 2:
+            n_known += 1
+        else:
+            log_p[i] = 0.0
+    return n_known
 
 
 @njit(cache=True)
@@ -212,8 +353,11 @@ def _local_rate(
     mean_dt: np.ndarray,
     mean_dist: np.ndarray,
     log_p: np.ndarray,
-) -> tuple[float, int]:
-    """Update winner ``s``'s density estimate and return (its local rate, 1 if capped)."""
+    n_known: int,
+) -> tuple[float, int, int]:
+    """Update winner ``s``'s density estimate; return (its local rate, 1 if capped, the new
+    number of units with an estimate).  ``log_p`` is 0 for units without one
+    (:func:`_start_estimates`) and ``n_known`` counts those with one."""
     dist_pow = dist2_s**half_d
     if wins[s] == 1:
         # First real interval: start the averages from it.
@@ -225,19 +369,18 @@ def _local_rate(
     wins[s] += 1
     last_win[s] = t
     if wins[s] < 2:
-        return min(eps_t, math.exp(log_eps_max)), 0
+        return min(eps_t, math.exp(log_eps_max)), 0, n_known
+    if wins[s] == 2:
+        n_known += 1
     log_p[s] = -math.log(mean_dt[s]) - math.log(max(mean_dist[s], _DIST_FLOOR))
 
     total = 0.0
-    count = 0
     for i in range(log_p.shape[0]):
-        if wins[i] >= 2:
-            total += log_p[i]
-            count += 1
-    log_rate = math.log(eps_t) + m * (log_p[s] - total / count)
+        total += log_p[i]
+    log_rate = math.log(eps_t) + m * (log_p[s] - total / n_known)
     if log_rate >= log_eps_max:
-        return math.exp(log_eps_max), 1
-    return math.exp(log_rate), 0
+        return math.exp(log_eps_max), 1, n_known
+    return math.exp(log_rate), 0, n_known
 
 
 @njit(cache=True)
