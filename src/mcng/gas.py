@@ -97,6 +97,7 @@ _LANES = 8
 # With at least this many units moving, rank them all by counting (branch-free, N² compares
 # that vectorise); with fewer, the partial insertion sort's few steps are cheaper.
 _COUNT_MIN = 8
+_INT64_MAX = np.iinfo(np.int64).max
 # How many of the first inputs calibrate the literal rule's ε₀ (see literal_reference_bracket).
 _CALIBRATION_INPUTS = 5000
 
@@ -148,6 +149,7 @@ def _train_kernel(
     log_eps_max = math.log(eps_max)
     WT = _lane_layout(W, n_lanes)
     dist2 = np.empty(n_lanes)
+    bits = dist2.view(np.int64)
     order = np.empty(n_units, dtype=np.int64)
     keys = np.empty(n_units)
     rank = np.empty(n_units, dtype=np.int64)
@@ -162,9 +164,11 @@ def _train_kernel(
         frac = t / t_last
         lam = lambda_initial * (lambda_final / lambda_initial) ** frac
         eps_t = eps_initial * (eps_final / eps_initial) ** frac
-        _lane_distances(X, row, WT, dist2)
-        s = _lane_argmin(dist2)
+        _lane_distances(X, row, WT, dist2, n_lanes)
+        s = _lane_argmin(bits, n_lanes)
 
+        # Below, everything up to the log-rate sum and the update is independent of the rate,
+        # so that the CPU can overlap it with the control's dependent pow, log and exp.
         rate = eps_t
         if mode == 1:
             rate, was_capped, n_known = _local_rate(
@@ -177,9 +181,6 @@ def _train_kernel(
                 s, t, dist2[s], eps_t, m, half_d, log_eps_max, log_eps0_scale, last_win,
             )
             capped += was_capped
-        if mode != 0:
-            # Floored so that a rate that underflows (m < 0) keeps the sum finite.
-            sum_log_ratio += math.log(max(rate, _DIST_FLOOR)) - math.log(eps_t)
 
         # The weights exp(−k/λ) of ranks k = 0, 1, … as the running product of
         # q = exp(−1/λ), up to the first one below the cutoff: these ranks move.
@@ -193,13 +194,23 @@ def _train_kernel(
             h *= q
             if h < _H_CUTOFF:
                 break
-
-        if n_moved >= _COUNT_MIN:
-            # Many units move: rank all of them by counting and update every lane.
+        # Many units move: rank them all by counting, then update every lane under a mask.
+        # A few: the winner, and the next nearest by insertion.
+        many = n_moved >= _COUNT_MIN
+        if many:
             _ranks_by_counting(dist2, rank)
             for i in range(n_units):
                 k = rank[i]
                 gain[i] = weights[k] if k < n_moved else -1.0
+        else:
+            order[0] = s
+            if n_moved > 1:
+                _partial_order(dist2, order, keys, n_moved)
+
+        if mode != 0:
+            # Floored so that a rate that underflows (m < 0) keeps the sum finite.
+            sum_log_ratio += math.log(max(rate, _DIST_FLOOR)) - math.log(eps_t)
+        if many:
             for j in range(dim):
                 vj = X[row, j]
                 for i in range(n_lanes):
@@ -208,10 +219,6 @@ def _train_kernel(
                     moved = w + (rate * g) * (vj - w)
                     WT[j, i] = moved if g >= 0.0 else w
         else:
-            # A few units move: the winner, and the next nearest by insertion.
-            order[0] = s
-            if n_moved > 1:
-                _partial_order(dist2, order, keys, n_moved)
             for k in range(n_moved):
                 i = order[k]
                 c = rate * weights[k]
@@ -223,7 +230,7 @@ def _train_kernel(
     return capped, sum_log_ratio
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _lanes(n_units: int) -> int:
     """Lanes for ``n_units`` units: rounded up to a whole number of SIMD registers."""
     return (n_units + _LANES - 1) // _LANES * _LANES
@@ -242,30 +249,38 @@ def _lane_layout(W: np.ndarray, n_lanes: int) -> np.ndarray:
 
 
 @njit(cache=True, inline="always")
-def _lane_distances(X: np.ndarray, row: int, WT: np.ndarray, dist2: np.ndarray) -> None:
-    """Squared distances of ``X[row]`` to every lane, summed over the features in order
-    (0.0 + d₀² + d₁² + …, as a scalar loop per unit sums them), a feature at a time over all
-    lanes so that the loop vectorises without reordering any sum."""
-    dim, n_lanes = WT.shape
-    for i in range(n_lanes):
-        dist2[i] = 0.0
-    for j in range(dim):
-        vj = X[row, j]
+def _lane_distances(
+    X: np.ndarray, row: int, WT: np.ndarray, dist2: np.ndarray, n_lanes: int
+) -> None:
+    """Squared distances of ``X[row]`` to every lane, a feature at a time over all lanes so
+    that the loop vectorises, each summed over the features in order (d₀² + d₁² + …, equal
+    to a scalar loop's 0.0 + d₀² + d₁² + … since d₀² is never −0.0).  With no features every
+    distance is 0, the padding's too: the lowest index still wins and ranks come in order."""
+    dim = WT.shape[0]
+    if dim == 0:
         for i in range(n_lanes):
-            diff = vj - WT[j, i]
-            dist2[i] += diff * diff
+            dist2[i] = 0.0
+    else:
+        v0 = X[row, 0]
+        for i in range(n_lanes):
+            diff = v0 - WT[0, i]
+            dist2[i] = diff * diff
+        for j in range(1, dim):
+            vj = X[row, j]
+            for i in range(n_lanes):
+                diff = vj - WT[j, i]
+                dist2[i] += diff * diff
 
 
 @njit(cache=True, inline="always")
-def _lane_argmin(dist2: np.ndarray) -> int:
-    """Index of the smallest of ``dist2`` (non-negative or +inf), the lowest on ties.
+def _lane_argmin(bits: np.ndarray, n_lanes: int) -> int:
+    """Index of the smallest squared distance, the lowest on ties, from ``bits``: the
+    distances viewed as int64 (``dist2.view(np.int64)``, made once by the caller).
 
-    Branch-free: the bit patterns of non-negative doubles order as the values do, and an
-    integer minimum vectorises (a floating-point one does not without fastmath)."""
-    bits = dist2.view(np.int64)
-    n_lanes = bits.shape[0]
-    smallest = bits[0]
-    for i in range(1, n_lanes):
+    Branch-free: the bit patterns of non-negative doubles (and +inf) order as the values do,
+    and an integer minimum vectorises (a floating-point one does not without fastmath)."""
+    smallest = _INT64_MAX
+    for i in range(n_lanes):
         smallest = min(smallest, bits[i])
     s = n_lanes
     for i in range(n_lanes):

@@ -329,6 +329,18 @@ def test_fit_is_bit_identical_for_any_number_of_units(control, n_units, dataset,
                      _fit(X, baseline=True, monkeypatch=monkeypatch, **params))
 
 
+@pytest.mark.parametrize("control", ["none", "smoothed"])
+def test_fit_without_features_is_identical_too(control, monkeypatch):
+    """A gas on 0 features: every distance is 0, so unit 0 wins every step."""
+    X = np.zeros((50, 0))
+    params = {"n_units": 9, "steps": 200, "control": control, "entropy_checkpoints": 2}
+    if control != "none":
+        params |= {"m": 1.0, "d_eff": 1.0}
+    new = _fit(X, baseline=False, monkeypatch=monkeypatch, **params)
+    _assert_same_fit(new, _fit(X, baseline=True, monkeypatch=monkeypatch, **params))
+    assert new.winner_counts_[0] == 50
+
+
 @pytest.mark.parametrize("mode", [0, 1, 2])
 def test_kernel_state_is_bit_identical_in_segments(mode, robot):
     """The kernels themselves, trained in two segments: prototypes, the control's state,
