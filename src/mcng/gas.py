@@ -73,8 +73,10 @@ tests compare with main's kernel as it was, kept in ``tests/unit/gas_baseline.py
 winner is the lowest index of the smallest distance, found branch-free.  When 8 or more
 units move, all are ranked by counting (rank_i = #{j: d_j < d_i} + #{j < i: d_j = d_i}, the
 ranks of the stable sort: N² comparisons without a branch) and every lane is updated under a
-mask; with fewer, a partial insertion sort finds them.  The figures are measured by
-``benchmarks/bench_gas.py`` against that baseline (README, "Tests, checks and benchmarks").
+mask; with fewer, a partial insertion sort finds them.  :func:`_winners` (the nearest
+prototype of many rows: the entropy checkpoints, ``predict``) runs the same lane loops per
+row.  The figures are measured by ``benchmarks/bench_gas.py`` against that baseline
+(README, "Tests, checks and benchmarks").
 """
 
 from __future__ import annotations
@@ -425,21 +427,21 @@ def _literal_rate(
 
 @njit(cache=True)
 def _winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
-    """Index of the nearest prototype for every row of ``X`` (lowest index on ties)."""
-    n, dim = X.shape
+    """Index of the nearest prototype for every row of ``X`` (lowest index on ties).
+
+    The distances to all prototypes are computed a feature at a time over the lanes of
+    :func:`_lane_layout` (the same sums as a scalar loop) and the nearest found by
+    :func:`_lane_argmin`.
+    """
+    n = X.shape[0]
+    n_lanes = _lanes(W.shape[0])
+    WT = _lane_layout(W, n_lanes)
+    dist2 = np.empty(n_lanes)
+    bits = dist2.view(np.int64)
     out = np.empty(n, dtype=np.int64)
     for p in range(n):
-        best = np.inf
-        arg = 0
-        for i in range(W.shape[0]):
-            acc = 0.0
-            for j in range(dim):
-                diff = X[p, j] - W[i, j]
-                acc += diff * diff
-            if acc < best:
-                best = acc
-                arg = i
-        out[p] = arg
+        _lane_distances(X, p, WT, dist2, n_lanes)
+        out[p] = _lane_argmin(bits, n_lanes)
     return out
 
 
