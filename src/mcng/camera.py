@@ -45,7 +45,7 @@ import numba
 import numpy as np
 
 from mcng.normal_quantile import ndtri
-from mcng.raycast import RayCaster
+from mcng.raycast import RayCaster, _cast_fan
 from mcng.robot import config_from_dict
 from mcng.scenario import Scenario
 
@@ -193,9 +193,14 @@ def uniform_uint16(rng: np.random.Generator, size: int) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def _render(pixels, az_idx, tan_el, dist, heights, ray_rgb, cam_height, palette, gain,
-            noise_idx, noise_table, out):  # pragma: no cover - compiled
-    """Render the flat pixel indices ``pixels`` into ``out`` (flat RGB); others stay as they are."""
+def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_height, palette,
+            gain, noise_idx, noise_table, out):  # pragma: no cover - compiled
+    """Render the pixels listed into ``out`` (flat RGB); the others stay as they are.
+
+    Pixel ``k`` is seen along ray ``pixel_rays[k]`` (−1: outside the mirror) at elevation
+    tangent ``pixel_tans[k]`` and is stored at ``out[pixel_offsets[k]:+3]``; its noise is
+    ``noise_table[noise_idx[pixel_offsets[k] + channel]]`` (the draws of the whole image).
+    """
     n_rays = dist.size
     lo = np.empty(n_rays)
     hi = np.empty(n_rays)
@@ -217,13 +222,13 @@ def _render(pixels, az_idx, tan_el, dist, heights, ray_rgb, cam_height, palette,
         for ch in range(3):
             shade[a, ch] = ray_rgb[a, ch] * gain
     with_noise = noise_idx.size > 0
-    for p in pixels:
-        a = az_idx[p]
+    for k in range(pixel_rays.size):
+        a = pixel_rays[k]
         # Scalars, not row views: taking a row view per pixel measured twice as slow.
         if a < 0:
             c = 0
         else:
-            t = tan_el[p]
+            t = pixel_tans[k]
             if lo[a] <= t <= hi[a]:
                 c = -1  # the shape this ray hit, in its colour
             elif t < 0.0:
@@ -234,7 +239,7 @@ def _render(pixels, az_idx, tan_el, dist, heights, ray_rgb, cam_height, palette,
             r, g, b = shade[a, 0], shade[a, 1], shade[a, 2]
         else:
             r, g, b = base[c, 0], base[c, 1], base[c, 2]
-        q = 3 * p
+        q = pixel_offsets[k]
         if with_noise:
             r += noise_table[noise_idx[q]]
             g += noise_table[noise_idx[q + 1]]
@@ -242,6 +247,60 @@ def _render(pixels, az_idx, tan_el, dist, heights, ray_rgb, cam_height, palette,
         out[q] = np.uint8(min(max(r + 0.5, 0.0), 255.0))
         out[q + 1] = np.uint8(min(max(g + 0.5, 0.0), 255.0))
         out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
+
+
+@numba.njit(cache=True)
+def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights, circles,
+                     circle_heights, max_distance, angles, dist, heights, pixel_rays,
+                     pixel_tans, pixel_offsets, ray_rgb, cam_height, palette, gain, noise_idx,
+                     noise_table, out):  # pragma: no cover - compiled
+    """The ray cast of :mod:`mcng.raycast` and :func:`_render` in one compiled call."""
+    _cast_fan(x, y, heading, relative_azimuths, segments, segment_heights, circles,
+              circle_heights, max_distance, angles, dist, heights)
+    _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_height, palette,
+            gain, noise_idx, noise_table, out)
+
+
+@numba.njit(cache=True)
+def _column_means(blue_yellow, out):  # pragma: no cover - compiled
+    """``blue_yellow.mean(axis=0, dtype=float64)`` into ``out``, bit for bit.
+
+    NumPy reduces over the outer axis row by row in float64 and then divides by the count;
+    so does this loop (tested over many maps).
+    """
+    n_rows, n_cols = blue_yellow.shape
+    for j in range(n_cols):
+        out[j] = 0.0
+    for i in range(n_rows):
+        for j in range(n_cols):
+            out[j] += np.float64(blue_yellow[i, j])
+    for j in range(n_cols):
+        out[j] = out[j] / n_rows
+
+
+@numba.njit(cache=True)
+def _sensory_values(weighted_by):  # pragma: no cover - compiled
+    """``clip(weighted_by / BY_YELLOW, 0, 1)`` as float32; grey's −0.0 becomes 0.0."""
+    out = np.empty(weighted_by.size, dtype=np.float32)
+    for k in range(weighted_by.size):
+        value = min(max(weighted_by[k] / BY_YELLOW, 0.0), 1.0) + 0.0
+        out[k] = np.float32(value)
+    return out
+
+
+@dataclass(frozen=True)
+class _PixelSet:
+    """Pixels to render, as the kernel reads them: ray, elevation tangent, offset in the image."""
+
+    rays: np.ndarray
+    tans: np.ndarray
+    offsets: np.ndarray
+
+    @classmethod
+    def of(cls, indices: np.ndarray, az_idx: np.ndarray, tan_el: np.ndarray) -> _PixelSet:
+        return cls(np.ascontiguousarray(az_idx[indices]),
+                   np.ascontiguousarray(tan_el[indices]),
+                   (3 * indices).astype(np.int64))
 
 
 class OmniCamera:
@@ -267,12 +326,15 @@ class OmniCamera:
         self._rim = size / 2.0 - 1.0
         self._az_idx, self._tan_el = self._pixel_tables()
         self._map_x, self._map_y = self._polar_maps()
-        self._all_pixels = np.arange(size * size, dtype=np.int32)
         self._unwrapped_pixels = self._pixels_read_by_unwrap()
+        self._all = _PixelSet.of(np.arange(size * size), self._az_idx, self._tan_el)
+        self._unwrapped = _PixelSet.of(self._unwrapped_pixels, self._az_idx, self._tan_el)
         self._noise_table = (ndtri((np.arange(2 ** _NOISE_TABLE_BITS) + 0.5)
                                    / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
         self._no_noise = np.empty(0, dtype=np.uint16)
         self._image = np.empty((size, size, 3), dtype=np.uint8)
+        self._column_means = np.empty(cfg.n_azimuth)
+        self._weighted = np.empty(len(cfg.receptive_fields))
 
     @property
     def mirror_radius(self) -> float:
@@ -333,21 +395,32 @@ class OmniCamera:
         Without ``rng`` the image is noise-free at nominal lighting.  The returned array is
         reused by the next call; copy it to keep it.
         """
-        return self._draw(pose, rng, self._all_pixels)
+        return self._draw(pose, rng, self._all)
 
     def _draw(self, pose: np.ndarray | tuple[float, float, float],
-              rng: np.random.Generator | None, pixels: np.ndarray) -> np.ndarray:
+              rng: np.random.Generator | None, pixels: _PixelSet) -> np.ndarray:
         """Render ``pixels`` of the image; the random draws are those of the whole image."""
         cfg = self.config
-        dist, heights = self.caster.cast(pose)
+        x, y, heading = pose
         gain, noise_idx = 1.0, self._no_noise
         if rng is not None:
             if cfg.lighting_jitter > 0:
                 gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
             if cfg.noise_std > 0:
                 noise_idx = uniform_uint16(rng, self._image.size)
-        _render(pixels, self._az_idx, self._tan_el, dist, heights, self._ray_rgb, cfg.height,
-                self._palette, gain, noise_idx, self._noise_table, self._image.reshape(-1))
+        out = self._image.reshape(-1)
+        caster = self.caster
+        if isinstance(caster, RayCaster):  # cast and render in one compiled call
+            g = caster.geometry
+            _cast_and_render(float(x), float(y), float(heading), caster.relative_azimuths,
+                             g.segments, g.segment_heights, g.circles, g.circle_heights,
+                             caster.max_distance, caster.angles, caster.dist, caster.height,
+                             pixels.rays, pixels.tans, pixels.offsets, self._ray_rgb,
+                             cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
+        else:  # another caster (the pymunk baseline of bench_frames.py)
+            dist, heights = caster.cast(pose)
+            _render(pixels.rays, pixels.tans, pixels.offsets, dist, heights, self._ray_rgb,
+                    cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
         return self._image
 
     def unwrap(self, image: np.ndarray) -> np.ndarray:
@@ -371,11 +444,15 @@ class OmniCamera:
         return cv2.transform(panorama.astype(np.float32), _BLUE_YELLOW_ROW)
 
     def fields(self, blue_yellow: np.ndarray) -> np.ndarray:
-        """The sensory vector (n_fields,) float32 in [0, 1] from a blue-yellow map."""
-        column_means = blue_yellow.mean(axis=0, dtype=np.float64)
-        values = (self.weights @ column_means) / BY_YELLOW
-        # + 0.0 turns the -0.0 of grey (0 / negative) into 0.0.
-        return (np.clip(values, 0.0, 1.0) + 0.0).astype(np.float32)
+        """The sensory vector (n_fields,) float32 in [0, 1] from a blue-yellow map.
+
+        ``clip(weights @ blue_yellow.mean(axis=0) / BY_YELLOW, 0, 1)``: compiled around the
+        one matrix product, which stays NumPy's (BLAS), so the values are those of the
+        straightforward expression bit for bit.
+        """
+        _column_means(np.ascontiguousarray(blue_yellow), self._column_means)
+        np.matmul(self.weights, self._column_means, out=self._weighted)
+        return _sensory_values(self._weighted)
 
     def observe(self, pose: np.ndarray | tuple[float, float, float],
                 rng: np.random.Generator | None = None, return_images: bool = False
@@ -386,7 +463,7 @@ class OmniCamera:
         ``intensity`` (float32).
         """
         if not return_images:  # the fast path: only what reaches the fields
-            panorama = self.unwrap(self._draw(pose, rng, self._unwrapped_pixels))
+            panorama = self.unwrap(self._draw(pose, rng, self._unwrapped))
             return self.fields(self._blue_yellow(panorama))
         image = self.render(pose, rng)
         panorama = self.unwrap(image)

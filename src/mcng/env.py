@@ -167,7 +167,8 @@ class KheperaEnv(gym.Env):
         info = self._info(collision)
         terminated = info["goal_reached"] or (collision and self.terminate_on_collision)
         reward = self.reward_config(action, collision)
-        return self._observe(), reward, bool(terminated), False, info
+        observation = self.camera.observe(info["pose"], self.np_random)
+        return observation, reward, bool(terminated), False, info
 
     def render(self) -> np.ndarray | None:
         """The current omnidirectional RGB image (``rgb_array`` mode), noise-free."""

@@ -98,6 +98,20 @@ def _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_di
             height_out[i] = best_h
 
 
+@numba.njit(cache=True)
+def _cast_fan(ox, oy, heading, relative_azimuths, segments, seg_heights, circles,
+              circle_heights, max_distance, angles, dist_out, height_out
+              ):  # pragma: no cover - compiled
+    """:func:`_cast` for the fan ``relative_azimuths + heading`` (``angles`` is scratch).
+
+    Callable from other kernels, so that the camera casts and renders in one compiled call.
+    """
+    for i in range(relative_azimuths.size):
+        angles[i] = relative_azimuths[i] + heading
+    _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_distance,
+          dist_out, height_out)
+
+
 def cast_rays(geometry: RayGeometry, x: float, y: float, angles: np.ndarray,
               max_distance: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
     """Distance and hit height of rays from (x, y) at world angles ``angles`` (radians)."""
@@ -117,17 +131,18 @@ class RayCaster:
         self.geometry = RayGeometry.from_scenario(scenario)
         self.relative_azimuths = np.asarray(relative_azimuths, dtype=np.float64)
         self.max_distance = float(max_distance)
-        self._dist = np.empty_like(self.relative_azimuths)
-        self._height = np.empty_like(self.relative_azimuths)
+        self.angles = np.empty_like(self.relative_azimuths)
+        self.dist = np.empty_like(self.relative_azimuths)
+        self.height = np.empty_like(self.relative_azimuths)
 
     def cast(self, pose: np.ndarray | tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
         """Distances and hit heights of the fan at ``pose``; the arrays are reused per call."""
         x, y, heading = pose
         g = self.geometry
-        _cast(float(x), float(y), self.relative_azimuths + heading, g.segments,
-              g.segment_heights, g.circles, g.circle_heights, self.max_distance,
-              self._dist, self._height)
-        return self._dist, self._height
+        _cast_fan(float(x), float(y), float(heading), self.relative_azimuths, g.segments,
+                  g.segment_heights, g.circles, g.circle_heights, self.max_distance,
+                  self.angles, self.dist, self.height)
+        return self.dist, self.height
 
 
 class PymunkRayCaster:

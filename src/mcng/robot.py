@@ -162,18 +162,21 @@ class Robot:
         self.space, self.shape_heights = build_space(scenario)
         self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.shape = pymunk.Circle(self.body, self.config.radius)
-        self.shape.filter = pymunk.ShapeFilter(group=ROBOT_GROUP)
+        # Kept beside the shape: reading ``shape.filter`` builds a new object every time.
+        self._filter = self.shape.filter = pymunk.ShapeFilter(group=ROBOT_GROUP)
         self._swept_radius = self.config.radius - CONTACT_TOLERANCE
+        self._turn = math.radians(self.config.turn_deg)
         self.space.add(self.body, self.shape)
-        self._heading = 0.0
+        # The pose as Python floats (the body's position, read back, is the same doubles):
+        # reading ``body.position`` builds a Vec2d every time, and the step reads it often.
+        self._x = self._y = self._heading = 0.0
         first_start = next(iter(scenario.starts.values()), None)
         self.set_pose(first_start or (scenario.width / 2, scenario.height / 2, 0.0))
 
     @property
     def pose(self) -> np.ndarray:
         """(x, y, heading) in metres and radians, heading in (−π, π]."""
-        x, y = self.body.position
-        return np.array([x, y, self._heading], dtype=np.float64)
+        return np.array((self._x, self._y, self._heading), dtype=np.float64)
 
     def set_pose(self, pose: tuple[float, float, float] | np.ndarray) -> None:
         """Place the robot (no collision check; see :meth:`colliding`)."""
@@ -209,10 +212,11 @@ class Robot:
         """Execute a motor command (0 left, 1 straight, 2 right); return whether it collided."""
         if action not in (LEFT, STRAIGHT, RIGHT):
             raise ValueError(f"action must be 0 (left), 1 (straight) or 2 (right), got {action!r}")
-        self._heading = wrap_angle(self._heading + self.config.heading_change(action))
-        start = self.body.position
+        # The same product as RobotConfig.heading_change, without its call per step.
+        self._heading = wrap_angle(self._heading + self._turn * (1 - action))
+        start = (self._x, self._y)
         step = self.config.step_length
-        end = (start.x + step * math.cos(self._heading), start.y + step * math.sin(self._heading))
+        end = (start[0] + step * math.cos(self._heading), start[1] + step * math.sin(self._heading))
         if self.path_blocked(start, end):
             return True
         self._move_to(*end)
@@ -221,9 +225,10 @@ class Robot:
     def path_blocked(self, start: tuple[float, float], end: tuple[float, float]) -> bool:
         """Whether the disc, swept from ``start`` to ``end``, meets a wall or an obstacle."""
         return self.space.segment_query_first(start, end, self._swept_radius,
-                                              self.shape.filter) is not None
+                                              self._filter) is not None
 
     def _move_to(self, x: float, y: float) -> None:
+        self._x, self._y = x, y
         self.body.position = (x, y)
         # Kinematic bodies are not re-indexed until a space step; queries need the new place.
         self.space.reindex_shapes_for_body(self.body)

@@ -61,10 +61,40 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any, Protocol
 
+import numba
 import numpy as np
+
+from mcng.gas import NeuralGas, _winners
 
 POLICIES = ("exploration", "reactive")
 _TIE_TOLERANCE = 1e-12
+
+
+@numba.njit(cache=True)
+def _learn_step(competence, evaluation, termination, transition_counts, visits, i, a, j, r,
+                terminal, eta_min):  # pragma: no cover - compiled
+    """The learning rules of the module docstring for one transition, in place."""
+    visits[i, a] += 1
+    transition_counts[i, a, j] += 1
+    eta_c = max(1.0 / visits[i, a], eta_min)
+    eta_r = max(1.0 / transition_counts[i, a, j], eta_min)
+    keep = 1.0 - eta_c
+    for target in range(competence.shape[2]):
+        competence[i, a, target] *= keep
+    competence[i, a, j] += eta_c
+    evaluation[i, a, j] += eta_r * (r - evaluation[i, a, j])
+    termination[i, a, j] += eta_r * (terminal - termination[i, a, j])
+
+
+@numba.njit(cache=True)
+def _learn_transitions(competence, evaluation, termination, transition_counts, visits,
+                       situations, commands, next_situations, rewards, terminals,
+                       eta_min):  # pragma: no cover - compiled
+    """:func:`_learn_step` for each transition, in order."""
+    for k in range(situations.size):
+        _learn_step(competence, evaluation, termination, transition_counts, visits,
+                    situations[k], commands[k], next_situations[k], rewards[k], terminals[k],
+                    eta_min)
 
 
 class _Progress(Protocol):
@@ -119,6 +149,9 @@ class SensorimotorArchitecture:
         self.termination_ = np.zeros(shape)
         self.transition_counts_ = np.zeros(shape, dtype=np.int64)
         self.visits_ = np.zeros(shape[:2], dtype=np.int64)
+        # Q_d per depth d, valid until the next learning step (trials select without learning,
+        # so each trial set computes each Q once instead of once per step).
+        self._q_by_depth: dict[int, np.ndarray] = {}
 
     # ------------------------------------------------------------------ learning
 
@@ -127,15 +160,15 @@ class SensorimotorArchitecture:
 
         ``terminal`` marks a transition after which a sequence ends (a collision).
         """
-        self.visits_[i, a] += 1
-        self.transition_counts_[i, a, j] += 1
-        eta_c = max(1.0 / self.visits_[i, a], self.eta_min)
-        eta_r = max(1.0 / self.transition_counts_[i, a, j], self.eta_min)
-        row = self.competence_[i, a]
-        row *= 1.0 - eta_c
-        row[j] += eta_c
-        self.evaluation_[i, a, j] += eta_r * (r - self.evaluation_[i, a, j])
-        self.termination_[i, a, j] += eta_r * (float(terminal) - self.termination_[i, a, j])
+        i, a, j = int(i), int(a), int(j)
+        if not (0 <= i < self.n_assemblies and 0 <= a < self.n_commands
+                and 0 <= j < self.n_assemblies):
+            raise IndexError(f"transition ({i}, {a}) -> {j} outside the {self.n_assemblies} "
+                             f"assemblies and {self.n_commands} commands")
+        _learn_step(self.competence_, self.evaluation_, self.termination_,
+                    self.transition_counts_, self.visits_, i, a, j, float(r),
+                    float(bool(terminal)), self.eta_min)
+        self._q_by_depth.clear()
 
     def learn_batch(
         self,
@@ -157,15 +190,28 @@ class SensorimotorArchitecture:
         flags = np.zeros(n, bool) if terminals is None else np.asarray(terminals, dtype=bool)
         if not (commands.shape == next_situations.shape == rewards.shape == flags.shape == (n,)):
             raise ValueError("all transition arrays must be 1-D and of equal length")
-        for i, a, j, r, t in zip(situations, commands, next_situations, rewards, flags,
-                                 strict=True):
-            self.learn(int(i), int(a), int(j), float(r), bool(t))
+        for name, values, bound in (("situations", situations, self.n_assemblies),
+                                    ("commands", commands, self.n_commands),
+                                    ("next_situations", next_situations, self.n_assemblies)):
+            if n and (values.min() < 0 or values.max() >= bound):
+                raise IndexError(f"{name} must lie in 0 … {bound - 1}")
+        _learn_transitions(self.competence_, self.evaluation_, self.termination_,
+                           self.transition_counts_, self.visits_, situations, commands,
+                           next_situations, rewards, flags.astype(np.float64), self.eta_min)
+        self._q_by_depth.clear()
         return self
 
     # ------------------------------------------------------------------ evaluation
 
     def q_values(self, depth: int = 1) -> np.ndarray:
-        """``Q_depth`` for every assembly and command, shape (N, A)."""
+        """``Q_depth`` for every assembly and command, shape (N, A) (read-only, cached)."""
+        q = self._q_by_depth.get(depth)
+        if q is None:
+            q = self._q_by_depth[depth] = self._compute_q(depth)
+            q.flags.writeable = False
+        return q
+
+    def _compute_q(self, depth: int) -> np.ndarray:
         if depth < 1:
             raise ValueError("depth must be at least 1")
         tried = self.visits_ > 0
@@ -253,7 +299,21 @@ class SensorimotorArchitecture:
 
 
 def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
-    """``classify(obs) -> assembly``: the winner of a fitted gas (anything with ``predict``)."""
+    """``classify(obs) -> assembly``: the winner of a fitted gas (anything with ``predict``).
+
+    For a :class:`~mcng.gas.NeuralGas` the winner is taken straight from its compiled kernel
+    (the same nearest prototype, lowest index on ties, as ``predict``), without ``predict``'s
+    checks of a whole data set: a trial calls this at every step.
+    """
+    if isinstance(gas, NeuralGas):
+        prototypes = np.ascontiguousarray(gas.prototypes_, dtype=np.float64)
+        row = np.empty((1, prototypes.shape[1]))
+
+        def classify_with_kernel(observation: np.ndarray) -> int:
+            row[0] = observation
+            return int(_winners(row, prototypes)[0])
+
+        return classify_with_kernel
 
     def classify(observation: np.ndarray) -> int:
         return int(gas.predict(np.asarray(observation, dtype=float)[None, :])[0])

@@ -30,6 +30,40 @@ TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "
 # (declared in mcng.intermediates.TRIALS_COLUMNS).
 
 
+class _TrialColumns:
+    """The rows of one or more trials, kept as columns until one frame is built at the end.
+
+    Building a pandas frame per trial cost more than the trial's own simulation; a trial set
+    builds one.
+    """
+
+    def __init__(self) -> None:
+        self.columns: dict[str, list[Any]] = {name: [] for name in TRIAL_COLUMNS}
+        self.observations: list[np.ndarray] = []
+
+    def append(self, step: int, pose: Sequence[float], command: int | None, assembly: int,
+               reward: float, collision: bool, goal: bool, observation: np.ndarray) -> None:
+        x, y, heading = pose
+        for name, value in zip(TRIAL_COLUMNS, (step, float(x), float(y), float(heading),
+                                               command, int(assembly), reward, collision, goal),
+                               strict=True):
+            self.columns[name].append(value)
+        # What the robot saw: the animation of Figure 3 shows it beside the winning prototype.
+        self.observations.append(np.asarray(observation, dtype=float).ravel())
+
+    def frame(self) -> pd.DataFrame:
+        frame = pd.DataFrame(self.columns)
+        # Nullable integers: step 0 has no command.
+        frame["command"] = pd.array(self.columns["command"], dtype="Int64")
+        frame = frame.astype({"step": np.int64, "x": float, "y": float, "heading": float,
+                              "assembly": np.int64, "reward": float, "collision": bool,
+                              "goal_reached": bool})
+        sensed = np.vstack(self.observations)
+        for i in range(sensed.shape[1]):
+            frame[f"{SENSORY_PREFIX}{i}"] = sensed[:, i]
+        return frame
+
+
 def run_trial(
     env: Any,
     architecture: SensorimotorArchitecture,
@@ -44,21 +78,30 @@ def run_trial(
     The trial ends at the first step that collides, reaches the goal, or that the environment
     terminates or truncates, or after ``max_steps`` commands -- whichever comes first.
     """
+    rows = _TrialColumns()
+    _run_trial_into(rows, env, architecture, classify, options, max_steps, depth, seed)
+    return rows.frame()
+
+
+def _run_trial_into(rows: _TrialColumns, env: Any, architecture: SensorimotorArchitecture,
+                    classify: Callable[[np.ndarray], int], options: Mapping[str, Any],
+                    max_steps: int, depth: int, seed: int | None) -> int:
+    """Append one trial's rows to ``rows``; return how many rows it has."""
     observation, info = env.reset(seed=seed, options=dict(options))
     assembly = classify(observation)
-    rows = [_row(0, _start_pose(info, options), None, assembly, np.nan, False, False,
-                 observation)]
+    rows.append(0, _start_pose(info, options), None, assembly, np.nan, False, False,
+                observation)
     for step in range(1, max_steps + 1):
         command = architecture.select_reactive(assembly, depth)
         observation, reward, terminated, truncated, info = env.step(command)
         assembly = classify(observation)
         collision = bool(info.get("collision", False))
         goal = bool(info.get("goal_reached", False))
-        rows.append(_row(step, info["pose"], command, assembly, float(reward), collision, goal,
-                         observation))
+        rows.append(step, info["pose"], command, assembly, float(reward), collision, goal,
+                    observation)
         if collision or goal or terminated or truncated:
-            break
-    return _frame(rows)
+            return step + 1
+    return max_steps + 1
 
 
 def _start_pose(info: Mapping[str, Any], options: Mapping[str, Any]) -> Sequence[float]:
@@ -68,29 +111,10 @@ def _start_pose(info: Mapping[str, Any], options: Mapping[str, Any]) -> Sequence
     return options.get("pose", (np.nan, np.nan, np.nan))
 
 
-def _row(step: int, pose: Sequence[float], command: int | None, assembly: int, reward: float,
-         collision: bool, goal: bool, observation: np.ndarray) -> dict[str, Any]:
-    x, y, heading = (float(v) for v in pose)
-    # What the robot saw: the animation of Figure 3 shows it beside the winning prototype.
-    sensed = {f"{SENSORY_PREFIX}{i}": float(v)
-              for i, v in enumerate(np.asarray(observation, dtype=float).ravel())}
-    return {"step": step, "x": x, "y": y, "heading": heading, "command": command,
-            "assembly": int(assembly), "reward": reward, "collision": collision,
-            "goal_reached": goal, **sensed}
-
-
 def sensory_columns(frame: pd.DataFrame) -> list[str]:
     """The columns of a trial frame that hold the sensory vector, in field order."""
     columns = [c for c in frame.columns if c.startswith(SENSORY_PREFIX)]
     return sorted(columns, key=lambda c: int(c[len(SENSORY_PREFIX):]))
-
-
-def _frame(rows: list[dict[str, Any]]) -> pd.DataFrame:
-    frame = pd.DataFrame(rows, columns=list(rows[0]))
-    # Nullable integers: step 0 has no command.
-    frame["command"] = frame["command"].astype("Int64")
-    return frame.astype({"step": np.int64, "assembly": np.int64, "collision": bool,
-                         "goal_reached": bool})
 
 
 def jittered_starts(
@@ -208,7 +232,9 @@ def run_trial_set(
     Trial ``k`` resets the environment with seed ``seed + k`` so that its sensor noise does not
     depend on how long the trials before it ran.
     """
-    frames = []
+    rows = _TrialColumns()
+    sides: list[str] = []
+    start_numbers: list[int] = []
     done = 0
     for side, starts in starts_by_side.items():
         for start, pose in enumerate(starts):
@@ -217,13 +243,16 @@ def run_trial_set(
             if side in env.scenario.starts:
                 options["start"] = side
             steps = max_steps[side] if isinstance(max_steps, Mapping) else max_steps
-            frame = run_trial(env, architecture, classify, options, steps, depth,
-                              seed=seed + done)
-            frames.append(frame.assign(side=side, start=start))
+            n_rows = _run_trial_into(rows, env, architecture, classify, options, steps, depth,
+                                     seed=seed + done)
+            sides += [side] * n_rows
+            start_numbers += [start] * n_rows
             done += 1
             if progress is not None:
                 progress.update(done)
     if progress is not None:
         progress.close()
-    trials = pd.concat(frames, ignore_index=True)
+    trials = rows.frame()
+    trials.insert(0, "side", sides)
+    trials.insert(1, "start", np.array(start_numbers, dtype=np.int64))
     return trials[["side", "start", *TRIAL_COLUMNS, *sensory_columns(trials)]]

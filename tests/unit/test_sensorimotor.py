@@ -181,6 +181,76 @@ def test_invalid_arguments_are_rejected():
         arch.learn_batch([0, 1], [0], [1, 1], [1.0, 1.0])
 
 
+def learn_as_written(arch: SensorimotorArchitecture, i, a, j, r, terminal) -> None:
+    """The learning rules of the module docstring, step by step in NumPy (the reference)."""
+    arch.visits_[i, a] += 1
+    arch.transition_counts_[i, a, j] += 1
+    eta_c = max(1.0 / arch.visits_[i, a], arch.eta_min)
+    eta_r = max(1.0 / arch.transition_counts_[i, a, j], arch.eta_min)
+    row = arch.competence_[i, a]
+    row *= 1.0 - eta_c
+    row[j] += eta_c
+    arch.evaluation_[i, a, j] += eta_r * (r - arch.evaluation_[i, a, j])
+    arch.termination_[i, a, j] += eta_r * (float(terminal) - arch.termination_[i, a, j])
+
+
+@pytest.mark.parametrize("eta_min", [0.0, 0.05])
+def test_compiled_learning_equals_the_rules_as_written_bit_for_bit(eta_min):
+    rng = np.random.default_rng(3)
+    n, size = 4000, 7  # few assemblies, so that counts grow and rates get small
+    transitions = (rng.integers(0, size, n), rng.integers(0, 3, n), rng.integers(0, size, n),
+                   rng.choice([1.0, 0.5, -1.0], n).astype(np.float32), rng.random(n) < 0.1)
+    single, reference = (SensorimotorArchitecture(size, eta_min=eta_min) for _ in range(2))
+    batch = SensorimotorArchitecture(size, eta_min=eta_min).learn_batch(
+        *transitions[:4], terminals=transitions[4])
+    for i, a, j, r, t in zip(*transitions, strict=True):
+        single.learn(i, a, j, float(r), bool(t))
+        learn_as_written(reference, int(i), int(a), int(j), float(r), bool(t))
+    for arch in (batch, single):
+        for key, value in reference.to_arrays().items():
+            np.testing.assert_array_equal(arch.to_arrays()[key], value, err_msg=key)
+
+
+def test_learning_refuses_situations_and_commands_out_of_range():
+    arch = SensorimotorArchitecture(3)
+    for transition in ((3, 0, 0), (0, 3, 0), (0, 0, -1)):
+        with pytest.raises(IndexError):
+            arch.learn(*transition, 1.0)
+        with pytest.raises(IndexError):
+            arch.learn_batch(*([v] for v in transition), [1.0])
+    assert arch.visits_.sum() == 0  # nothing was learned from a refused batch
+
+
+def test_cached_q_values_follow_learning():
+    arch = trap_architecture()
+    fresh = SensorimotorArchitecture.from_arrays(arch.to_arrays())
+    q5 = arch.q_values(5)
+    assert arch.q_values(5) is q5  # computed once per depth ...
+    assert not q5.flags.writeable
+    arch.learn(0, STRAIGHT, 1, -1.0, terminal=True)  # ... until learning changes the weights
+    fresh.learn(0, STRAIGHT, 1, -1.0, terminal=True)
+    assert arch.q_values(5) is not q5
+    np.testing.assert_array_equal(arch.q_values(5), fresh.q_values(5))
+    arch.learn_batch([1], [LEFT], [0], [0.5])
+    fresh.learn_batch([1], [LEFT], [0], [0.5])
+    for depth in (1, 3, 5):
+        np.testing.assert_array_equal(arch.q_values(depth), fresh.q_values(depth))
+
+
+def test_classifier_of_a_neural_gas_is_its_predict():
+    from mcng.gas import NeuralGas
+
+    rng = np.random.default_rng(0)
+    prototypes = rng.random((30, 8))
+    prototypes[7] = prototypes[3]  # a tie: the lower index wins, as in predict
+    gas = NeuralGas.from_prototypes(prototypes)
+    classify = classifier_from_gas(gas)
+    observations = np.vstack([rng.random((500, 8)), prototypes]).astype(np.float32)
+    labels = [classify(observation) for observation in observations]
+    np.testing.assert_array_equal(labels, gas.predict(observations))
+    assert classify(prototypes[7].astype(np.float32)) == gas.predict(prototypes[7:8])[0]
+
+
 # ---------------------------------------------------------------------- online training
 
 
