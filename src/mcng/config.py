@@ -288,3 +288,15 @@ def plain_counterparts(config: Mapping[str, Any]) -> dict[str, str | None]:
             raise ConfigError(f"nets.{net}: no plain net with n_units = {settings['n_units']} "
                               "to compare it with")
     return out
+
+
+def online_learning_settings(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``sensorimotor`` settings the online learning reads.
+
+    The anticipation depth steers only the ``reactive`` policy; the default ``exploration``
+    (the least-tried command) never reads it, so a depth edit reruns the trials alone.
+    """
+    settings = dict(config["sensorimotor"])
+    if settings["policy"] != "reactive":
+        settings.pop("depth")
+    return settings

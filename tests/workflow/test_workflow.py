@@ -180,7 +180,7 @@ def edit_overlay(workspace: Path, edit: dict) -> str:
     return str(path.relative_to(workspace))
 
 
-PER_NET_STAGES = ["train_gas", "train_sensorimotor", "trials"]
+PER_NET_STAGES = ["train_gas", "train_sensorimotor"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
                 "sensory_statistics", "animations", "claims", "report", "all"]
 SEEDS = (0, 1)
@@ -202,15 +202,21 @@ def jobs(rule: str, nets=None, seeds=SEEDS) -> list[tuple[str, str]]:
 RERUNS = {
     "mcNG2's steps": (
         {"nets": {"mcng2": {"steps": 30000}}},
-        [j for r in PER_NET_STAGES for j in jobs(r, ["mcng2"])]
+        [j for r in PER_NET_STAGES for j in jobs(r, ["mcng2"])] + jobs("trials")
         + [(r, "") for r in TABLE_STAGES]),
     "the dimension's radii": (
         {"dimension": {"n_radii": 30}},
-        jobs("dimension") + [j for r in PER_NET_STAGES for j in jobs(r, CONTROLLED_NETS)]
-        + [(r, "") for r in TABLE_STAGES]),
+        jobs("dimension") + jobs("dimension_figure", seeds=SEEDS[:1])
+        + [j for r in PER_NET_STAGES for j in jobs(r, CONTROLLED_NETS)]
+        + jobs("trials") + [(r, "") for r in TABLE_STAGES]),
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
-        jobs("trials", ALL_NETS)
+        jobs("trials")
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
+                             "report", "all")]),
+    "the anticipation depth (the exploration policy's learning does not read it)": (
+        {"sensorimotor": {"depth": 3}},
+        jobs("trials")
         + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
                              "report", "all")]),
     "the magnification check": (
@@ -219,15 +225,15 @@ RERUNS = {
         + [("magnification_check", ""), ("claims", ""), ("report", ""), ("all", "")]),
     "the smoothed nets' schedule": (
         {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
-        [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)]
+        [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)] + jobs("trials")
         + [(r, "") for r in TABLE_STAGES]),
     "the literal nets' schedule": (
         {"nets": {net: {"lambda_final": 0.02} for net in LITERAL_NETS}},
-        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)]
+        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)] + jobs("trials")
         + [(r, "") for r in TABLE_STAGES]),
     "the literal rule's eps0": (
         {"gas": {"eps0": 0.5}},
-        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)]
+        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)] + jobs("trials")
         + MAGNIFICATION_CASES["literal"] + [("magnification_check", "")]
         + [(r, "") for r in TABLE_STAGES]),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),

@@ -8,8 +8,8 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from snakemake.exceptions import WorkflowError
 
 from mcng.claims import load_claims, load_figure3
-from mcng.config import (ConfigError, base_net, net_settings, plain_counterparts, sweep_nets,
-                         validate_config)
+from mcng.config import (ConfigError, base_net, net_settings, online_learning_settings,
+                         plain_counterparts, sweep_nets, validate_config)
 from mcng.nets import needs_dimension
 from mcng.sources import file_sources
 from mcng.stale_locks import claim_run
@@ -37,6 +37,12 @@ if workflow.is_main_process:
               f"({', '.join(RUN_OWNER.dead_owners)}, no longer running).", file=sys.stderr)
     elif RUN_OWNER.undecided:
         print(f"Snakemake's locks are {RUN_OWNER.undecided}: left in place.", file=sys.stderr)
+
+# Every stage is single-threaded (one core per job, as Snakemake schedules it). Snakemake
+# limits the BLAS and OpenMP thread pools of a job to its threads; OpenCV's own pool it does
+# not, and on frames this small its second thread only competes with the other job's core
+# (cv2.remap measured twice as slow with both cores busy).
+os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")
 
 SEEDS = [int(seed) for seed in config["seeds"]]
 # Every trained net (with the sweep's size variants); the figures show the configured ones.

@@ -11,7 +11,7 @@ rule train_sensorimotor:
         SENSORIMOTOR,
     params:
         world=world_params(),
-        settings=config["sensorimotor"],
+        settings=online_learning_settings(config),
     log:
         "logs/train_sensorimotor/seed{seed}/{net}.log",
     benchmark:

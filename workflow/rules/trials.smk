@@ -1,22 +1,26 @@
 # Behaviour: trials from the left and the right start, and from jittered starts.
+# One job per seed runs every net's trials: the nets of a seed share their start poses and
+# noise seeds (a paired design), and a job's start-up would otherwise cost more than a net's
+# trials.
 
 
 rule trials:
     input:
-        gas=GAS,
-        sensorimotor=SENSORIMOTOR,
+        gases=expand(GAS, net=NETS, allow_missing=True),
+        sensorimotor=expand(SENSORIMOTOR, net=NETS, allow_missing=True),
         scenario=config["scenario"],
         code=code("trials"),
     output:
-        TRIALS,
+        expand(TRIALS, net=NETS, allow_missing=True),
     params:
+        nets=NETS,
         world=world_params(),
         settings=config["trials"],
         depth=config["sensorimotor"]["depth"],
     log:
-        "logs/trials/seed{seed}/{net}.log",
+        "logs/trials/seed{seed}.log",
     benchmark:
-        "logs/benchmarks/trials/seed{seed}/{net}.tsv"
+        "logs/benchmarks/trials/seed{seed}.tsv"
     resources:
         mem_mb=1000,
         runtime=30,

@@ -31,7 +31,7 @@ with stage_log(snakemake.log[0]) as log:
     steps = settings["online_steps"]
     online = train_online(architecture, env, classifier_from_gas(gas), steps,
                           settings["policy"], seed=stream_int(seed, "online", net),
-                          depth=settings["depth"],
+                          depth=settings.get("depth", 1),
                           progress=Progress(steps, f"{net} seed {seed} online", stream=log))
     save_npz(snakemake.output[0], {**architecture.to_arrays(),
                                    **{f"online_{key}": value for key, value in online.items()}})

@@ -1,4 +1,5 @@
-"""Stage trials: one net's trials from the left and right starts and from jittered starts."""
+"""Stage trials: every net's trials of one seed from the left and right starts, from jittered
+starts and from the scenario's safe starts."""
 
 import numpy as np
 
@@ -13,16 +14,9 @@ from mcng.stagelog import stage_log
 from mcng.trials import run_trial_set, trial_starts
 
 seed = int(snakemake.wildcards.seed)
-net = snakemake.wildcards.net
 settings = snakemake.params.settings
 jitter = settings["jitter"]
 with stage_log(snakemake.log[0]) as log:
-    prototypes = load_intermediate(snakemake.input.gas, GAS)["prototypes"]
-    gas = NeuralGas.from_prototypes(prototypes)
-    # N = the gas's units: an architecture from another net's gas is refused too.
-    architecture = SensorimotorArchitecture.from_arrays(
-        load_intermediate(snakemake.input.sensorimotor, SENSORIMOTOR, N=len(prototypes)),
-        random_state=stream_int(seed, "choices", net))
     env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                      **snakemake.params.world)
     # The starts depend on the seed only, so every net is tried from the same poses.
@@ -36,11 +30,21 @@ with stage_log(snakemake.log[0]) as log:
         starts["safe"] = np.array(list(env.scenario.safe_starts.values()))
         max_steps["safe"] = settings["safe_steps"]
     n_trials = sum(len(poses) for poses in starts.values())
-    trials = run_trial_set(env, architecture, classifier_from_gas(gas), starts,
-                           max_steps, depth=snakemake.params.depth,
-                           seed=stream_int(seed, "trials"),
-                           progress=Progress(n_trials, f"{net} seed {seed} trials", stream=log))
-    write_csv(snakemake.output[0], trials)
-    ends = trials.groupby(["side", "start"])[["collision", "goal_reached"]].any()
-    log.write(f"{n_trials} trials: {int(ends['collision'].sum())} collided, "
-              f"{int(ends['goal_reached'].sum())} reached the goal\n")
+    for net, gas_path, sensorimotor_path, trials_path in zip(
+            snakemake.params.nets, snakemake.input.gases, snakemake.input.sensorimotor,
+            snakemake.output, strict=True):
+        prototypes = load_intermediate(gas_path, GAS)["prototypes"]
+        gas = NeuralGas.from_prototypes(prototypes)
+        # N = the gas's units: an architecture from another net's gas is refused too.
+        architecture = SensorimotorArchitecture.from_arrays(
+            load_intermediate(sensorimotor_path, SENSORIMOTOR, N=len(prototypes)),
+            random_state=stream_int(seed, "choices", net))
+        trials = run_trial_set(env, architecture, classifier_from_gas(gas), starts,
+                               max_steps, depth=snakemake.params.depth,
+                               seed=stream_int(seed, "trials"),
+                               progress=Progress(n_trials, f"{net} seed {seed} trials",
+                                                 stream=log))
+        write_csv(trials_path, trials)
+        ends = trials.groupby(["side", "start"])[["collision", "goal_reached"]].any()
+        log.write(f"{net}: {n_trials} trials, {int(ends['collision'].sum())} collided, "
+                  f"{int(ends['goal_reached'].sum())} reached the goal\n")
