@@ -129,6 +129,21 @@ class CorrelationDimension:
             "theiler_window": int(self.theiler_window),
         }
 
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> CorrelationDimension:
+        """The result back from :meth:`to_dict`'s plain values (e.g. a stage's JSON file)."""
+        return cls(
+            dimension=float(values["dimension"]),
+            radii=np.asarray(values["radii"], dtype=float),
+            correlation_sums=np.asarray(values["correlation_sums"], dtype=float),
+            local_slopes=np.asarray(values["local_slopes"], dtype=float),
+            fit_range=(float(values["fit_range"][0]), float(values["fit_range"][1])),
+            fit_intercept=float(values["fit_intercept"]),
+            n_points=int(values["n_points"]),
+            n_pairs=int(values["n_pairs"]),
+            theiler_window=int(values["theiler_window"]),
+        )
+
 
 def correlation_dimension(
     points: np.ndarray | Sequence[Sequence[float]],

@@ -7,7 +7,6 @@ rule dimension:
         code=code("dimension"),
     output:
         result=DIMENSION,
-        figure="reports/figures/seed{seed}/correlation_sum.png",
     params:
         settings=config["dimension"],
     log:
@@ -19,3 +18,19 @@ rule dimension:
         runtime=10,
     script:
         "../scripts/dimension.py"
+
+
+# A figure apart from the estimate: plotting costs a job more than the estimate, and the report
+# shows the first seed's (`snakemake reports/figures/seed3/correlation_sum.png` draws another).
+rule dimension_figure:
+    input:
+        DIMENSION,
+        code=code("dimension_figure"),
+    output:
+        "reports/figures/seed{seed}/correlation_sum.png",
+    log:
+        "logs/dimension_figure/seed{seed}.log",
+    benchmark:
+        "logs/benchmarks/dimension_figure/seed{seed}.tsv"
+    script:
+        "../scripts/dimension_figure.py"

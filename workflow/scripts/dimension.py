@@ -1,9 +1,8 @@
 """Stage dimension: the Grassberger-Procaccia dimension of one seed's sensory vectors."""
 
 from mcng.dimension import correlation_dimension
-from mcng.figures.dimension import figure_correlation_sum
 from mcng.intermediates import RANDOM_WALK, load_intermediate
-from mcng.io import save_figure, write_json
+from mcng.io import write_json
 from mcng.seeding import stream_int
 from mcng.stagelog import stage_log
 
@@ -16,7 +15,5 @@ with stage_log(snakemake.log[0]) as log:
                                    theiler_window=settings["theiler_window"],
                                    random_state=stream_int(seed, "dimension"))
     write_json(snakemake.output.result, result.to_dict())
-    save_figure(snakemake.output.figure,
-                figure_correlation_sum(result, title=f"Sensory vectors, seed {seed}"))
     log.write(f"d_GP = {result.dimension:.4f} from {result.n_points} points, "
               f"fit range {result.fit_range}\n")
