@@ -26,7 +26,10 @@ def _module_file(module: str) -> Path | None:
     return None
 
 
-def _imported_modules(module: str, path: Path) -> set[str]:
+# Each file is read once per process: a workflow asks for the closure of every stage's script,
+# and the stages share most of their modules.
+@cache
+def _imported_modules(module: str, path: Path) -> frozenset[str]:
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
@@ -41,7 +44,7 @@ def _imported_modules(module: str, path: Path) -> set[str]:
             found.add(source)
             # `from mcng import camera` imports the submodule mcng.camera.
             found.update(f"{source}.{alias.name}" for alias in node.names)
-    return {name for name in found if name == PACKAGE or name.startswith(PACKAGE + ".")}
+    return frozenset(name for name in found if name == PACKAGE or name.startswith(PACKAGE + "."))
 
 
 def file_sources(path: str | Path) -> tuple[Path, ...]:
@@ -60,6 +63,7 @@ def module_sources(module: str) -> tuple[Path, ...]:
     return _closure(module, required=True)
 
 
+@cache
 def _closure(module: str, required: bool) -> tuple[Path, ...]:
     seen: dict[str, Path] = {}
     pending = [module]
