@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from mcng.trial_path import TrialPath, as_path
+
 LEFT, STRAIGHT, RIGHT = 0, 1, 2
 
 
@@ -43,24 +45,25 @@ def straight_run(scenario: Any, pose: tuple[float, float, float], step_length: f
     return StraightRun(None, "", None)
 
 
-def collision_hit(scenario: Any, trial: pd.DataFrame, step_length: float) -> str:
+def collision_hit(scenario: Any, trial: TrialPath | pd.DataFrame, step_length: float) -> str:
     """What the trial's collision hit ('' if it ended without one)."""
-    last = trial.iloc[-1]
-    if not bool(last["collision"]):
+    path = as_path(trial)
+    if not bool(path.collision[-1]):
         return ""
     # The pose after a colliding step has the turn but not the translation.
-    heading = float(last["heading"])
-    return scenario.nearest(float(last["x"]) + step_length * math.cos(heading),
-                            float(last["y"]) + step_length * math.sin(heading))[1]
+    heading = float(path.heading[-1])
+    return scenario.nearest(float(path.x[-1]) + step_length * math.cos(heading),
+                            float(path.y[-1]) + step_length * math.sin(heading))[1]
 
 
-def first_approach(trial: pd.DataFrame, run: StraightRun) -> np.ndarray:
+def first_approach(trial: TrialPath | pd.DataFrame, run: StraightRun) -> np.ndarray:
     """Rows of ``trial`` on the first approach: before the robot came level with ``run.point``
     along the start heading (all False if the straight run hits nothing)."""
+    path = as_path(trial)
     if run.point is None:
-        return np.zeros(len(trial), dtype=bool)
-    xy = trial[["x", "y"]].to_numpy(float)
-    heading = float(trial["heading"].iloc[0])
+        return np.zeros(len(path), dtype=bool)
+    xy = path.xy
+    heading = float(path.heading[0])
     ahead = np.array([math.cos(heading), math.sin(heading)])
     progress = (xy - xy[0]) @ ahead
     level = (np.asarray(run.point) - xy[0]) @ ahead
@@ -69,14 +72,13 @@ def first_approach(trial: pd.DataFrame, run: StraightRun) -> np.ndarray:
     return np.cumprod(before).astype(bool)
 
 
-def first_avoidance_step(trial: pd.DataFrame, run: StraightRun) -> float:
+def first_avoidance_step(trial: TrialPath | pd.DataFrame, run: StraightRun) -> float:
     """1-based step of the first command on the first approach that turns away from the
     straight run's hit point; NaN if there is none."""
-    approach = first_approach(trial, run)
-    xy = trial[["x", "y"]].to_numpy(float)
-    headings = trial["heading"].to_numpy(float)
-    commands = trial["command"].to_numpy(dtype=float, na_value=np.nan)
-    for k in range(1, len(trial)):
+    path = as_path(trial)
+    approach = first_approach(path, run)
+    xy, headings, commands = path.xy, path.heading, path.command
+    for k in range(1, len(path)):
         if not approach[k - 1]:
             break
         if commands[k] == STRAIGHT:
@@ -86,14 +88,14 @@ def first_avoidance_step(trial: pd.DataFrame, run: StraightRun) -> float:
         side = math.cos(headings[k - 1]) * to_point[1] - math.sin(headings[k - 1]) * to_point[0]
         away = RIGHT if side > 0 else LEFT if side < 0 else commands[k]
         if commands[k] == away:
-            return float(trial["step"].iloc[k])
+            return float(path.step[k])
     return np.nan
 
 
-def near_steps(trial: pd.DataFrame, run: StraightRun, near: float) -> np.ndarray:
+def near_steps(trial: TrialPath | pd.DataFrame, run: StraightRun, near: float) -> np.ndarray:
     """Rows on the first approach with the robot's centre within ``near`` (m) of the hit point."""
-    approach = first_approach(trial, run)
+    path = as_path(trial)
+    approach = first_approach(path, run)
     if run.point is None:
         return approach
-    xy = trial[["x", "y"]].to_numpy(float)
-    return approach & (np.linalg.norm(xy - np.asarray(run.point), axis=1) < near)
+    return approach & (np.linalg.norm(path.xy - np.asarray(run.point), axis=1) < near)

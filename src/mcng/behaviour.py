@@ -50,6 +50,7 @@ from mcng.seedstats import (
     seed_test,
     wilson_interval,
 )
+from mcng.trial_path import TrialPath, split_trials
 from mcng.trials import trial_metrics
 
 __all__ = ["NOT_SUPPORTED", "SUPPORTED", "UNDECIDABLE", "VERDICTS", "check_claim",
@@ -94,31 +95,30 @@ def trial_metrics_frame(
     keys = [k for k in TRIAL_KEYS if k in trials.columns]
     runs: dict[tuple[float, float, float], approach.StraightRun] = {}
     rows = []
-    for key, frame in trials.groupby(keys, sort=False):
-        frame = frame.sort_values("step")
-        row = {**dict(zip(keys, key, strict=True)), **trial_metrics(frame)}
+    for key, path in split_trials(trials, keys):
+        row = {**dict(zip(keys, key, strict=True)), **trial_metrics(path)}
         if scenario is not None:
-            row.update(_approach_metrics(frame, row, scenario, robot or {}, runs, free_space,
+            row.update(_approach_metrics(path, row, scenario, robot or {}, runs, free_space,
                                          near))
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-def _approach_metrics(frame: pd.DataFrame, row: Mapping[str, Any], scenario: Any,
+def _approach_metrics(path: TrialPath, row: Mapping[str, Any], scenario: Any,
                       robot: Mapping[str, float], runs: dict, free_space: Any,
                       near: float) -> dict[str, Any]:
     step_length, radius = float(robot["step_length"]), float(robot["radius"])
-    pose = tuple(float(frame[c].iloc[0]) for c in ("x", "y", "heading"))
+    pose = (float(path.x[0]), float(path.y[0]), float(path.heading[0]))
     if pose not in runs:  # the nets of a seed share their starts
         runs[pose] = approach.straight_run(scenario, pose, step_length, radius, 500)
     run = runs[pose]
     out = {"approached": run.hit, "straight_steps": run.steps,
-           "hit": approach.collision_hit(scenario, frame, step_length),
-           "first_avoidance_step": approach.first_avoidance_step(frame, run)}
+           "hit": approach.collision_hit(scenario, path, step_length),
+           "first_avoidance_step": approach.first_avoidance_step(path, run)}
     if free_space is not None and (row.get("seed"), row.get("net")) in free_space:
         codes_free = np.asarray(free_space[(row["seed"], row["net"])], dtype=bool)
-        mask = approach.near_steps(frame, run, near)
-        assemblies = frame["assembly"].to_numpy(int)[mask]
+        mask = approach.near_steps(path, run, near)
+        assemblies = path.assembly[mask]
         out["near_steps"] = int(mask.sum())
         out["near_free_space_share"] = (float(codes_free[assemblies].mean()) if mask.any()
                                         else np.nan)

@@ -15,13 +15,16 @@ The command of step ``k + 1`` was chosen in the assembly of row ``k``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
 from mcng.intermediates import SENSORY_PREFIX
-from mcng.sensorimotor import SensorimotorArchitecture
+from mcng.trial_path import TrialPath, as_path
+
+if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
+    from mcng.sensorimotor import SensorimotorArchitecture
 
 STRAIGHT = 1
 TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
@@ -143,8 +146,8 @@ def _wrap(angle: np.ndarray) -> np.ndarray:
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
-def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
-    """Summary of one trial.
+def trial_metrics(trial: TrialPath | pd.DataFrame) -> dict[str, Any]:
+    """Summary of one trial (a frame of :func:`run_trial` or its :class:`TrialPath`).
 
     * ``collided``, ``reached_goal`` -- how it ended;
     * ``steps`` -- commands executed;
@@ -159,27 +162,28 @@ def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
       one (NaN if the robot never moved): a last-moment turn into a wall is not the path;
     * ``cumulative_evaluation`` -- sum of the evaluation signal.
     """
-    moves = trial_frame.iloc[1:]
-    commands = moves["command"].to_numpy(dtype=float, na_value=np.nan)
+    path = as_path(trial)
+    commands = path.command[1:]
     turning = commands != STRAIGHT
-    first_turn = moves["step"].to_numpy()[turning]
-    collided = bool(trial_frame["collision"].any())
-    path = trial_frame.iloc[:-1] if collided else trial_frame
-    xy = path[["x", "y"]].to_numpy(float)
+    first_turn = path.step[1:][turning]
+    collided = bool(path.collision.any())
+    # Before any collision: without the colliding row.
+    kept = slice(0, len(path) - 1) if collided else slice(None)
+    xy = path.xy[kept]
     path_length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
-    heading_change = float(np.abs(_wrap(np.diff(path["heading"].to_numpy(float)))).sum())
+    heading_change = float(np.abs(_wrap(np.diff(path.heading[kept]))).sum())
     first = float(first_turn[0]) if first_turn.size else np.nan
     return {
         "collided": collided,
-        "reached_goal": bool(trial_frame["goal_reached"].any()),
-        "steps": len(moves),
+        "reached_goal": bool(path.goal_reached.any()),
+        "steps": len(path) - 1,
         "first_turn_step": first,
         "first_avoidance_step": first,
         "n_turns": int(turning.sum()),
         "turn_fraction": float(turning.mean()) if turning.size else np.nan,
         "path_length": path_length,
         "curvature": heading_change / path_length if path_length > 0 else np.nan,
-        "cumulative_evaluation": float(np.nansum(moves["reward"].to_numpy(float))),
+        "cumulative_evaluation": float(np.nansum(path.reward[1:])),
     }
 
 

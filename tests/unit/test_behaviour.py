@@ -385,3 +385,31 @@ def test_animation_writes_a_small_gif_with_a_frame_per_step(tmp_path):
         assert gif.format == "GIF" and gif.n_frames == 8
     assert path.stat().st_size < 400_000
     assert list(tmp_path.iterdir()) == [path]  # no temporary file left behind
+
+
+def test_trials_split_from_the_long_frame_are_the_groupby_trials_in_step_order():
+    from mcng.trial_path import TrialPath, split_trials
+    from mcng.trials import trial_metrics
+
+    rng = np.random.default_rng(5)
+    rows = []
+    for net, side, seed, start in [("mcng1", "right", 1, 0), ("ng", "left", 0, 2),
+                                   ("ng", "left", 0, 0)]:
+        for k in range(int(rng.integers(3, 9))):
+            rows.append({"net": net, "side": side, "seed": seed, "start": start, "step": k,
+                         "x": rng.random(), "y": rng.random(), "heading": rng.random(),
+                         "command": pd.NA if k == 0 else int(rng.integers(0, 3)),
+                         "assembly": int(rng.integers(0, 5)), "reward": rng.random(),
+                         "collision": False, "goal_reached": bool(k == 4)})
+    frame = pd.DataFrame(rows).sample(frac=1.0, random_state=1)  # rows out of order
+    frame["command"] = frame["command"].astype("Int64")
+    keys = ["net", "side", "seed", "start"]
+    split = list(split_trials(frame, keys))
+    grouped = list(frame.groupby(keys, sort=False))
+    assert [key for key, _ in split] == [key for key, _ in grouped]
+    for (_, path), (_, group) in zip(split, grouped, strict=True):
+        expected = TrialPath.from_frame(group.sort_values("step"))
+        for name in ("step", "x", "y", "heading", "command", "assembly", "reward"):
+            np.testing.assert_array_equal(getattr(path, name), getattr(expected, name))
+        assert trial_metrics(path) == pytest.approx(trial_metrics(group.sort_values("step")),
+                                                    nan_ok=True)
