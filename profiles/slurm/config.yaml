@@ -56,6 +56,7 @@ slurm-keep-successful-logs: true
 #   train_gas             1-2.3    186              800      5
 #   train_sensorimotor    2.4-3.8  193              800      5
 #   trials                1.4-2.2  223              900      5
+#     (then one job per net; now one job per seed for all five nets: 10 min)
 #   world_figures         1.5      222              900      5
 #   magnification_check   12       236              900     10
 #     (then one job for all cases; now magnification_cases, one job per control
@@ -86,7 +87,8 @@ set-resources:
   dimension:           {mem_mb: 700, runtime: 5}
   train_gas:           {mem_mb: 800, runtime: 5}
   train_sensorimotor:  {mem_mb: 800, runtime: 5}
-  trials:              {mem_mb: 900, runtime: 5}
+  trials:              {mem_mb: 900, runtime: 10}
+  dimension_figure:    {mem_mb: 900, runtime: 5}
   world_figures:       {mem_mb: 900, runtime: 5}
   magnification_cases: {mem_mb: 900, runtime: 10}
   magnification_check: {mem_mb: 900, runtime: 5}
@@ -106,6 +108,7 @@ set-threads:
   train_gas: 1
   train_sensorimotor: 1
   trials: 1
+  dimension_figure: 1
   world_figures: 1
   magnification_cases: 1
   magnification_check: 1
