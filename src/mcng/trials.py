@@ -15,19 +15,56 @@ The command of step ``k + 1`` was chosen in the assembly of row ``k``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
 from mcng.intermediates import SENSORY_PREFIX
-from mcng.sensorimotor import SensorimotorArchitecture
+from mcng.trial_path import TrialPath, as_path
+
+if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
+    from mcng.sensorimotor import SensorimotorArchitecture
 
 STRAIGHT = 1
 TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
                  "goal_reached")
 # Columns sensor_0, sensor_1, ... after TRIAL_COLUMNS: the sensory vector of the step
 # (declared in mcng.intermediates.TRIALS_COLUMNS).
+
+
+class _TrialColumns:
+    """The rows of one or more trials, kept as columns until one frame is built at the end.
+
+    Building a pandas frame per trial cost more than the trial's own simulation; a trial set
+    builds one.
+    """
+
+    def __init__(self) -> None:
+        self.columns: dict[str, list[Any]] = {name: [] for name in TRIAL_COLUMNS}
+        self.observations: list[np.ndarray] = []
+
+    def append(self, step: int, pose: Sequence[float], command: int | None, assembly: int,
+               reward: float, collision: bool, goal: bool, observation: np.ndarray) -> None:
+        x, y, heading = pose
+        for name, value in zip(TRIAL_COLUMNS, (step, float(x), float(y), float(heading),
+                                               command, int(assembly), reward, collision, goal),
+                               strict=True):
+            self.columns[name].append(value)
+        # What the robot saw: the animation of Figure 3 shows it beside the winning prototype.
+        self.observations.append(np.asarray(observation, dtype=float).ravel())
+
+    def frame(self) -> pd.DataFrame:
+        frame = pd.DataFrame(self.columns)
+        # Nullable integers: step 0 has no command.
+        frame["command"] = pd.array(self.columns["command"], dtype="Int64")
+        frame = frame.astype({"step": np.int64, "x": float, "y": float, "heading": float,
+                              "assembly": np.int64, "reward": float, "collision": bool,
+                              "goal_reached": bool})
+        sensed = np.vstack(self.observations)
+        for i in range(sensed.shape[1]):
+            frame[f"{SENSORY_PREFIX}{i}"] = sensed[:, i]
+        return frame
 
 
 def run_trial(
@@ -44,21 +81,30 @@ def run_trial(
     The trial ends at the first step that collides, reaches the goal, or that the environment
     terminates or truncates, or after ``max_steps`` commands -- whichever comes first.
     """
+    rows = _TrialColumns()
+    _run_trial_into(rows, env, architecture, classify, options, max_steps, depth, seed)
+    return rows.frame()
+
+
+def _run_trial_into(rows: _TrialColumns, env: Any, architecture: SensorimotorArchitecture,
+                    classify: Callable[[np.ndarray], int], options: Mapping[str, Any],
+                    max_steps: int, depth: int, seed: int | None) -> int:
+    """Append one trial's rows to ``rows``; return how many rows it has."""
     observation, info = env.reset(seed=seed, options=dict(options))
     assembly = classify(observation)
-    rows = [_row(0, _start_pose(info, options), None, assembly, np.nan, False, False,
-                 observation)]
+    rows.append(0, _start_pose(info, options), None, assembly, np.nan, False, False,
+                observation)
     for step in range(1, max_steps + 1):
         command = architecture.select_reactive(assembly, depth)
         observation, reward, terminated, truncated, info = env.step(command)
         assembly = classify(observation)
         collision = bool(info.get("collision", False))
         goal = bool(info.get("goal_reached", False))
-        rows.append(_row(step, info["pose"], command, assembly, float(reward), collision, goal,
-                         observation))
+        rows.append(step, info["pose"], command, assembly, float(reward), collision, goal,
+                    observation)
         if collision or goal or terminated or truncated:
-            break
-    return _frame(rows)
+            return step + 1
+    return max_steps + 1
 
 
 def _start_pose(info: Mapping[str, Any], options: Mapping[str, Any]) -> Sequence[float]:
@@ -68,29 +114,10 @@ def _start_pose(info: Mapping[str, Any], options: Mapping[str, Any]) -> Sequence
     return options.get("pose", (np.nan, np.nan, np.nan))
 
 
-def _row(step: int, pose: Sequence[float], command: int | None, assembly: int, reward: float,
-         collision: bool, goal: bool, observation: np.ndarray) -> dict[str, Any]:
-    x, y, heading = (float(v) for v in pose)
-    # What the robot saw: the animation of Figure 3 shows it beside the winning prototype.
-    sensed = {f"{SENSORY_PREFIX}{i}": float(v)
-              for i, v in enumerate(np.asarray(observation, dtype=float).ravel())}
-    return {"step": step, "x": x, "y": y, "heading": heading, "command": command,
-            "assembly": int(assembly), "reward": reward, "collision": collision,
-            "goal_reached": goal, **sensed}
-
-
 def sensory_columns(frame: pd.DataFrame) -> list[str]:
     """The columns of a trial frame that hold the sensory vector, in field order."""
     columns = [c for c in frame.columns if c.startswith(SENSORY_PREFIX)]
     return sorted(columns, key=lambda c: int(c[len(SENSORY_PREFIX):]))
-
-
-def _frame(rows: list[dict[str, Any]]) -> pd.DataFrame:
-    frame = pd.DataFrame(rows, columns=list(rows[0]))
-    # Nullable integers: step 0 has no command.
-    frame["command"] = frame["command"].astype("Int64")
-    return frame.astype({"step": np.int64, "assembly": np.int64, "collision": bool,
-                         "goal_reached": bool})
 
 
 def jittered_starts(
@@ -119,8 +146,8 @@ def _wrap(angle: np.ndarray) -> np.ndarray:
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
-def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
-    """Summary of one trial.
+def trial_metrics(trial: TrialPath | pd.DataFrame) -> dict[str, Any]:
+    """Summary of one trial (a frame of :func:`run_trial` or its :class:`TrialPath`).
 
     * ``collided``, ``reached_goal`` -- how it ended;
     * ``steps`` -- commands executed;
@@ -135,27 +162,28 @@ def trial_metrics(trial_frame: pd.DataFrame) -> dict[str, Any]:
       one (NaN if the robot never moved): a last-moment turn into a wall is not the path;
     * ``cumulative_evaluation`` -- sum of the evaluation signal.
     """
-    moves = trial_frame.iloc[1:]
-    commands = moves["command"].to_numpy(dtype=float, na_value=np.nan)
+    path = as_path(trial)
+    commands = path.command[1:]
     turning = commands != STRAIGHT
-    first_turn = moves["step"].to_numpy()[turning]
-    collided = bool(trial_frame["collision"].any())
-    path = trial_frame.iloc[:-1] if collided else trial_frame
-    xy = path[["x", "y"]].to_numpy(float)
+    first_turn = path.step[1:][turning]
+    collided = bool(path.collision.any())
+    # Before any collision: without the colliding row.
+    kept = slice(0, len(path) - 1) if collided else slice(None)
+    xy = path.xy[kept]
     path_length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
-    heading_change = float(np.abs(_wrap(np.diff(path["heading"].to_numpy(float)))).sum())
+    heading_change = float(np.abs(_wrap(np.diff(path.heading[kept]))).sum())
     first = float(first_turn[0]) if first_turn.size else np.nan
     return {
         "collided": collided,
-        "reached_goal": bool(trial_frame["goal_reached"].any()),
-        "steps": len(moves),
+        "reached_goal": bool(path.goal_reached.any()),
+        "steps": len(path) - 1,
         "first_turn_step": first,
         "first_avoidance_step": first,
         "n_turns": int(turning.sum()),
         "turn_fraction": float(turning.mean()) if turning.size else np.nan,
         "path_length": path_length,
         "curvature": heading_change / path_length if path_length > 0 else np.nan,
-        "cumulative_evaluation": float(np.nansum(moves["reward"].to_numpy(float))),
+        "cumulative_evaluation": float(np.nansum(path.reward[1:])),
     }
 
 
@@ -208,7 +236,9 @@ def run_trial_set(
     Trial ``k`` resets the environment with seed ``seed + k`` so that its sensor noise does not
     depend on how long the trials before it ran.
     """
-    frames = []
+    rows = _TrialColumns()
+    sides: list[str] = []
+    start_numbers: list[int] = []
     done = 0
     for side, starts in starts_by_side.items():
         for start, pose in enumerate(starts):
@@ -217,13 +247,16 @@ def run_trial_set(
             if side in env.scenario.starts:
                 options["start"] = side
             steps = max_steps[side] if isinstance(max_steps, Mapping) else max_steps
-            frame = run_trial(env, architecture, classify, options, steps, depth,
-                              seed=seed + done)
-            frames.append(frame.assign(side=side, start=start))
+            n_rows = _run_trial_into(rows, env, architecture, classify, options, steps, depth,
+                                     seed=seed + done)
+            sides += [side] * n_rows
+            start_numbers += [start] * n_rows
             done += 1
             if progress is not None:
                 progress.update(done)
     if progress is not None:
         progress.close()
-    trials = pd.concat(frames, ignore_index=True)
+    trials = rows.frame()
+    trials.insert(0, "side", sides)
+    trials.insert(1, "start", np.array(start_numbers, dtype=np.int64))
     return trials[["side", "start", *TRIAL_COLUMNS, *sensory_columns(trials)]]
