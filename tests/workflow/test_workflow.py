@@ -369,7 +369,8 @@ def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
     planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
                            "config/sweep-neurons.yaml")
     new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
-    expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)]
+    # One trials job per seed runs every net: it reruns for the new nets' trials.
+    expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)] + jobs("trials")
     expected += [(r, "") for r in TABLE_STAGES
                  if r not in ("gas_figures", "behaviour_figures", "animations")]
     # The figures show the configured nets; they rerun only because their tables change.
