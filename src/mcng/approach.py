@@ -18,9 +18,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.trial_path import TrialPath, as_path
-
-LEFT, STRAIGHT, RIGHT = 0, 1, 2
 
 
 @dataclass(frozen=True)

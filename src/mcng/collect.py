@@ -18,6 +18,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from mcng.commands import N_COMMANDS
 from mcng.env import KheperaEnv
 from mcng.scenario import Scenario
 
@@ -62,7 +63,7 @@ def collect_random_walk(
     env = KheperaEnv(scenario, robot, camera, reward, terminate_on_collision=False)
     # Commands and the environment (pose, pixel noise) get independent streams of one seed.
     env_seq, action_seq = np.random.SeedSequence(seed).spawn(2)
-    actions = np.random.default_rng(action_seq).integers(0, 3, size=n).astype(np.int8)
+    actions = np.random.default_rng(action_seq).integers(0, N_COMMANDS, size=n).astype(np.int8)
     obs, info = env.reset(seed=int(env_seq.generate_state(1)[0]))
     n_fields = env.observation_space.shape[0]
     out = {

@@ -26,7 +26,8 @@ import numpy as np
 from gymnasium import spaces
 
 from mcng.camera import CameraConfig, OmniCamera
-from mcng.robot import STRAIGHT, Robot, RobotConfig, coerce_numbers, config_from_dict
+from mcng.commands import N_COMMANDS, STRAIGHT
+from mcng.robot import Robot, RobotConfig, coerce_numbers, config_from_dict
 from mcng.scenario import Scenario, default_scenario_path, load_scenario
 
 _MAX_POSE_DRAWS = 10_000
@@ -124,7 +125,7 @@ class KheperaEnv(gym.Env):
         self.robot = Robot(self.scenario, self.robot_config)
         self.camera = OmniCamera(self.scenario, self.camera_config)
         n_fields = len(self.camera_config.receptive_fields)
-        self.action_space = spaces.Discrete(3)
+        self.action_space = spaces.Discrete(N_COMMANDS)
         self.observation_space = spaces.Box(0.0, 1.0, (n_fields,), dtype=np.float32)
         self.start: str | None = None
 

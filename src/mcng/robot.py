@@ -49,10 +49,8 @@ from typing import Any, TypeVar
 import numpy as np
 import pymunk
 
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.scenario import Scenario
-
-LEFT, STRAIGHT, RIGHT = 0, 1, 2
-ACTION_NAMES = ("left", "straight", "right")
 
 # Shapes in this group do not see each other: the robot's own shape in queries and rays.
 ROBOT_GROUP = 1

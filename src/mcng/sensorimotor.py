@@ -64,6 +64,7 @@ from typing import Any, Protocol
 import numba
 import numpy as np
 
+from mcng.commands import N_COMMANDS
 from mcng.gas import NeuralGas, _winners
 
 POLICIES = ("exploration", "reactive")
@@ -125,7 +126,7 @@ class SensorimotorArchitecture:
     def __init__(
         self,
         n_assemblies: int,
-        n_commands: int = 3,
+        n_commands: int = N_COMMANDS,
         discount: float = 0.9,
         untried_value: float = 0.0,
         eta_min: float = 0.0,

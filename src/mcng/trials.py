@@ -20,13 +20,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from mcng.commands import STRAIGHT
 from mcng.intermediates import SENSORY_PREFIX
 from mcng.trial_path import TrialPath, as_path
 
 if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
     from mcng.sensorimotor import SensorimotorArchitecture
 
-STRAIGHT = 1
 TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
                  "goal_reached")
 # Columns sensor_0, sensor_1, ... after TRIAL_COLUMNS: the sensory vector of the step

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.sensorimotor import SensorimotorArchitecture
-
-LEFT, STRAIGHT, RIGHT = 0, 1, 2
 
 
 def trap_architecture() -> SensorimotorArchitecture:

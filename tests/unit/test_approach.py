@@ -9,9 +9,6 @@ import pandas as pd
 import pytest
 
 from mcng.approach import (
-    LEFT,
-    RIGHT,
-    STRAIGHT,
     StraightRun,
     collision_hit,
     first_approach,
@@ -19,6 +16,7 @@ from mcng.approach import (
     near_steps,
     straight_run,
 )
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.scenario import Obstacle, Scenario
 
 STEP, RADIUS = 0.021, 0.0275

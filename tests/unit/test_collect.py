@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from mcng.collect import collect_random_walk
-from mcng.robot import STRAIGHT, RobotConfig
+from mcng.commands import STRAIGHT
+from mcng.robot import RobotConfig
 
 DTYPES = {
     "observations": (np.float32, (8,)), "next_observations": (np.float32, (8,)),

@@ -11,8 +11,8 @@ import pytest
 import yaml
 from gymnasium.utils.env_checker import check_env
 
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.env import KheperaEnv, RewardConfig
-from mcng.robot import LEFT, RIGHT, STRAIGHT
 from mcng.scenario import Scenario, default_scenario_path
 
 REPO = Path(__file__).resolve().parents[2]

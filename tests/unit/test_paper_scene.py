@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from mcng.collect import collect_random_walk
-from mcng.robot import LEFT, RIGHT, STRAIGHT, Robot
+from mcng.commands import LEFT, RIGHT, STRAIGHT
+from mcng.robot import Robot
 from mcng.scenario import Scenario, default_scenario_path, load_scenario
 from mcng.situations import clearance
 

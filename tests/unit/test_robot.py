@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import yaml
 
-from mcng.robot import LEFT, RIGHT, STRAIGHT, Robot, RobotConfig, wrap_angle
+from mcng.commands import LEFT, RIGHT, STRAIGHT
+from mcng.robot import Robot, RobotConfig, wrap_angle
 from mcng.scenario import Obstacle, Scenario
 
 REPO = Path(__file__).resolve().parents[2]

@@ -7,9 +7,8 @@ import numpy as np
 import pytest
 from architectures import trap_architecture
 
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
-
-LEFT, STRAIGHT, RIGHT = 0, 1, 2
 
 
 class CorridorEnv(gym.Env):

@@ -8,10 +8,9 @@ import pandas as pd
 import pytest
 from architectures import trap_architecture
 
+from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.sensorimotor import SensorimotorArchitecture
 from mcng.trials import jittered_starts, run_trial, trial_metrics
-
-LEFT, STRAIGHT, RIGHT = 0, 1, 2
 
 
 class StripEnv(gym.Env):
