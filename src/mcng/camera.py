@@ -38,15 +38,15 @@ import math
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, ClassVar
 
 import cv2
 import numba
 import numpy as np
 
+from mcng.config_sections import ConfigSection, config_from_dict
 from mcng.normal_quantile import ndtri
 from mcng.raycast import RayCaster, _cast_fan
-from mcng.robot import config_from_dict
 from mcng.scenario import Scenario
 
 # Colours (RGB, 0..255) of the rendered world.  Greys have no blue-yellow component.
@@ -82,8 +82,10 @@ DEFAULT_RECEPTIVE_FIELDS = (
 
 
 @dataclass(frozen=True)
-class CameraConfig:
+class CameraConfig(ConfigSection):
     """The ``camera:`` section of the config (see ``config/config.yaml`` for the meanings)."""
+
+    SECTION: ClassVar[str] = "camera"
 
     image_size: int = 96
     n_azimuth: int = 180
@@ -115,11 +117,6 @@ class CameraConfig:
             raise ValueError("camera: need noise_std >= 0 and 0 <= lighting_jitter < 1")
         if not fields_:
             raise ValueError("camera.receptive_fields: need at least one field")
-
-    @classmethod
-    def from_dict(cls, values: Mapping[str, Any] | None) -> CameraConfig:
-        """From the ``camera:`` config section (missing keys take the defaults)."""
-        return config_from_dict(cls, values, "camera")
 
     def to_dict(self) -> dict[str, Any]:
         """The config section, receptive fields as a list of dicts."""

@@ -146,7 +146,7 @@ def world_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = "."
     Needs a config that passed the schema and :func:`semantic_problems`.
     """
     from mcng.camera import CameraConfig
-    from mcng.env import RewardConfig
+    from mcng.reward import RewardConfig
     from mcng.robot import Robot, RobotConfig
     from mcng.scenario import load_scenario
 

@@ -17,7 +17,6 @@ so ``reset(seed=s)`` followed by the same actions gives the same observations, b
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -26,38 +25,13 @@ import numpy as np
 from gymnasium import spaces
 
 from mcng.camera import CameraConfig, OmniCamera
-from mcng.commands import N_COMMANDS, STRAIGHT
-from mcng.robot import Robot, RobotConfig, coerce_numbers, config_from_dict
+from mcng.commands import N_COMMANDS
+from mcng.config_sections import config_from_dict
+from mcng.reward import RewardConfig
+from mcng.robot import Robot, RobotConfig
 from mcng.scenario import Scenario, default_scenario_path, load_scenario
 
 _MAX_POSE_DRAWS = 10_000
-
-
-@dataclass(frozen=True)
-class RewardConfig:
-    """The ``reward:`` section of the config: the evaluation signal per step."""
-
-    straight: float = 1.0
-    turn: float = 0.5
-    collision: float = -1.0
-
-    def __post_init__(self) -> None:
-        coerce_numbers(self, "reward")
-
-    @classmethod
-    def from_dict(cls, values: Mapping[str, Any] | None) -> RewardConfig:
-        """From the ``reward:`` config section (missing keys take the defaults)."""
-        return config_from_dict(cls, values, "reward")
-
-    def to_dict(self) -> dict[str, float]:
-        """The config section this object was built from."""
-        return asdict(self)
-
-    def __call__(self, action: int, collision: bool) -> float:
-        """The reward of one step."""
-        if collision:
-            return self.collision
-        return self.straight if action == STRAIGHT else self.turn
 
 
 def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:

@@ -43,13 +43,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields
-from typing import Any, TypeVar
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 import pymunk
 
 from mcng.commands import LEFT, RIGHT, STRAIGHT
+from mcng.config_sections import ConfigSection, coerce_numbers, config_from_dict
 from mcng.scenario import Scenario
 
 # Shapes in this group do not see each other: the robot's own shape in queries and rays.
@@ -57,44 +58,12 @@ ROBOT_GROUP = 1
 # Metres by which the swept disc is shrunk so that touching is not a hit (see the docstring).
 CONTACT_TOLERANCE = 1e-9
 
-C = TypeVar("C")
-
-
-def config_from_dict(cls: type[C], values: Mapping[str, Any] | C | None, section: str) -> C:
-    """Build the config dataclass ``cls`` from a config section; missing keys take defaults.
-
-    An instance of ``cls`` is returned as is.  Unknown keys raise ``ValueError`` naming the
-    key and the section, so a typo in ``config.yaml`` cannot silently fall back to a default.
-    """
-    if values is None:
-        return cls()
-    if isinstance(values, cls):
-        return values
-    if not isinstance(values, Mapping):
-        raise ValueError(f"{section}: expected a mapping, got {type(values).__name__}")
-    known = {f.name for f in fields(cls)}
-    unknown = sorted(set(values) - known)
-    if unknown:
-        raise ValueError(f"{section}: unknown key {unknown[0]!r} (expected some of "
-                         f"{sorted(known)})")
-    return cls(**values)
-
-
-def coerce_numbers(config: Any, section: str, positive: bool = False) -> None:
-    """Check that every field of the frozen dataclass ``config`` is a finite (positive) number,
-    and store it as a float; a ``ValueError`` names ``section.field`` and the value."""
-    wanted = "a positive finite number" if positive else "a finite number"
-    for f in fields(config):
-        value = getattr(config, f.name)
-        if (isinstance(value, bool) or not isinstance(value, int | float)
-                or not math.isfinite(value) or (positive and value <= 0)):
-            raise ValueError(f"{section}.{f.name}: expected {wanted}, got {value!r}")
-        object.__setattr__(config, f.name, float(value))
-
 
 @dataclass(frozen=True)
-class RobotConfig:
+class RobotConfig(ConfigSection):
     """The ``robot:`` section of the config: Khepera I body and the paper's commands."""
+
+    SECTION: ClassVar[str] = "robot"
 
     body_diameter: float = 0.055
     wheel_base: float = 0.053
@@ -102,16 +71,7 @@ class RobotConfig:
     step_length: float = 0.021
 
     def __post_init__(self) -> None:
-        coerce_numbers(self, "robot", positive=True)
-
-    @classmethod
-    def from_dict(cls, values: Mapping[str, Any] | None) -> RobotConfig:
-        """From the ``robot:`` config section (missing keys take the defaults)."""
-        return config_from_dict(cls, values, "robot")
-
-    def to_dict(self) -> dict[str, float]:
-        """The config section this object was built from."""
-        return asdict(self)
+        coerce_numbers(self, self.SECTION, positive=True)
 
     @property
     def radius(self) -> float:

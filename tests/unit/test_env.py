@@ -12,7 +12,8 @@ import yaml
 from gymnasium.utils.env_checker import check_env
 
 from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.env import KheperaEnv, RewardConfig
+from mcng.env import KheperaEnv
+from mcng.reward import RewardConfig
 from mcng.scenario import Scenario, default_scenario_path
 
 REPO = Path(__file__).resolve().parents[2]

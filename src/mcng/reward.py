@@ -1,0 +1,30 @@
+"""The paper's evaluation signal: what a step earns (the ``reward:`` section of the config)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+from mcng.commands import STRAIGHT
+from mcng.config_sections import ConfigSection, coerce_numbers
+
+
+@dataclass(frozen=True)
+class RewardConfig(ConfigSection):
+    """The ``reward:`` section of the config: the evaluation signal per step."""
+
+    SECTION: ClassVar[str] = "reward"
+
+    straight: float = 1.0
+    turn: float = 0.5
+    collision: float = -1.0
+
+    def __post_init__(self) -> None:
+        coerce_numbers(self, self.SECTION)
+
+    def __call__(self, action: int, collision: bool) -> float:
+        """The reward of one step: ``collision`` for a step that hit something, else
+        ``straight`` or ``turn`` by the command."""
+        if collision:
+            return self.collision
+        return self.straight if action == STRAIGHT else self.turn
