@@ -80,6 +80,10 @@ DEFAULT_RECEPTIVE_FIELDS = (
     ReceptiveField(142.5, 75.0), ReceptiveField(67.5, 75.0),
 )
 
+# The smallest image side, panorama width and panorama height the camera accepts: the same
+# minimums as the config schema (tests/unit/test_defaults.py holds the two together).
+MIN_SIZES = {"image_size": 16, "n_azimuth": 16, "n_radius": 4}
+
 
 @dataclass(frozen=True)
 class CameraConfig(ConfigSection):
@@ -101,10 +105,10 @@ class CameraConfig(ConfigSection):
     def __post_init__(self) -> None:
         fields_ = tuple(_receptive_field(rf, i) for i, rf in enumerate(self.receptive_fields))
         object.__setattr__(self, "receptive_fields", fields_)
-        for name in ("image_size", "n_azimuth", "n_radius"):
+        for name, least in MIN_SIZES.items():
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 4:
-                raise ValueError(f"camera.{name}: expected an integer >= 4, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+                raise ValueError(f"camera.{name}: expected an integer >= {least}, got {value!r}")
         if not -90.0 < self.elevation_min_deg < self.elevation_max_deg < 90.0:
             raise ValueError("camera.elevation_min_deg: must be below camera.elevation_max_deg, "
                              f"both within (-90, 90); got {self.elevation_min_deg}, "

@@ -3,16 +3,13 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from mcng.camera import BY_YELLOW, CameraConfig, OmniCamera, column_azimuths, field_weights
 from mcng.scenario import Obstacle, Scenario
 
-REPO = Path(__file__).resolve().parents[2]
 W, H, WALL = 1.2, 0.8, 0.08
 QUIET = {"noise_std": 0.0, "lighting_jitter": 0.0}
 
@@ -24,12 +21,6 @@ def arena(*obstacles: Obstacle, width: float = W, height: float = H) -> Scenario
 def blue_yellow(image: np.ndarray) -> np.ndarray:
     rgb = image.astype(float)
     return rgb[..., 2] - (rgb[..., 0] + rgb[..., 1]) / 2
-
-
-def test_defaults_equal_the_config_file():
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    assert CameraConfig().to_dict() == config["camera"]
-    assert CameraConfig.from_dict(config["camera"]) == CameraConfig()
 
 
 def test_config_errors_name_the_key():

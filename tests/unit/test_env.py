@@ -4,19 +4,15 @@ from __future__ import annotations
 
 import math
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from gymnasium.utils.env_checker import check_env
 
 from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.env import KheperaEnv
-from mcng.reward import RewardConfig
 from mcng.scenario import Scenario, default_scenario_path
 
-REPO = Path(__file__).resolve().parents[2]
 REWARD = {"straight": 1.0, "turn": 0.25, "collision": -2.0}
 
 
@@ -39,11 +35,6 @@ def test_default_construction_uses_the_packaged_scenario():
     assert env.action_space.n == 3
     assert env.observation_space.shape == (8,) and env.observation_space.dtype == np.float32
     assert KheperaEnv(scenario=default_scenario_path()).scenario == env.scenario
-
-
-def test_reward_defaults_equal_the_config_file():
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    assert RewardConfig().to_dict() == config["reward"]
 
 
 @pytest.mark.parametrize("section", ["robot", "camera", "reward"])

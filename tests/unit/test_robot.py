@@ -4,17 +4,14 @@ from __future__ import annotations
 
 import math
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from mcng.commands import LEFT, RIGHT, STRAIGHT
 from mcng.robot import Robot, RobotConfig, wrap_angle
 from mcng.scenario import Obstacle, Scenario
 
-REPO = Path(__file__).resolve().parents[2]
 W, H = 1.2, 0.8
 CFG = RobotConfig()
 R, STEP = CFG.radius, CFG.step_length
@@ -23,12 +20,6 @@ EPS = 1e-6
 
 def arena(*obstacles: Obstacle) -> Scenario:
     return Scenario(W, H, 0.08, obstacles, {}, {})
-
-
-def test_defaults_equal_the_config_file():
-    config = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
-    assert RobotConfig().to_dict() == config["robot"]
-    assert RobotConfig.from_dict(config["robot"]) == RobotConfig()
 
 
 def test_unknown_config_key_is_named():
