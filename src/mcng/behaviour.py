@@ -41,20 +41,12 @@ from mcng.claims import (
     load_claims,
     load_figure3,
 )
-from mcng.seedstats import (
-    NOT_SUPPORTED,
-    SUPPORTED,
-    UNDECIDABLE,
-    VERDICTS,
-    bootstrap_mean_interval,
-    seed_test,
-    wilson_interval,
-)
+from mcng.seedstats import bootstrap_mean_interval, seed_test, wilson_interval
 from mcng.trial_path import TrialPath, split_trials
 from mcng.trials import trial_metrics
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
-__all__ = ["NOT_SUPPORTED", "SUPPORTED", "UNDECIDABLE", "VERDICTS", "check_claim",
-           "load_claims", "load_figure3", "wilson_interval"]
+__all__ = ["check_claim", "load_claims", "load_figure3", "wilson_interval"]
 
 NET_ORDER = ("ng", "mcng1", "mcng2")
 # A trial without any turn avoided "never": later than every trial that turned.

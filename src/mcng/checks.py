@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from mcng.behaviour import VERDICTS
+from mcng.verdicts import VERDICTS
 
 _TOLERANCE = 1e-9
 

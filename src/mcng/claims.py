@@ -13,6 +13,7 @@ from typing import Any
 import yaml
 
 from mcng.seedstats import DIRECTIONS
+from mcng.verdicts import STATUSES
 
 # The trials' sides: the nominal runs with their jittered starts, and the safe starts.
 SIDE_ORDER = ("left", "right", "safe")
@@ -20,8 +21,6 @@ BINARY_QUANTITIES = {"collided": "collision", "reached_goal": "goal"}
 NUMERIC_QUANTITIES = ("first_avoidance_step", "first_turn_step", "n_turns", "turn_fraction",
                       "curvature", "cumulative_evaluation", "near_free_space_share")
 FIGURE3_OUTCOMES = ("collision", "pass")
-# stated: the paper says it; implied: it follows from what the paper says.
-STATUSES = ("stated", "implied")
 
 
 KINDS = ("rate", "compare")

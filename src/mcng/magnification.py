@@ -38,6 +38,7 @@ import numpy as np
 import pandas as pd
 
 from mcng.gas import NeuralGas, _winners
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED
 
 RAMP_KAPPA = 2.0
 MEASUREMENT_LAMBDA_FINAL = 1.0
@@ -249,6 +250,6 @@ def magnification_verdicts(table: pd.DataFrame) -> list[dict]:
                         "the cap",
             "effect": float(row.alpha_measured), "effect_low": np.nan, "effect_high": np.nan,
             "p_value": np.nan,
-            "verdict": "supported" if error <= THEORY_TOLERANCE else "not supported",
+            "verdict": SUPPORTED if error <= THEORY_TOLERANCE else NOT_SUPPORTED,
         })
     return rows

@@ -24,6 +24,7 @@ import pandas as pd
 import yaml
 
 from mcng.magnification import THEORY_TOLERANCE
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED
 
 PACKAGES = ("numpy", "scipy", "pymunk", "opencv-python-headless", "pandas", "matplotlib",
             "numba", "gymnasium", "snakemake", "mcng")
@@ -111,7 +112,7 @@ def figure_html(path: Path, caption: str) -> str:
 
 
 def verdict_html(verdict: str) -> str:
-    css = {"supported": "supported", "not supported": "not-supported"}.get(verdict, "undecided")
+    css = {SUPPORTED: "supported", NOT_SUPPORTED: "not-supported"}.get(verdict, "undecided")
     return f'<span class="verdict {css}">{html.escape(verdict)}</span>'
 
 

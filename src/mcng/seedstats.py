@@ -26,11 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SUPPORTED = "supported"
-NOT_SUPPORTED = "not supported"
-UNDECIDABLE = "not decidable at this sample size"
-# Every verdict a claim can get (mcng.checks refuses a claims table with any other).
-VERDICTS = (SUPPORTED, NOT_SUPPORTED, UNDECIDABLE)
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+
 DIRECTIONS = ("less", "greater")
 # Up to this many seeds the sign-flip test enumerates all 2^n patterns (65 536 at 16).
 EXACT_UP_TO = 16

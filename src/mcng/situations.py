@@ -27,7 +27,8 @@ import pandas as pd
 from scipy import stats
 
 from mcng.scenario import Scenario
-from mcng.seedstats import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE, newcombe_interval
+from mcng.seedstats import newcombe_interval
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 FREE, AHEAD, SIDE, WALL = "free space", "obstacle ahead", "obstacle at the side", "wall"
 KINDS = (FREE, AHEAD, SIDE, WALL)

@@ -16,7 +16,8 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from mcng.seedstats import NOT_SUPPORTED, SUPPORTED, seed_test, wilson_interval
+from mcng.seedstats import seed_test, wilson_interval
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 # The smallest decrease of the collision rate per doubling of N that would matter: 0.05, i.e.
 # 0.15 from 10 to 80 neurons.
@@ -102,8 +103,8 @@ def sweep_verdict(table: pd.DataFrame, trial_metrics: pd.DataFrame, net: str = "
             "group": f"{net}, N = " + ", ".join(str(int(n)) for n in rows["n_units"]),
             "reference": "slope 0", "unit": "seed"}
     if len(rows) < 3 or paper_n_units not in set(rows["n_units"]):
-        return {**base, "test": "", "unit_count": 0, "verdict": "not decidable at this sample "
-                "size", "observed": f"The sweep has too few sizes of {net} (or not N = "
+        return {**base, "test": "", "unit_count": 0, "verdict": UNDECIDABLE,
+                "observed": f"The sweep has too few sizes of {net} (or not N = "
                 f"{paper_n_units}) to answer the paper's question."}
     sizes = dict(zip(rows["sweep_net"], rows["n_units"], strict=True))
     trials = _nominal_sides(trial_metrics)

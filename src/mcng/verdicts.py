@@ -4,16 +4,27 @@ A stage that judges one of the paper's claims (entropy, magnification, behaviour
 writes its rows with :func:`verdict_frame`; the ``claims`` stage concatenates the stages'
 files with :func:`merge_verdicts`.  The report only renders the merged table.  A new source of
 verdicts is one more file in the ``claims`` rule's input.
+
+The words of a verdict and of a claim's status are defined here and nowhere else.  pandas is
+imported where a frame is built, so that :mod:`mcng.claims` (read when the workflow loads)
+stays light.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
+if TYPE_CHECKING:
+    import pandas as pd
 
-from mcng.claims import STATUSES
+SUPPORTED = "supported"
+NOT_SUPPORTED = "not supported"
+UNDECIDABLE = "not decidable at this sample size"
+# Every verdict a claim can get (mcng.checks refuses a claims table with any other).
+VERDICTS = (SUPPORTED, NOT_SUPPORTED, UNDECIDABLE)
+# stated: the paper says it; implied: it follows from what the paper says.
+STATUSES = ("stated", "implied")
 
 VERDICT_COLUMNS = (
     "source",      # the stage that judged it: entropy, magnification, behaviour, sweep, ...
@@ -38,6 +49,8 @@ VERDICT_COLUMNS = (
 
 def verdict_frame(source: str, rows: Iterable[Mapping[str, Any]]) -> pd.DataFrame:
     """Rows of one source in the common column order; unknown keys are an error."""
+    import pandas as pd
+
     records = []
     for row in rows:
         unknown = sorted(set(row) - set(VERDICT_COLUMNS))
@@ -52,6 +65,8 @@ def verdict_frame(source: str, rows: Iterable[Mapping[str, Any]]) -> pd.DataFram
 
 def merge_verdicts(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
     """The sources' verdicts in the given order; an id used twice is an error."""
+    import pandas as pd
+
     merged = pd.concat([f.reindex(columns=list(VERDICT_COLUMNS)) for f in frames],
                        ignore_index=True)
     twice = merged["id"][merged["id"].duplicated()].tolist()

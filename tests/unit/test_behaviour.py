@@ -11,9 +11,6 @@ import pytest
 from scipy import stats
 
 from mcng.behaviour import (
-    NOT_SUPPORTED,
-    SUPPORTED,
-    UNDECIDABLE,
     behaviour_table,
     check_claim,
     claim_verdicts,
@@ -26,7 +23,14 @@ from mcng.behaviour import (
     wilson_interval,
 )
 from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
-from mcng.verdicts import VERDICT_COLUMNS, merge_verdicts, verdict_frame
+from mcng.verdicts import (
+    NOT_SUPPORTED,
+    SUPPORTED,
+    UNDECIDABLE,
+    VERDICT_COLUMNS,
+    merge_verdicts,
+    verdict_frame,
+)
 
 CLAIMS = Path(__file__).resolve().parents[2] / "data" / "paper" / "behaviour_claims.yaml"
 

@@ -94,7 +94,7 @@ def test_command_line_fails_on_problems_and_in_strict_mode_on_results(tmp_path, 
 
 
 def test_verdicts_other_than_the_three_allowed_are_problems():
-    from mcng.behaviour import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+    from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
     claims = pd.DataFrame({"id": ["a", "b", "c", "d"], "p_value": [0.01, 0.5, 0.2, 0.3],
                            "verdict": [SUPPORTED, NOT_SUPPORTED, UNDECIDABLE, UNDECIDABLE]})
@@ -107,7 +107,7 @@ def test_verdicts_other_than_the_three_allowed_are_problems():
 
 def test_the_verdict_vocabulary_is_the_reports():
     """The three verdicts are words the report and README use: pinned, not derived."""
-    from mcng.behaviour import VERDICTS
+    from mcng.verdicts import VERDICTS
 
     assert VERDICTS == ("supported", "not supported", "not decidable at this sample size")
 

@@ -6,15 +6,13 @@ import numpy as np
 import pytest
 
 from mcng.seedstats import (
-    NOT_SUPPORTED,
-    SUPPORTED,
-    UNDECIDABLE,
     bootstrap_mean_interval,
     seed_test,
     sign_flip_p,
     verdict,
     wilson_interval,
 )
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 # Darwin's Zea mays: height differences (eighths of an inch) of 15 crossed and self-fertilised
 # pairs.  Fisher (The Design of Experiments, 1935, section 21) counted 1 726 of the 2^15 sign

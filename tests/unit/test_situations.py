@@ -8,7 +8,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.behaviour import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 from mcng.scenario import Obstacle, Scenario
 from mcng.situations import (
     AHEAD,
@@ -24,6 +23,7 @@ from mcng.situations import (
     situation_kinds,
     situation_shares,
 )
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 RADIUS = 0.025
 
