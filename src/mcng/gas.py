@@ -73,7 +73,7 @@ tests compare with main's kernel as it was, kept in ``tests/unit/gas_baseline.py
 winner is the lowest index of the smallest distance, found branch-free.  When 8 or more
 units move, all are ranked by counting (rank_i = #{j: d_j < d_i} + #{j < i: d_j = d_i}, the
 ranks of the stable sort: N² comparisons without a branch) and every lane is updated under a
-mask; with fewer, a partial insertion sort finds them.  :func:`_winners` (the nearest
+mask; with fewer, a partial insertion sort finds them.  :func:`winners` (the nearest
 prototype of many rows: the entropy checkpoints, ``predict``) runs the same lane loops per
 row.  The figures are measured by ``benchmarks/bench_gas.py`` against that baseline
 (README, "Tests, checks and benchmarks").
@@ -87,6 +87,8 @@ from typing import Literal, Protocol, get_args
 
 import numpy as np
 from numba import njit
+
+from mcng.entropy import winner_entropy
 
 # Neighbourhood weights below this are skipped (see the module docstring).
 _H_CUTOFF = 1e-20
@@ -426,7 +428,7 @@ def _literal_rate(
 
 
 @njit(cache=True)
-def _winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
+def winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
     """Index of the nearest prototype for every row of ``X`` (lowest index on ties).
 
     The distances to all prototypes are computed a feature at a time over the lanes of
@@ -450,42 +452,6 @@ def information_optimal_exponent(d_eff: float) -> float:
     if not np.isfinite(d_eff) or d_eff <= 0:
         raise ValueError(f"d_eff must be a positive finite dimension, got {d_eff!r}")
     return 2.0 / float(d_eff)
-
-
-def winner_entropy(
-    labels_or_counts: np.ndarray,
-    n_units: int,
-    kind: Literal["auto", "labels", "counts"] = "auto",
-) -> float:
-    """Entropy H = −Σ p_i ln p_i (nats) of the winner distribution over ``n_units`` units (eq. 4.2).
-
-    ``labels_or_counts`` is either winner indices (one per input, in ``0 … n_units−1``) or win
-    counts per unit (length ``n_units``).  With ``kind="auto"`` an array of length
-    ``n_units`` is taken as counts, anything else as labels; pass ``kind`` explicitly when
-    there may be exactly ``n_units`` labels.  The maximum is ln(n_units).
-    """
-    if n_units < 1:
-        raise ValueError(f"n_units must be >= 1, got {n_units}")
-    values = np.asarray(labels_or_counts)
-    if values.ndim != 1:
-        raise ValueError(f"labels_or_counts must be 1-D, got shape {values.shape}")
-    if kind == "auto":
-        kind = "counts" if values.size == n_units else "labels"
-    if kind == "labels":
-        if values.size and (values.min() < 0 or values.max() >= n_units):
-            raise ValueError(f"labels must lie in 0 … {n_units - 1}")
-        counts = np.bincount(values.astype(np.int64), minlength=n_units).astype(float)
-    elif kind == "counts":
-        if values.size != n_units or np.any(values < 0) or not np.all(np.isfinite(values)):
-            raise ValueError(f"counts must be {n_units} finite non-negative numbers")
-        counts = values.astype(float)
-    else:
-        raise ValueError(f"kind must be 'auto', 'labels' or 'counts', got {kind!r}")
-    total = counts.sum()
-    if total <= 0:
-        raise ValueError("winner_entropy needs at least one win")
-    p = counts[counts > 0] / total
-    return float(-(p * np.log(p)).sum())
 
 
 class NeuralGas:
@@ -659,13 +625,13 @@ class NeuralGas:
             capped += seg_capped
             sum_log_ratio += seg_log_ratio
             if record:
-                trace.append((t1, winner_entropy(_winners(X_eval, W), self.n_units, "labels")))
+                trace.append((t1, winner_entropy(winners(X_eval, W), self.n_units, "labels")))
             if progress is not None:
                 progress.update(t1)
 
         self.prototypes_ = W
         self.n_features_in_ = X.shape[1]
-        self.winner_counts_ = np.bincount(_winners(X_eval, W), minlength=self.n_units)
+        self.winner_counts_ = np.bincount(winners(X_eval, W), minlength=self.n_units)
         self.entropy_trace_ = np.array(trace, dtype=float).reshape(-1, 2)
         self.capped_fraction_ = capped / self.steps
         self.rate_ratio_ = math.exp(sum_log_ratio / self.steps)
@@ -690,7 +656,7 @@ class NeuralGas:
         """Index of the winning (nearest) prototype for every row of ``X``."""
         self._check_fitted()
         X = self._validate_data(X, "X", self.n_features_in_)
-        return _winners(X, self.prototypes_)
+        return winners(X, self.prototypes_)
 
     def winner_entropy(self, X: np.ndarray) -> float:
         """Winner entropy (nats) of the trained gas on the rows of ``X`` (eq. 4.2)."""
@@ -727,8 +693,8 @@ def literal_reference_bracket(inputs: np.ndarray, prototypes: np.ndarray, d_eff:
     Inputs that coincide with a prototype (the initial prototypes are data points) are left
     out: their bracket is infinite.
     """
-    winners = _winners(inputs, prototypes)
-    dist2 = ((inputs - prototypes[winners]) ** 2).sum(axis=1)
+    nearest = winners(inputs, prototypes)
+    dist2 = ((inputs - prototypes[nearest]) ** 2).sum(axis=1)
     dist2 = dist2[dist2 > 0]
     if dist2.size == 0:
         raise ValueError("every calibration input coincides with a prototype: the literal "

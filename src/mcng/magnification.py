@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from mcng.gas import NeuralGas, _winners
+from mcng.gas import NeuralGas, winners
 from mcng.verdicts import NOT_SUPPORTED, SUPPORTED
 
 RAMP_KAPPA = 2.0
@@ -124,7 +124,7 @@ def point_density(prototypes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _voronoi_density_2d(prototypes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     centres = (np.arange(_GRID) + 0.5) / _GRID
     gx, gy = np.meshgrid(centres, centres, indexing="ij")
-    owner = _winners(np.column_stack([gx.ravel(), gy.ravel()]), prototypes).reshape(_GRID, _GRID)
+    owner = winners(np.column_stack([gx.ravel(), gy.ravel()]), prototypes).reshape(_GRID, _GRID)
     area = np.bincount(owner.ravel(), minlength=len(prototypes)) / owner.size
     edge = np.unique(np.concatenate([owner[0], owner[-1], owner[:, 0], owner[:, -1]]))
     interior = np.setdiff1d(np.flatnonzero(area > 0), edge)

@@ -65,7 +65,7 @@ import numba
 import numpy as np
 
 from mcng.commands import N_COMMANDS
-from mcng.gas import NeuralGas, _winners
+from mcng.gas import NeuralGas, winners
 
 POLICIES = ("exploration", "reactive")
 _TIE_TOLERANCE = 1e-12
@@ -312,7 +312,7 @@ def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
 
         def classify_with_kernel(observation: np.ndarray) -> int:
             row[0] = observation
-            return int(_winners(row, prototypes)[0])
+            return int(winners(row, prototypes)[0])
 
         return classify_with_kernel
 

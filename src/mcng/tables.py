@@ -12,15 +12,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-
-def counts_entropy(winner_counts: np.ndarray) -> float:
-    """Entropy (nats) of the winner distribution given by ``winner_counts``."""
-    counts = np.asarray(winner_counts, dtype=float)
-    if counts.ndim != 1 or counts.sum() <= 0 or np.any(counts < 0):
-        raise ValueError("winner_counts must be a 1-D array of non-negative counts, not all zero")
-    p = counts[counts > 0] / counts.sum()
-    return float(-(p * np.log(p)).sum())
-
+from mcng.entropy import winner_entropy
 
 ENTROPY_BY_SEED_COLUMNS = ["seed", "net", "n_units", "steps", "control", "lambda_final", "m",
                            "d_gp", "entropy", "h_max", "capped_fraction", "rate_ratio"]
@@ -47,7 +39,7 @@ def entropy_by_seed(records: Iterable[Mapping[str, Any]]) -> pd.DataFrame:
             "lambda_final": float(record["lambda_final"]),
             "m": float(record["m"]),
             "d_gp": float(record["d_eff"]),
-            "entropy": counts_entropy(record["winner_counts"]),
+            "entropy": winner_entropy(record["winner_counts"], n_units, kind="counts"),
             "h_max": float(np.log(n_units)),
             "capped_fraction": float(record["capped_fraction"]),
             "rate_ratio": float(record["rate_ratio"]),

@@ -11,7 +11,7 @@ import pytest
 from ng_reference import robot_like_data, train_reference
 
 from mcng import gas as gas_module
-from mcng.gas import NeuralGas, draw_indices, winner_entropy
+from mcng.gas import NeuralGas, draw_indices
 
 SCHEDULE = {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5, "eps_final": 0.005}
 
@@ -193,22 +193,6 @@ def test_non_finite_data_raises(bad):
 def test_fewer_points_than_units_raises():
     with pytest.raises(ValueError, match="fewer than n_units"):
         NeuralGas(n_units=10, steps=10).fit(np.zeros((9, 2)))
-
-
-def test_winner_entropy_function():
-    n = 30
-    assert winner_entropy(np.arange(n).repeat(4), n) == pytest.approx(math.log(n))
-    assert winner_entropy(np.full(n, 7), n, kind="counts") == pytest.approx(math.log(n))
-    assert winner_entropy(np.zeros(100, dtype=int), n) == 0.0
-    labels = np.random.default_rng(0).integers(0, n, 1000)
-    counts = np.bincount(labels, minlength=n)
-    assert winner_entropy(labels, n) == pytest.approx(winner_entropy(counts, n))
-    p = counts / counts.sum()
-    assert winner_entropy(counts, n) == pytest.approx(-(p[p > 0] * np.log(p[p > 0])).sum())
-    with pytest.raises(ValueError):
-        winner_entropy(np.array([0, 30]), n)
-    with pytest.raises(ValueError):
-        winner_entropy(np.zeros(n), n, kind="counts")
 
 
 def test_figures_draw(robot):

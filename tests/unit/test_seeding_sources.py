@@ -36,5 +36,5 @@ def test_file_sources_include_the_script_and_what_it_imports(tmp_path):
     script.write_text("import json\nfrom mcng.tables import entropy_table\nfrom mcng import io\n")
     names = {path.name for path in file_sources(script)}
     # tables.py imports mcng.seedstats inside a function: still a source of the stage.
-    assert names == {"stage.py", "__init__.py", "tables.py", "seedstats.py", "verdicts.py",
-                     "io.py"}
+    assert names == {"stage.py", "__init__.py", "tables.py", "entropy.py", "seedstats.py",
+                     "verdicts.py", "io.py"}

@@ -4,19 +4,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.tables import counts_entropy, entropy_by_seed, entropy_table
+from mcng.tables import entropy_by_seed, entropy_table
 
 PAPER = pd.DataFrame({"n_units": [30, 30], "steps": [100, 300],
                       "entropy_ng": [3.1, np.nan], "entropy_controlled": [3.3, 3.35],
                       "h_max": [3.401, 3.401]})
-
-
-def test_counts_entropy():
-    assert counts_entropy(np.full(30, 7)) == pytest.approx(np.log(30))
-    assert counts_entropy(np.array([5, 0, 0])) == 0.0
-    assert counts_entropy(np.array([1, 1, 0, 0])) == pytest.approx(np.log(2))
-    with pytest.raises(ValueError, match="winner_counts"):
-        counts_entropy(np.zeros(3))
 
 
 def record(seed, net, counts, steps, control):
