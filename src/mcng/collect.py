@@ -14,23 +14,16 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from mcng.commands import N_COMMANDS
 from mcng.env import KheperaEnv
+from mcng.progress import ProgressLike
 from mcng.scenario import Scenario
 
 _PROGRESS_EVERY = 1000
-
-
-class ProgressLike(Protocol):
-    """What :func:`collect_random_walk` needs of a progress reporter (``mcng.progress``)."""
-
-    def update(self, done: int) -> None: ...
-
-    def close(self) -> None: ...
 
 
 def collect_random_walk(

@@ -83,12 +83,13 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import Literal, Protocol, get_args
+from typing import Literal, get_args
 
 import numpy as np
 from numba import njit
 
 from mcng.entropy import winner_entropy
+from mcng.progress import ProgressLike
 
 # Neighbourhood weights below this are skipped (see the module docstring).
 _H_CUTOFF = 1e-20
@@ -109,10 +110,6 @@ Control = Literal["none", "literal", "smoothed"]
 CONTROLS: tuple[str, ...] = get_args(Control)
 # The kernel's integer codes of the rules.
 _MODE = {"none": 0, "smoothed": 1, "literal": 2}
-
-
-class _ProgressLike(Protocol):
-    def update(self, done: int) -> None: ...
 
 
 @njit(cache=True)
@@ -580,7 +577,7 @@ class NeuralGas:
         self,
         X: np.ndarray,
         X_eval: np.ndarray | None = None,
-        progress: _ProgressLike | None = None,
+        progress: ProgressLike | None = None,
     ) -> NeuralGas:
         """Train on the rows of ``X``; win counts and entropies are taken on ``X_eval`` (or ``X``).
 

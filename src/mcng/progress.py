@@ -10,7 +10,16 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import TextIO
+from typing import Protocol, TextIO
+
+
+class ProgressLike(Protocol):
+    """What a long loop of the library needs of a progress reporter (:class:`Progress` is
+    one): ``update(done)`` with the number of items finished so far, ``close()`` at the end."""
+
+    def update(self, done: int) -> None: ...
+
+    def close(self) -> None: ...
 
 
 class Progress:

@@ -59,13 +59,14 @@ preferred to an unknown one, an unknown one to a command known to collide.  Ties
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import Any
 
 import numba
 import numpy as np
 
 from mcng.commands import N_COMMANDS
 from mcng.gas import NeuralGas, winners
+from mcng.progress import ProgressLike
 
 POLICIES = ("exploration", "reactive")
 _TIE_TOLERANCE = 1e-12
@@ -96,12 +97,6 @@ def _learn_transitions(competence, evaluation, termination, transition_counts, v
         _learn_step(competence, evaluation, termination, transition_counts, visits,
                     situations[k], commands[k], next_situations[k], rewards[k], terminals[k],
                     eta_min)
-
-
-class _Progress(Protocol):
-    def update(self, done: int) -> None: ...
-
-    def close(self) -> None: ...
 
 
 class SensorimotorArchitecture:
@@ -330,7 +325,7 @@ def train_online(
     policy: str,
     seed: int,
     depth: int = 1,
-    progress: _Progress | None = None,
+    progress: ProgressLike | None = None,
 ) -> dict[str, np.ndarray]:
     """Run ``env`` for ``steps`` steps, choosing by ``policy`` and learning from every step.
 

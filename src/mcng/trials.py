@@ -15,22 +15,37 @@ The command of step ``k + 1`` was chosen in the assembly of row ``k``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import pandas as pd
 
 from mcng.commands import STRAIGHT
 from mcng.intermediates import SENSORY_PREFIX
+from mcng.progress import ProgressLike
 from mcng.trial_path import TrialPath, as_path
 
 if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
+    from mcng.scenario import Scenario
     from mcng.sensorimotor import SensorimotorArchitecture
 
 TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
                  "goal_reached")
 # Columns sensor_0, sensor_1, ... after TRIAL_COLUMNS: the sensory vector of the step
 # (declared in mcng.intermediates.TRIALS_COLUMNS).
+
+
+class TrialEnv(Protocol):
+    """What a trial needs of its environment (:class:`mcng.env.KheperaEnv` is one): Gymnasium's
+    ``reset`` and ``step`` with ``pose``, ``collision`` and ``goal_reached`` in ``info``, and
+    the scenario whose named starts bring their goal lines."""
+
+    scenario: Scenario
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]: ...
+
+    def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]: ...
 
 
 class _TrialColumns:
@@ -68,7 +83,7 @@ class _TrialColumns:
 
 
 def run_trial(
-    env: Any,
+    env: TrialEnv,
     architecture: SensorimotorArchitecture,
     classify: Callable[[np.ndarray], int],
     options: Mapping[str, Any],
@@ -86,7 +101,7 @@ def run_trial(
     return rows.frame()
 
 
-def _run_trial_into(rows: _TrialColumns, env: Any, architecture: SensorimotorArchitecture,
+def _run_trial_into(rows: _TrialColumns, env: TrialEnv, architecture: SensorimotorArchitecture,
                     classify: Callable[[np.ndarray], int], options: Mapping[str, Any],
                     max_steps: int, depth: int, seed: int | None) -> int:
     """Append one trial's rows to ``rows``; return how many rows it has."""
@@ -192,7 +207,7 @@ _MAX_START_DRAWS = 1000
 
 
 def trial_starts(
-    scenario: Any,
+    scenario: Scenario,
     side: str,
     n_jitter: int,
     position_std: float,
@@ -220,14 +235,14 @@ def trial_starts(
 
 
 def run_trial_set(
-    env: Any,
+    env: TrialEnv,
     architecture: SensorimotorArchitecture,
     classify: Callable[[np.ndarray], int],
     starts_by_side: Mapping[str, np.ndarray],
     max_steps: int | Mapping[str, int],
     depth: int = 1,
     seed: int = 0,
-    progress: Any = None,
+    progress: ProgressLike | None = None,
 ) -> pd.DataFrame:
     """Every trial from every start, in one long frame with ``side`` and ``start`` columns.
 
