@@ -41,6 +41,7 @@ from mcng.claims import (
     load_claims,
     load_figure3,
 )
+from mcng.net_names import NET_ORDER
 from mcng.seedstats import bootstrap_mean_interval, seed_test, wilson_interval
 from mcng.trial_path import TrialPath, split_trials
 from mcng.trials import trial_metrics
@@ -48,7 +49,6 @@ from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 __all__ = ["check_claim", "load_claims", "load_figure3", "wilson_interval"]
 
-NET_ORDER = ("ng", "mcng1", "mcng2")
 # A trial without any turn avoided "never": later than every trial that turned.
 _MISSING_AS = {"first_avoidance_step": np.inf, "first_turn_step": np.inf}
 TRIAL_KEYS = ("net", "side", "seed", "start")

@@ -23,6 +23,7 @@ from mcng.behaviour import (
     wilson_interval,
 )
 from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
+from mcng.robot import RobotConfig
 from mcng.verdicts import (
     NOT_SUPPORTED,
     SUPPORTED,
@@ -328,6 +329,8 @@ def test_trial_metrics_frame_gives_one_row_per_trial():
 
 # ---------------------------------------------------------------------- figures
 
+DIAMETER = RobotConfig().body_diameter
+
 
 def fake_trial(side):
     direction = 1.0 if side == "left" else -1.0
@@ -343,7 +346,7 @@ def fake_trial(side):
 def test_figures_draw_one_column_per_net():
     trials_by_net = {net: {side: fake_trial(side) for side in ("left", "right")}
                      for net in ("mcng2", "ng", "mcng1")}
-    figure = figure_trials(trials_by_net, scenario=None)
+    figure = figure_trials(trials_by_net, scenario=None, body_diameter=DIAMETER)
     assert len(figure.axes) == 6
     assert [ax.get_title() for ax in figure.axes[:3]] == ["NG", "mcNG1", "mcNG2"]
     # 8 body circles per start in each arena panel.
@@ -358,7 +361,7 @@ def test_figures_draw_one_column_per_net():
 def test_five_nets_wrap_onto_a_second_row_of_three():
     nets = ("ng", "mcng1", "mcng2", "mcng1_smoothed", "mcng2_smoothed")
     trials_by_net = {net: {side: fake_trial(side) for side in ("left", "right")} for net in nets}
-    figure = figure_trials(trials_by_net, scenario=None)
+    figure = figure_trials(trials_by_net, scenario=None, body_diameter=DIAMETER)
     titled = [ax.get_title() for ax in figure.axes if ax.get_title()]
     assert titled == ["NG", "mcNG1", "mcNG2", "mcNG1 smoothed", "mcNG2 smoothed"]
     assert len(figure.axes) == 12  # 2 rows of 3 nets, arena and evaluation each
@@ -383,7 +386,8 @@ def test_animation_writes_a_small_gif_with_a_frame_per_step(tmp_path):
     path = tmp_path / "trial.gif"
     prototypes = np.full((3, 8), 0.5)
     frames = animate_trials(path, by_side, load_scenario(default_scenario_path()), prototypes,
-                            np.array([True, False, False]), azimuths, widths, "NG")
+                            np.array([True, False, False]), azimuths, widths, "NG",
+                            body_radius=DIAMETER / 2)
     assert frames == 8
     with Image.open(path) as gif:
         assert gif.format == "GIF" and gif.n_frames == 8

@@ -2,8 +2,8 @@
 
 from mcng.behaviour import free_space_assemblies
 from mcng.figures.animation import animate_trials
-from mcng.figures.behaviour import NET_LABELS
 from mcng.intermediates import GAS, load_intermediate, load_trials
+from mcng.net_names import net_label
 from mcng.scenario import load_scenario
 from mcng.stagelog import stage_log
 
@@ -24,6 +24,6 @@ with stage_log(snakemake.log[0]) as log:
         frames = animate_trials(
             out, by_side, scenario, prototypes,
             free_space_assemblies(prototypes, azimuths, params.behaviour["free_space_front_max"]),
-            azimuths, widths, title=f"{NET_LABELS.get(net, net)}, seed {params.seed}",
+            azimuths, widths, title=f"{net_label(net)}, seed {params.seed}",
             body_radius=params.body_diameter / 2.0)
         log.write(f"{net}: {frames} frames -> {out}\n")

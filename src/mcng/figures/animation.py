@@ -18,12 +18,11 @@ import numpy as np
 import pandas as pd
 from matplotlib.patches import Circle
 
-from mcng.figures.behaviour import draw_arena
+from mcng.figures.behaviour import draw_arena, side_colour
 from mcng.figures.octagon import draw_octagon
 from mcng.io import save_animation
 from mcng.trials import sensory_columns
 
-SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
 # A long trial is shown every k-th step so that it takes at most this many frames (the GIF
 # stays small and quick to make; the first and the last step are always shown).
 MAX_FRAMES_PER_TRIAL = 50
@@ -56,7 +55,7 @@ def animate_trials(
     field_azimuths_deg: Sequence[float],
     field_widths_deg: Sequence[float],
     title: str,
-    body_radius: float = 0.0275,
+    body_radius: float,
     fps: int = 4,
     dpi: int = 72,
 ) -> int:
@@ -93,7 +92,7 @@ def animate_trials(
         side, k = frames[index]
         trial = trials_by_side[side]
         row = trial.iloc[k]
-        colour = SIDE_COLOURS.get(side, "tab:gray")
+        colour = side_colour(side)
         trace.set_data(trial["x"].iloc[:k + 1], trial["y"].iloc[:k + 1])
         trace.set_color(colour)
         body.center = (float(row["x"]), float(row["y"]))

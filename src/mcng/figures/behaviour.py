@@ -10,7 +10,7 @@ Wilson 95 % intervals.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
 import matplotlib.pyplot as plt
@@ -21,34 +21,29 @@ from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-NET_LABELS = {"ng": "NG", "mcng1": "mcNG1", "mcng2": "mcNG2",
-              "mcng1_smoothed": "mcNG1 smoothed", "mcng2_smoothed": "mcNG2 smoothed"}
+from mcng.net_names import net_label, ordered_nets
+
 SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
 COLLISION_COLOUR = "crimson"
-KHEPERA_DIAMETER = 0.055  # m
 MAX_TRIAL_COLUMNS = 3
 
 
-def _net_order(nets: Sequence[str]) -> list[str]:
-    known = [n for n in NET_LABELS if n in nets]
-    return known + sorted(n for n in nets if n not in NET_LABELS)
-
-
-def _side_colour(side: str) -> str:
+def side_colour(side: str) -> str:
+    """The colour of a start side's trials (grey for a side without one)."""
     return SIDE_COLOURS.get(side, "tab:gray")
 
 
 def figure_trials(
     trials_by_net: Mapping[str, Mapping[str, pd.DataFrame]],
     scenario: Any,
-    body_diameter: float = KHEPERA_DIAMETER,
+    body_diameter: float,
 ) -> Figure:
     """The paper's Figure 3: per net, the trials from above and their evaluation signals.
 
     ``trials_by_net[net][side]`` is a trial frame of :func:`mcng.trials.run_trial`.  With
     ``scenario`` None the arena is left out (the trajectories alone are drawn).
     """
-    nets = _net_order(list(trials_by_net))
+    nets = ordered_nets(list(trials_by_net))
     # At most three nets side by side (the paper's Figure 3); more wrap onto further rows.
     n_cols = min(len(nets), MAX_TRIAL_COLUMNS)
     n_rows = -(-len(nets) // n_cols)
@@ -60,9 +55,9 @@ def figure_trials(
         top, bottom = axes[2 * row, column], axes[2 * row + 1, column]
         draw_arena(top, scenario)
         for side, frame in trials_by_net[net].items():
-            _draw_path(top, frame, _side_colour(side), body_diameter / 2.0)
-            _draw_evaluation(bottom, frame, _side_colour(side), side)
-        top.set_title(NET_LABELS.get(net, net))
+            _draw_path(top, frame, side_colour(side), body_diameter / 2.0)
+            _draw_evaluation(bottom, frame, side_colour(side), side)
+        top.set_title(net_label(net))
         bottom.set_xlabel("step")
         if column == 0:
             bottom.set_ylabel("evaluation signal")
@@ -115,7 +110,7 @@ def _draw_evaluation(ax: Axes, frame: pd.DataFrame, colour: str, side: str) -> N
 def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
     """Collision and goal rates per net and side with their intervals (from
     :func:`mcng.behaviour.behaviour_table`)."""
-    nets = _net_order(list(dict.fromkeys(table["net"])))
+    nets = ordered_nets(table["net"])
     sides = list(dict.fromkeys(table["side"]))
     figure, axes = plt.subplots(1, 2, figsize=(8.5, 3.4), sharey=True)
     offsets = np.linspace(-0.15, 0.15, len(sides)) if len(sides) > 1 else np.zeros(1)
@@ -127,10 +122,10 @@ def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
             errors = np.clip(np.vstack([rate - rows[f"{prefix}_low"],
                                         rows[f"{prefix}_high"] - rate]), 0.0, None)
             ax.errorbar(np.arange(len(nets)) + offset, rate, yerr=errors, fmt="o", capsize=3,
-                        color=_side_colour(side), label=f"{side} start")
+                        color=side_colour(side), label=f"{side} start")
         # One word a line, so that five or more nets' labels do not overlap.
         ax.set_xticks(np.arange(len(nets)),
-                      [NET_LABELS.get(n, n).replace(" ", "\n") for n in nets])
+                      [net_label(n).replace(" ", "\n") for n in nets])
         ax.set_xlim(-0.5, len(nets) - 0.5)
         ax.set_ylim(-0.03, 1.03)
         ax.set_title(f"{title} (95 % interval)")

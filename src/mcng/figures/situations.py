@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from mcng.figures.behaviour import NET_LABELS
+from mcng.net_names import net_label
 from mcng.situations import KINDS
 
 
@@ -29,7 +29,7 @@ def figure_sensory_statistics(clearances: np.ndarray, unit_clearances: Mapping[s
     for net, values in unit_clearances.items():
         values = values[np.isfinite(values)]
         share = np.histogram(np.clip(values, bins[0], bins[-1]), bins)[0] / max(values.size, 1)
-        left.plot(centres, share, marker="o", label=f"{NET_LABELS.get(net, net)} units")
+        left.plot(centres, share, marker="o", label=f"{net_label(net)} units")
     left.axvline(np.searchsorted(bins, near) - 0.5, color="k", ls="--", lw=1)
     left.text(np.searchsorted(bins, near) - 0.45, left.get_ylim()[1] * 0.92,
               f"near: < {near * 100:g} cm", fontsize=8)

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from mcng.figures.behaviour import NET_LABELS
+from mcng.net_names import net_label
 
 
 def figure_sweep(table: pd.DataFrame) -> Figure:
@@ -18,7 +18,7 @@ def figure_sweep(table: pd.DataFrame) -> Figure:
         rows = rows.sort_values("n_units")
         shift = (index - 1) * 0.015  # keep the error bars of the nets apart on a log axis
         x = rows["n_units"].to_numpy(float) * (1 + shift)
-        label = NET_LABELS.get(net, net)
+        label = net_label(net)
         left.errorbar(x, rows["entropy_fraction"], yerr=rows["entropy_sd"].fillna(0)
                       / rows["h_max"], marker="o", capsize=3, label=label)
         rate = rows["collision_rate"].to_numpy(float)
