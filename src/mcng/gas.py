@@ -81,14 +81,16 @@ row.  The figures are measured by ``benchmarks/bench_gas.py`` against that basel
 
 from __future__ import annotations
 
+import inspect
 import itertools
 import math
-from typing import Literal, get_args
+from typing import Any, ClassVar, Literal, get_args
 
 import numpy as np
 from numba import njit
 
 from mcng.entropy import winner_entropy
+from mcng.param_constraints import Constraint, Interval, OneOf, RandomState, check_params
 from mcng.progress import ProgressLike
 
 # Neighbourhood weights below this are skipped (see the module docstring).
@@ -452,9 +454,10 @@ def information_optimal_exponent(d_eff: float) -> float:
 
 
 class NeuralGas:
-    """Online Neural Gas, optionally magnification-controlled (scikit-learn style).
+    """Online Neural Gas, optionally magnification-controlled, in scikit-learn's conventions.
 
-    Parameters
+    Parameters (every one after ``n_units`` keyword-only; checked by ``fit`` against
+    ``_PARAMETER_CONSTRAINTS``; ``get_params``/``set_params`` read and change them)
     ----------
     n_units : number of prototypes N.
     steps : number of online training steps T (one input each).
@@ -488,9 +491,27 @@ class NeuralGas:
     n_features_in_ : input dimension d.
     """
 
+    _PARAMETER_CONSTRAINTS: ClassVar[dict[str, Constraint]] = {
+        "n_units": Interval(1, None, "left", integer=True),
+        "steps": Interval(1, None, "left", integer=True),
+        "control": OneOf(CONTROLS),
+        "m": Interval(-1, None, "neither", why="m <= -1 inverts the control"),
+        "d_eff": Interval(0, None, "neither", none=True, why="a dimension"),
+        "eps_max": Interval(0, 1, "right", why="a learning rate"),
+        "lambda_initial": Interval(0, None, "neither", why="a range"),
+        "lambda_final": Interval(0, None, "neither", why="a range"),
+        "eps_initial": Interval(0, 1, "right", why="a learning rate"),
+        "eps_final": Interval(0, 1, "right", why="a learning rate"),
+        "entropy_checkpoints": Interval(0, None, "left", integer=True),
+        "random_state": RandomState(),
+        "smoothing": Interval(0, 1, "right", why="a moving average's weight"),
+        "eps0": Interval(0, None, "neither", why="a rate factor"),
+    }
+
     def __init__(
         self,
         n_units: int = 30,
+        *,
         steps: int = 100_000,
         control: Control = "none",
         m: float = 0.0,
@@ -523,43 +544,39 @@ class NeuralGas:
     # -- validation -------------------------------------------------------------------------
 
     def _validate_params(self) -> None:
-        if not _is_int(self.n_units) or self.n_units < 1:
-            raise ValueError(f"n_units must be an integer >= 1, got {self.n_units!r}")
-        if not _is_int(self.steps) or self.steps < 1:
-            raise ValueError(f"steps must be an integer >= 1, got {self.steps!r}")
-        if not _is_int(self.entropy_checkpoints) or self.entropy_checkpoints < 0:
-            raise ValueError(
-                f"entropy_checkpoints must be an integer >= 0, got {self.entropy_checkpoints!r}"
-            )
-        if self.control not in CONTROLS:
-            raise ValueError(f"control must be one of {', '.join(CONTROLS)}, got {self.control!r}")
-        if not (math.isfinite(self.m) and self.m > -1.0):
-            raise ValueError(
-                f"m must be finite and > -1 (m <= -1 inverts the control), got {self.m!r}"
-            )
+        check_params(self._PARAMETER_CONSTRAINTS, self.get_params())
+        # What one parameter may be depends on another:
         if self.control == "none" and self.m != 0.0:
             raise ValueError(
                 f"m = {self.m!r} needs a control rule (control='literal' or 'smoothed'); "
                 "with control='none' m must be 0"
             )
-        if self.control != "none" and (
-            self.d_eff is None or not math.isfinite(self.d_eff) or self.d_eff <= 0
-        ):
+        if self.control != "none" and self.d_eff is None:
             raise ValueError(
                 f"d_eff must be a finite number > 0 with control={self.control!r} (it is the "
-                f"exponent of the receptive-field density estimate), got {self.d_eff!r}"
+                "exponent of the receptive-field density estimate), got None"
             )
-        if not (isinstance(self.eps0, int | float) and math.isfinite(self.eps0)
-                and self.eps0 > 0.0):
-            raise ValueError(f"eps0 must be a finite number > 0 (a rate factor), got {self.eps0!r}")
-        for name in ("eps_initial", "eps_final", "eps_max", "smoothing"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and 0.0 < value <= 1.0):
-                raise ValueError(f"{name} must lie in (0, 1] (a learning rate), got {value!r}")
-        for name in ("lambda_initial", "lambda_final"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
-                raise ValueError(f"{name} must be a finite number > 0 (a range), got {value!r}")
+
+    # -- scikit-learn's estimator protocol --------------------------------------------------
+
+    @classmethod
+    def _get_param_names(cls) -> list[str]:
+        return [name for name in inspect.signature(cls.__init__).parameters if name != "self"]
+
+    def get_params(self, deep: bool = True) -> dict[str, Any]:
+        """The constructor's parameters and their values (``deep`` is there for scikit-learn:
+        a gas holds no estimators)."""
+        return {name: getattr(self, name) for name in self._get_param_names()}
+
+    def set_params(self, **params: Any) -> NeuralGas:
+        """Set constructor parameters by name (checked at the next ``fit``); returns the gas."""
+        valid = self._get_param_names()
+        for name, value in params.items():
+            if name not in valid:
+                raise ValueError(f"invalid parameter {name!r} for NeuralGas "
+                                 f"(valid: {', '.join(valid)})")
+            setattr(self, name, value)
+        return self
 
     def _validate_data(self, X: np.ndarray, name: str, dim: int | None = None) -> np.ndarray:
         X = np.asarray(X, dtype=np.float64)
@@ -576,11 +593,14 @@ class NeuralGas:
     def fit(
         self,
         X: np.ndarray,
+        y: None = None,
+        *,
         X_eval: np.ndarray | None = None,
         progress: ProgressLike | None = None,
     ) -> NeuralGas:
         """Train on the rows of ``X``; win counts and entropies are taken on ``X_eval`` (or ``X``).
 
+        ``y`` is ignored (there for scikit-learn's convention: NG is unsupervised).
         ``progress`` (e.g. :class:`mcng.progress.Progress`) gets ``update(steps_done)`` calls.
         """
         self._validate_params()
@@ -648,6 +668,11 @@ class NeuralGas:
         gas.prototypes_ = W
         gas.n_features_in_ = W.shape[1]
         return gas
+
+    def fit_predict(self, X: np.ndarray, y: None = None, **fit_params: Any) -> np.ndarray:
+        """Train on ``X`` (as :meth:`fit`, with its keyword arguments) and return the index of
+        the winning prototype for every row of ``X``."""
+        return self.fit(X, y, **fit_params).predict(X)
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         """Index of the winning (nearest) prototype for every row of ``X``."""
@@ -726,7 +751,3 @@ def _segments(steps: int, checkpoints: int) -> list[tuple[int, int, bool]]:
         marks = {int(b) for b in np.round(np.linspace(0, steps, checkpoints + 1)[1:])}
         bounds = np.union1d(bounds, sorted(marks))
     return [(int(a), int(b), int(b) in marks) for a, b in itertools.pairwise(bounds)]
-
-
-def _is_int(value: object) -> bool:
-    return isinstance(value, int | np.integer) and not isinstance(value, bool)

@@ -17,15 +17,18 @@ Protocol, and why.  The theory describes the stationary state of the gas with an
 neighbourhood: the local learning rate acts through the neighbourhood (eq. 4.4).  As λ → 0
 only the winner moves; a rate that is constant over a neuron's cell cannot shift its fixed
 point (the cell's centroid), so a map under the smoothed rule slowly relaxes towards the
-uncontrolled exponent.  With λ_f = 0.01, α' for m = 2 in 1-D (N = 30, 3 seeds) is 0.99 after
-117 210 steps but 0.81 after 390 700; at λ_f = 1 the result no longer depends on the number
-of steps, and what remains is a finite-size bias that vanishes as N grows (1-D, m = 2: ≈ 1.07
-at N = 30, ≈ 1.01 at N = 100; m = 0: 0.35 and 0.33).  The literal rule weights each sample by
+uncontrolled exponent.  With λ_f = 0.01, α' of the smoothed rule for m = 2 in 1-D (N = 30,
+3 seeds) is 0.99 after 117 210 steps, 0.81 after 390 700 and 0.68 after 900 000 (the default
+config's case); at λ_f = 1 the result no longer depends on the number of steps, and what
+remains is a finite-size bias that vanishes as N grows (1-D, m = 2: ≈ 1.07 at N = 30, ≈ 1.01
+at N = 100; m = 0: 0.35 and 0.33).  The literal rule weights each sample by
 its own 1/‖v − w_s‖^(d·m), which does move a winner's fixed point, but for d·m = 2 in 1-D and
 2-D that weight has no finite mean over a cell, so the cap ε_max shapes the result.  Every
 case is therefore measured under both rules (``control``) and at both ends of the schedule
 (``lambda_final``); :func:`theory_claimed` names the rows on which the theory is claimed to
-hold.  Without ``steps`` a case trains ``STEPS_PER_UNIT`` steps per unit.
+hold.  Without ``steps`` a case trains ``STEPS_PER_UNIT`` steps per unit.  (The robot's nets
+take their λ_f from the config, not from here: the paper's literal nets 0.01, the smoothed
+nets 1.)
 """
 
 from __future__ import annotations
@@ -176,7 +179,8 @@ def measure_magnification(
         X = sample_ramp(rng, _N_SAMPLES, dim, kappa)
         X_eval = sample_ramp(rng, _N_SAMPLES, dim, kappa)
         gas = NeuralGas(n_units=n_units, steps=steps, control=control, m=m,
-                        lambda_final=lambda_final, random_state=rng, **gas_params).fit(X, X_eval)
+                        lambda_final=lambda_final, random_state=rng, **gas_params)
+        gas.fit(X, X_eval=X_eval)
         alpha, n_fit = fit_exponent(gas.prototypes_, kappa)
         alphas.append(alpha)
         fitted.append(n_fit)

@@ -147,32 +147,67 @@ def test_predict_before_fit_raises():
 
 
 @pytest.mark.parametrize(
-    ("params", "word"),
+    ("params", "message"),
     [
-        ({"control": "smoothed", "m": 1.0, "d_eff": 0.0}, "d_eff"),
-        ({"control": "literal", "m": 1.0, "d_eff": -2.0}, "d_eff"),
-        ({"control": "smoothed", "m": 1.0, "d_eff": None}, "d_eff"),
-        ({"control": "literal", "m": -1.0, "d_eff": 1.0}, "m"),
-        ({"control": "smoothed", "m": -3.0, "d_eff": 1.0}, "m"),
-        ({"m": float("nan")}, "m"),
-        ({"m": 0.5, "d_eff": 1.0}, "control='none' m must be 0"),
-        ({"control": "maybe"}, "control must be one of"),
-        ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": 0.0}, "eps0"),
-        ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": -1.0}, "eps0"),
-        ({"eps_initial": 0.0}, "eps_initial"),
-        ({"eps_final": 1.5}, "eps_final"),
-        ({"eps_max": -0.1}, "eps_max"),
-        ({"lambda_initial": 0.0}, "lambda_initial"),
-        ({"lambda_final": -1.0}, "lambda_final"),
-        ({"steps": 0}, "steps"),
-        ({"n_units": 0}, "n_units"),
-        ({"entropy_checkpoints": -1}, "entropy_checkpoints"),
+        # The constraints table: the parameter, what it must be, and the value it got.
+        ({"control": "smoothed", "m": 1.0, "d_eff": 0.0}, r"^d_eff must be .*> 0.*, got 0\.0$"),
+        ({"control": "literal", "m": 1.0, "d_eff": -2.0}, r"^d_eff must be .*, got -2\.0$"),
+        ({"control": "literal", "m": -1.0, "d_eff": 1.0}, r"^m must be .*> -1.*, got -1\.0$"),
+        ({"control": "smoothed", "m": -3.0, "d_eff": 1.0}, r"^m must be .*, got -3\.0$"),
+        ({"m": float("nan")}, r"^m must be a finite number .*, got nan$"),
+        ({"control": "maybe"}, r"^control must be one of none, literal, smoothed, got 'maybe'$"),
+        ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": 0.0},
+         r"^eps0 must be .*, got 0\.0$"),
+        ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": -1.0},
+         r"^eps0 must be .*, got -1\.0$"),
+        ({"eps_initial": 0.0}, r"^eps_initial must be .*\(0, 1\].*, got 0\.0$"),
+        ({"eps_final": 1.5}, r"^eps_final must be .*\(0, 1\].*, got 1\.5$"),
+        ({"eps_max": -0.1}, r"^eps_max must be .*\(0, 1\].*, got -0\.1$"),
+        ({"smoothing": 2.0}, r"^smoothing must be .*\(0, 1\].*, got 2\.0$"),
+        ({"lambda_initial": 0.0}, r"^lambda_initial must be .*> 0.*, got 0\.0$"),
+        ({"lambda_final": -1.0}, r"^lambda_final must be .*> 0.*, got -1\.0$"),
+        ({"steps": 0}, r"^steps must be an integer >= 1, got 0$"),
+        ({"steps": 2.5}, r"^steps must be an integer >= 1, got 2\.5$"),
+        ({"n_units": 0}, r"^n_units must be an integer >= 1, got 0$"),
+        ({"n_units": True}, r"^n_units must be an integer >= 1, got True$"),
+        ({"entropy_checkpoints": -1}, r"^entropy_checkpoints must be an integer >= 0, got -1$"),
+        ({"random_state": -1}, r"^random_state must be .*, got -1$"),
+        # What one parameter may be depends on another.
+        ({"control": "smoothed", "m": 1.0, "d_eff": None},
+         r"^d_eff must be .* with control='smoothed' .*, got None$"),
+        ({"m": 0.5, "d_eff": 1.0}, r"^m = 0\.5 needs a control rule .*control='none' m must be 0$"),
     ],
 )
-def test_invalid_parameters_raise(params, word):
+def test_invalid_parameters_raise(params, message):
     X = np.random.default_rng(0).random((50, 2))
-    with pytest.raises(ValueError, match=word):
+    with pytest.raises(ValueError, match=message):
         NeuralGas(**{"n_units": 5, "steps": 10, **params}).fit(X)
+
+
+def test_every_parameter_has_a_constraint_and_is_keyword_only_after_n_units():
+    names = list(NeuralGas().get_params())
+    assert names == list(NeuralGas._PARAMETER_CONSTRAINTS)
+    with pytest.raises(TypeError):
+        NeuralGas(30, 1000)
+
+
+def test_get_and_set_params_as_scikit_learn():
+    gas = NeuralGas(n_units=7, steps=500, control="smoothed", m=0.5, d_eff=2.0)
+    params = gas.get_params()
+    assert params["n_units"] == 7 and params["control"] == "smoothed" and params["d_eff"] == 2.0
+    assert NeuralGas(**params).get_params() == params  # what sklearn.base.clone relies on
+    assert gas.set_params(steps=900, m=1.0) is gas
+    assert gas.steps == 900 and gas.m == 1.0
+    with pytest.raises(ValueError, match="invalid parameter 'stepz'"):
+        gas.set_params(stepz=3)
+
+
+def test_fit_predict_is_fit_then_predict_and_y_is_ignored(robot):
+    params = {"n_units": 6, "steps": 1500, "random_state": 4}
+    labels = NeuralGas(**params).fit_predict(robot[:800], X_eval=robot[:100])
+    gas = NeuralGas(**params).fit(robot[:800], np.zeros(800), X_eval=robot[:100])
+    np.testing.assert_array_equal(labels, gas.predict(robot[:800]))
+    assert gas.winner_counts_.sum() == 100  # X_eval is a keyword, not the y slot
 
 
 def test_d_eff_is_not_needed_without_control():
