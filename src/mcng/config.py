@@ -29,6 +29,9 @@ GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final", "e
 # Shared settings that mean something for one control rule only: only that rule's nets
 # inherit them, so an edit of one reruns only those nets.
 RULE_SETTINGS = {"literal": ("eps0",)}
+# The gas settings the theory check does not take from the gas section: every job has its
+# own end of the schedule, and the cases trace no entropy.
+THEORY_CHECK_OWN = ("lambda_final", "entropy_checkpoints")
 
 
 class ConfigError(ValueError):
@@ -268,6 +271,15 @@ def net_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
     keys = GAS_SETTINGS + RULE_SETTINGS.get(nets[net]["control"], ())
     shared = {key: config["gas"][key] for key in keys if key in config["gas"]}
     return merge(shared, nets[net])
+
+
+def theory_check_gas_settings(config: Mapping[str, Any], control: str) -> dict[str, Any]:
+    """The ``gas`` settings a theory-check job under ``control`` trains with: the robot nets'
+    schedule but its end, and that rule's own settings (so that an edit of ``eps0`` reruns
+    only the literal rule's cases)."""
+    keys = [key for key in GAS_SETTINGS if key not in THEORY_CHECK_OWN]
+    keys += RULE_SETTINGS.get(control, ())
+    return {key: config["gas"][key] for key in keys if key in config["gas"]}
 
 
 def plain_counterparts(config: Mapping[str, Any]) -> dict[str, str | None]:

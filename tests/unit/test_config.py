@@ -12,6 +12,7 @@ from mcng.config import (
     merge,
     net_settings,
     plain_counterparts,
+    theory_check_gas_settings,
     validate_config,
 )
 
@@ -85,6 +86,14 @@ def test_a_rule_setting_reaches_only_that_rules_nets(config):
         assert "eps0" not in net_settings(config, net)
     assert net_settings(config, "mcng2_smoothed")["lambda_final"] == 1.0
     assert net_settings(config, "mcng2")["lambda_final"] == config["gas"]["lambda_final"]
+
+
+def test_the_theory_check_takes_the_schedule_but_its_end_and_its_rules_settings(config):
+    gas = config["gas"]
+    schedule = {key: gas[key] for key in ("lambda_initial", "eps_initial", "eps_final",
+                                          "eps_max")}
+    assert theory_check_gas_settings(config, "smoothed") == schedule
+    assert theory_check_gas_settings(config, "literal") == {**schedule, "eps0": gas["eps0"]}
 
 
 def test_build_gas_takes_m_and_d_eff_from_the_dimension(config):

@@ -9,7 +9,8 @@ from snakemake.exceptions import WorkflowError
 
 from mcng.claims import load_claims, load_figure3
 from mcng.config import (ConfigError, base_net, net_settings, online_learning_settings,
-                         plain_counterparts, sweep_nets, validate_config)
+                         plain_counterparts, sweep_nets, theory_check_gas_settings,
+                         validate_config)
 from mcng.nets import needs_dimension
 from mcng.sources import file_sources
 from mcng.stale_locks import claim_run

@@ -9,13 +9,8 @@ rule magnification_cases:
     params:
         cases=config["magnification"]["cases"],
         replicates=config["magnification"]["replicates"],
-        # The robot nets' schedule (the gas: section), ending at this job's lambda_final;
-        # eps0 only for the literal rule, so that editing it reruns only the literal cases.
-        gas=lambda wildcards: {
-            key: config["gas"][key]
-            for key in ("lambda_initial", "eps_initial", "eps_final", "eps_max")
-            + (("eps0",) if wildcards.control == "literal" else ())
-        },
+        # The robot nets' schedule (the gas: section), ending at this job's lambda_final.
+        gas=lambda wildcards: theory_check_gas_settings(config, wildcards.control),
     log:
         "logs/magnification_cases/{control}_lambda{lambda_final}.log",
     benchmark:
