@@ -4,7 +4,7 @@ A workspace is a copy of the tracked files (plus any new, unignored ones), so te
 the developer's own data/ or reports/.  The library is imported from the copy's src/ (via
 PYTHONPATH) so that what runs is the code under test.
 
-Shared by the workflow tests (tests/workflow/conftest.py) and the SLURM test
+Shared by the workflow tests (tests/workflow/, through tests/snakemake_runs.py) and the SLURM test
 (tests/slurm/run_slurm_test.sh), which is bash and uses the command line:
 
     python tests/workspace.py make DEST              # create the workspace DEST

@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 import yaml
 from bad_configs import BAD_EDITS, BAD_IDS
-from conftest import make_workspace, snakemake, snakemake_popen
+from snakemake_runs import snakemake, snakemake_popen
+from workspace import make_workspace
 
 from mcng.checks import result_checks, table_problems
 from mcng.config import load_config

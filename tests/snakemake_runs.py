@@ -1,0 +1,34 @@
+"""Running Snakemake on the small config in a workspace (tests/workspace.py), for the tests.
+
+A plain module, so that the workflow tests import these helpers by name rather than from a
+``conftest.py`` (which pytest loads by itself, and which is not meant to be imported).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from workspace import SMALL, workflow_env
+
+
+def snakemake(workspace: Path, *args: str, check: bool = True,
+              timeout: float = 600) -> subprocess.CompletedProcess[str]:
+    """Run Snakemake in ``workspace`` with the small config and return the finished process."""
+    command = [sys.executable, "-m", "snakemake", *SMALL, *args]
+    result = subprocess.run(command, cwd=workspace, env=workflow_env(workspace),
+                            capture_output=True, text=True, timeout=timeout)
+    if check and result.returncode != 0:
+        raise AssertionError(f"{' '.join(command)} failed ({result.returncode}):\n"
+                             f"{result.stdout[-4000:]}\n{result.stderr[-8000:]}")
+    return result
+
+
+def snakemake_popen(workspace: Path, *args: str,
+                    new_session: bool = False) -> subprocess.Popen[str]:
+    """Start Snakemake in ``workspace``; ``new_session`` lets a test signal it and its jobs."""
+    command = [sys.executable, "-m", "snakemake", *SMALL, *args]
+    return subprocess.Popen(command, cwd=workspace, env=workflow_env(workspace),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=new_session)
