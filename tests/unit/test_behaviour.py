@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
@@ -351,11 +350,9 @@ def test_figures_draw_one_column_per_net():
     assert [ax.get_title() for ax in figure.axes[:3]] == ["NG", "mcNG1", "mcNG2"]
     # 8 body circles per start in each arena panel.
     assert sum(len(c.get_paths()) for c in figure.axes[0].collections) == 16
-    plt.close(figure)
     table = behaviour_table(paper_like_metrics(n_seeds=3, per_seed=4))
     stats_figure = figure_behaviour_stats(table)
     assert len(stats_figure.axes) == 2
-    plt.close(stats_figure)
 
 
 def test_five_nets_wrap_onto_a_second_row_of_three():
@@ -366,7 +363,6 @@ def test_five_nets_wrap_onto_a_second_row_of_three():
     assert titled == ["NG", "mcNG1", "mcNG2", "mcNG1 smoothed", "mcNG2 smoothed"]
     assert len(figure.axes) == 12  # 2 rows of 3 nets, arena and evaluation each
     assert sum(not ax.axison for ax in figure.axes) == 2  # the empty sixth place
-    plt.close(figure)
 
 
 def test_animation_writes_a_small_gif_with_a_frame_per_step(tmp_path):

@@ -151,8 +151,6 @@ def test_noise_and_lighting_come_from_the_generator():
 
 
 def test_pipeline_and_scenario_figures_draw():
-    import matplotlib.pyplot as plt
-
     from mcng.figures.world import figure_camera_pipeline, figure_scenario
 
     sc = arena(Obstacle("C", "cylinder", (0.6, 0.4), 0.1, radius=0.05))
@@ -160,10 +158,8 @@ def test_pipeline_and_scenario_figures_draw():
     assert len(figure.axes) == 4
     outlined = [p for p in figure.axes[2].patches if not p.get_fill()]
     assert len(outlined) == 8  # one rectangle per receptive field (none wraps by default)
-    plt.close(figure)
     figure = figure_scenario(sc)
     assert len(figure.axes[0].patches) == 1 + len(sc.obstacles)  # floor + obstacles
-    plt.close(figure)
 
 
 @pytest.mark.parametrize("heading", [0.0, 2.0])

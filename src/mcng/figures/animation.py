@@ -13,14 +13,16 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from mcng.figures.behaviour import draw_arena, side_colour
 from mcng.figures.octagon import draw_octagon
 from mcng.io import save_animation
+from mcng.scenario import Scenario
 from mcng.trials import sensory_columns
 
 # A long trial is shown every k-th step so that it takes at most this many frames (the GIF
@@ -49,7 +51,7 @@ def _set_grey(patches: Sequence[Any], values: np.ndarray) -> None:
 def animate_trials(
     path: str | Path,
     trials_by_side: Mapping[str, pd.DataFrame],
-    scenario: Any,
+    scenario: Scenario | None,
     prototypes: np.ndarray,
     free_space: np.ndarray,
     field_azimuths_deg: Sequence[float],
@@ -66,7 +68,10 @@ def animate_trials(
     :func:`mcng.trials.run_trial`; ``prototypes[assembly]`` and ``free_space[assembly]`` give
     the winning assembly's prototype and whether it codes free space.
     """
-    figure = plt.figure(figsize=(7.2, 3.6))
+    figure = Figure(figsize=(7.2, 3.6), dpi=dpi, layout="constrained")
+    # Every frame is saved through this canvas and its cached renderer (a bare Figure would
+    # make a new canvas, and renderer, for each one).
+    FigureCanvasAgg(figure)
     grid = figure.add_gridspec(2, 3, height_ratios=[1.3, 1.0], width_ratios=[1.6, 1.0, 1.0])
     arena = figure.add_subplot(grid[:, 0])
     seen_ax, proto_ax = figure.add_subplot(grid[0, 1]), figure.add_subplot(grid[0, 2])
@@ -108,8 +113,14 @@ def animate_trials(
         label.set_text(f"{title}: {side} start, step {int(row['step'])}"
                        + (" — collision" if bool(row["collision"]) else ""))
 
+    # Laid out once, for the first frame, then without a layout engine: with any engine (also
+    # the placeholder that set_layout_engine("none") leaves) savefig draws every frame twice,
+    # and a constrained one lays it out again each time (29 frames: 30 draws this way, 59
+    # with "none", 59 and 29 layouts with the constrained engine left on).
+    draw(0)
+    figure.draw_without_rendering()
+    figure.set_layout_engine(None)
     save_animation(path, figure, draw, len(frames), fps, dpi)
-    plt.close(figure)
     return len(frames)
 
 

@@ -11,9 +11,7 @@ Wilson 95 % intervals.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.axes import Axes
@@ -22,6 +20,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from mcng.net_names import net_label, ordered_nets
+from mcng.scenario import Scenario
 
 SIDE_COLOURS = {"left": "tab:blue", "right": "tab:orange"}
 COLLISION_COLOUR = "crimson"
@@ -35,7 +34,7 @@ def side_colour(side: str) -> str:
 
 def figure_trials(
     trials_by_net: Mapping[str, Mapping[str, pd.DataFrame]],
-    scenario: Any,
+    scenario: Scenario | None,
     body_diameter: float,
 ) -> Figure:
     """The paper's Figure 3: per net, the trials from above and their evaluation signals.
@@ -47,9 +46,9 @@ def figure_trials(
     # At most three nets side by side (the paper's Figure 3); more wrap onto further rows.
     n_cols = min(len(nets), MAX_TRIAL_COLUMNS)
     n_rows = -(-len(nets) // n_cols)
-    figure, axes = plt.subplots(2 * n_rows, n_cols, figsize=(4.2 * n_cols, 6.0 * n_rows),
-                                squeeze=False,
-                                gridspec_kw={"height_ratios": [2.0, 1.0] * n_rows})
+    figure = Figure(figsize=(4.2 * n_cols, 6.0 * n_rows), layout="constrained")
+    axes = figure.subplots(2 * n_rows, n_cols, squeeze=False,
+                           height_ratios=[2.0, 1.0] * n_rows)
     for index, net in enumerate(nets):
         row, column = divmod(index, n_cols)
         top, bottom = axes[2 * row, column], axes[2 * row + 1, column]
@@ -66,11 +65,10 @@ def figure_trials(
         row, column = divmod(index, n_cols)
         axes[2 * row, column].axis("off")
         axes[2 * row + 1, column].axis("off")
-    figure.tight_layout()
     return figure
 
 
-def draw_arena(ax: Axes, scenario: Any) -> None:
+def draw_arena(ax: Axes, scenario: Scenario | None) -> None:
     """The arena from above filling ``ax``, without ticks (nothing with ``scenario`` None)."""
     if scenario is not None:
         # Imported here: the arena drawing lives with the scenario code.
@@ -112,7 +110,8 @@ def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
     :func:`mcng.behaviour.behaviour_table`)."""
     nets = ordered_nets(table["net"])
     sides = list(dict.fromkeys(table["side"]))
-    figure, axes = plt.subplots(1, 2, figsize=(8.5, 3.4), sharey=True)
+    figure = Figure(figsize=(8.5, 3.4), layout="constrained")
+    axes = figure.subplots(1, 2, sharey=True)
     offsets = np.linspace(-0.15, 0.15, len(sides)) if len(sides) > 1 else np.zeros(1)
     for ax, prefix, title in zip(axes, ("collision", "goal"), ("collision rate", "goal rate"),
                                  strict=True):
@@ -131,5 +130,4 @@ def figure_behaviour_stats(table: pd.DataFrame) -> Figure:
         ax.set_title(f"{title} (95 % interval)")
     axes[0].set_ylabel("fraction of trials")
     axes[0].legend(loc="best", fontsize="small")
-    figure.tight_layout()
     return figure

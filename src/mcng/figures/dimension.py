@@ -7,7 +7,6 @@ local slopes, which should be flat at the estimate inside that range.
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
@@ -24,9 +23,8 @@ def figure_correlation_sum(result: CorrelationDimension, title: str | None = Non
     The scaling region is shaded in both, the fitted line drawn over it in the upper panel and
     the estimate drawn as a horizontal line in the lower one.
     """
-    figure, (upper, lower) = plt.subplots(
-        2, 1, sharex=True, figsize=(6.0, 6.0), height_ratios=(3, 2), layout="constrained"
-    )
+    figure = Figure(figsize=(6.0, 6.0), layout="constrained")
+    upper, lower = figure.subplots(2, 1, sharex=True, height_ratios=(3, 2))
     _draw_correlation_sum(upper, result)
     _draw_local_slopes(lower, result)
     upper.set_title(title if title is not None else "Correlation sum")

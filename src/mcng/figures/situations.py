@@ -6,7 +6,6 @@ from __future__ import annotations
 import itertools
 from collections.abc import Mapping
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -20,8 +19,8 @@ def figure_sensory_statistics(clearances: np.ndarray, unit_clearances: Mapping[s
     """Left: the share of frames per clearance bin (bars) and the share of each net's units
     whose frames have their median clearance in that bin (lines); right: the share of frames
     per kind of situation, mean over seeds."""
-    figure, (left, right) = plt.subplots(1, 2, figsize=(10.0, 3.8),
-                                         gridspec_kw={"width_ratios": [2.2, 1]})
+    figure = Figure(figsize=(10.0, 3.8), layout="constrained")
+    left, right = figure.subplots(1, 2, width_ratios=[2.2, 1])
     bins = np.r_[edges, max(edges[-1] * 1.5, float(np.nanmax(clearances, initial=0)))]
     centres = np.arange(len(bins) - 1)
     data_share = np.histogram(np.clip(clearances, bins[0], bins[-1]), bins)[0] / clearances.size
@@ -47,5 +46,4 @@ def figure_sensory_statistics(clearances: np.ndarray, unit_clearances: Mapping[s
     right.set_xlim(0, 1)
     for y, value in enumerate(means):
         right.text(value + 0.02, y, f"{value:.2f}", va="center", fontsize=8)
-    figure.tight_layout()
     return figure

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.ticker import ScalarFormatter
 
 from mcng.net_names import net_label
 
@@ -13,7 +13,8 @@ from mcng.net_names import net_label
 def figure_sweep(table: pd.DataFrame) -> Figure:
     """Two panels over N: winner entropy relative to ln N (mean ± sd over seeds), and the
     collision rate with its Wilson 95 % interval, one line per net."""
-    figure, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    figure = Figure(figsize=(9.0, 3.6), layout="constrained")
+    left, right = figure.subplots(1, 2)
     for index, (net, rows) in enumerate(table.groupby("net", sort=False)):
         rows = rows.sort_values("n_units")
         shift = (index - 1) * 0.015  # keep the error bars of the nets apart on a log axis
@@ -28,12 +29,11 @@ def figure_sweep(table: pd.DataFrame) -> Figure:
         ax.set_xscale("log")
         ax.minorticks_off()  # the log axis's minor labels (4×10¹ …) would crowd the sizes
         ax.set_xticks(sorted(table["n_units"].unique()))
-        ax.get_xaxis().set_major_formatter(plt.ScalarFormatter())
+        ax.get_xaxis().set_major_formatter(ScalarFormatter())
         ax.set_xlabel("number of neurons N")
         ax.grid(alpha=0.3)
     left.set_ylabel("winner entropy H / ln N")
     right.set_ylabel("collision rate (Wilson 95 %)")
     right.set_ylim(-0.02, 1.02)
     right.legend(fontsize=8)
-    figure.tight_layout()
     return figure

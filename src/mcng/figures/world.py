@@ -13,7 +13,6 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import LinearSegmentedColormap
@@ -67,13 +66,14 @@ def draw_scenario(ax: Axes, scenario: Scenario, starts: bool = True, goals: bool
 def figure_scenario(scenario: Scenario | str | None = None) -> Figure:
     """The arena from above with obstacle names and heights, start poses and goal lines."""
     scenario = resolve_scenario(scenario)
-    figure, ax = plt.subplots(figsize=(6.0, 6.0 * scenario.height / scenario.width + 0.6))
+    figure = Figure(figsize=(6.0, 6.0 * scenario.height / scenario.width + 0.6),
+                    layout="constrained")
+    ax = figure.subplots()
     draw_scenario(ax, scenario, labels=True)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"scenario '{scenario.name}': starts (arrows) and goal lines (dashed)",
                  fontsize=9)
-    figure.tight_layout()
     return figure
 
 
@@ -88,7 +88,7 @@ def figure_camera_pipeline(
     cam = OmniCamera(scenario, camera)
     values, images = cam.observe(np.asarray(pose, dtype=float), np.random.default_rng(seed),
                                  return_images=True)
-    figure = plt.figure(figsize=(10.0, 5.6))
+    figure = Figure(figsize=(10.0, 5.6), layout="constrained")
     grid = figure.add_gridspec(3, 3, width_ratios=[1.0, 2.4, 1.0])
     _show_omni(figure.add_subplot(grid[:, 0]), images["omni"])
     _show_panorama(figure.add_subplot(grid[0, 1]), images["panorama"], cam)
@@ -97,7 +97,6 @@ def figure_camera_pipeline(
     x, y, heading = pose
     figure.suptitle(f"camera at x = {x:.2f} m, y = {y:.2f} m, heading "
                     f"{math.degrees(heading):.0f}°", fontsize=10)
-    figure.tight_layout()
     return figure
 
 
