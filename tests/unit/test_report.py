@@ -1,10 +1,33 @@
-"""Pieces of the report page."""
+"""The report: the section list, and the page rendered from it."""
+
+import importlib
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 
-from mcng.report import Claim, claims_from_table, claims_html, csv_table_html, table1_html
-from mcng.verdicts import verdict_frame
+from mcng.config import load_config
+from mcng.report import TEMPLATE_DIR, VIEWS, ReportInputs, caption_text, render_report
+from mcng.report_sections import (
+    SECTIONS,
+    Figure,
+    Section,
+    Table,
+    Text,
+    View,
+    page_values,
+    report_inputs,
+    table_figures,
+)
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, verdict_frame
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def config():
+    return load_config([REPO / "config/config.yaml"])
 
 
 def entropy_frame(above):
@@ -17,29 +40,91 @@ def entropy_frame(above):
         "compared_with": "ng", "seeds_controlled_above": above}])
 
 
-def test_csv_table_keeps_the_file_strings(tmp_path):
-    path = tmp_path / "t.csv"
-    path.write_text("a,b\n0.333333,x<y\n,2\n")
-    page = csv_table_html(path)
-    assert 'data-source="t.csv"' in page
-    assert "<td>0.333333</td>" in page and "x&lt;y" in page and "<td></td>" in page
+def page(config, tmp_path, *items, tables=None):
+    """The page of one section holding ``items``, with ``tables`` written as its CSV files."""
+    for name, frame in (tables or {}).items():
+        path = tmp_path / Table(name).path
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(frame, str):
+            path.write_text(frame)
+        else:
+            frame.to_csv(path, index=False)
+    inputs = ReportInputs(config=config, root=tmp_path)
+    return render_report(inputs, sections=[Section("A section", tuple(items))])
 
 
-def test_table1_puts_ours_beside_the_papers():
-    page = table1_html(entropy_frame(5))
-    assert "3.2000 ± 0.0100" in page and "3.1550" in page and "3.3733" in page
-    assert "5 / 5" in page
+def test_a_table_keeps_the_file_strings(config, tmp_path):
+    html = page(config, tmp_path, Table("t"), tables={"t": "a,b\n0.333333,x<y\n,2\n"})
+    assert '<table data-source="t.csv"><caption>reports/tables/t.csv</caption>' in html
+    assert "<td>0.333333</td>" in html and 'class="text">x&lt;y</td>' in html
+    assert "<td></td>" in html and "<h2>A section</h2>" in html
 
 
-def test_the_summary_renders_the_stages_verdicts_without_deciding():
+def test_table1_puts_ours_beside_the_papers(config, tmp_path):
+    html = page(config, tmp_path, View("table1", ("entropy",)),
+                tables={"entropy": entropy_frame(5)})
+    assert "<td>3.2000 ± 0.0100</td><td>3.1550</td>" in html and "3.3733" in html
+    assert "<td>5 / 5</td>" in html
+
+
+def test_the_summary_renders_the_stages_verdicts_without_deciding(config, tmp_path):
     claims = verdict_frame("behaviour", [
         {"id": "a", "claim": "NG passes from the left", "status": "implied",
-         "verdict": "not supported", "unit": "seed", "unit_count": 10, "observed": "0.9",
+         "verdict": NOT_SUPPORTED, "unit": "seed", "unit_count": 10, "observed": "0.9",
          "test": "sign-flip"},
-        {"id": "b", "claim": "", "verdict": "supported", "unit": "replicate", "unit_count": 3}])
-    rows = claims_from_table(claims)
-    assert [r.verdict for r in rows] == ["not supported", "supported"]
-    assert rows[0].claim == "NG passes from the left [implied]" and rows[1].claim == "b"
-    assert rows[0].evidence == "0.9; 10 seeds; sign-flip"
-    page = claims_html([*rows, Claim("c", "not supported", "n")])
-    assert 'class="verdict not-supported"' in page
+        {"id": "b", "claim": "", "verdict": SUPPORTED, "unit": "replicate", "unit_count": 3},
+        {"id": "c", "claim": "x", "verdict": "a word no stage writes", "unit": "seed",
+         "unit_count": 2}])
+    html = page(config, tmp_path, View("claims_summary", ("claims",)),
+                tables={"claims": claims})
+    assert "NG passes from the left [implied]" in html and "0.9; 10 seeds; sign-flip" in html
+    assert '<span class="verdict not-supported">not supported</span>' in html
+    assert '<span class="verdict supported">supported</span>' in html
+    # Shown as written, in the neutral colour: the page judges nothing.
+    assert '<span class="verdict undecided">a word no stage writes</span>' in html
+
+
+def test_a_paragraph_and_a_caption_are_formatted_from_the_config(config, tmp_path):
+    changed = {**config, "seeds": [7, 8, 9],
+               "nets": {name: {**net, "n_units": 20} for name, net in config["nets"].items()},
+               "camera": {**config["camera"],
+                          "receptive_fields": config["camera"]["receptive_fields"][:6]}}
+    values = page_values(changed)
+    captions = {item.file: caption_text(item.caption, values)
+                for section in SECTIONS for item in section.items if isinstance(item, Figure)}
+    assert "the 20 prototypes of each net (seed 7)" in captions["prototypes.png"]
+    assert "the 6 receptive fields" in captions["camera_pipeline.png"]
+    html = page(changed, tmp_path, Text("<p>{{ n_seeds }} seeds, the first {{ seed }}</p>"))
+    assert "<p>3 seeds, the first 7</p>" in html
+
+
+def test_no_text_of_the_section_list_states_a_number_the_config_sets():
+    texts = [getattr(item, attr) for section in SECTIONS for item in section.items
+             for attr in ("caption", "html") if hasattr(item, attr)]
+    for phrase in ("30 prototypes", "8 receptive fields", "seed 0", "10 seeds"):
+        assert not any(phrase in text for text in texts), phrase
+
+
+def test_the_rule_inputs_are_every_file_the_page_embeds(config):
+    files = report_inputs(config)
+    assert "reports/tables/claims.csv" in files["tables"]
+    assert "reports/figures/seed0/correlation_sum.png" in files["figures"]
+    assert "reports/figures/behaviour_stats.png" in files["figures"]
+    assert files["animations"] == [f"reports/figures/trial_{net}.gif" for net in config["nets"]]
+    assert "reports/tables/sweep.csv" not in files["tables"]  # only with a sweep
+    sweep = report_inputs({**config, "sweep": {"n_units": [10, 30]}})
+    assert "reports/tables/sweep.csv" in sweep["tables"]
+    assert "reports/figures/sweep.png" in sweep["figures"]
+
+
+def test_every_view_has_a_template_and_every_drawn_figure_a_function():
+    views = {item.name for section in SECTIONS for item in section.items
+             if isinstance(item, View)}
+    assert views == set(VIEWS)
+    assert all((TEMPLATE_DIR / "views" / f"{name}.html.j2").is_file() for name in views)
+    drawn = table_figures()
+    assert set(drawn) == {"magnification", "behaviour_stats", "sweep"}
+    for figure in drawn.values():
+        module, _, function = figure.draw.partition(":")
+        assert module.startswith("mcng.figures.")
+        assert callable(getattr(importlib.import_module(module), function))

@@ -184,6 +184,10 @@ def edit_overlay(workspace: Path, edit: dict) -> str:
 PER_NET_STAGES = ["train_gas", "train_sensorimotor"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
                 "sensory_statistics", "animations", "claims", "report", "all"]
+# The section list's figures drawn from a table (the table_figure rule), one job each.
+BEHAVIOUR_FIGURE = ("table_figure", "figure=behaviour_stats")
+MAGNIFICATION_FIGURE = ("table_figure", "figure=magnification")
+TABLE_JOBS = [(r, "") for r in TABLE_STAGES] + [BEHAVIOUR_FIGURE]
 SEEDS = (0, 1)
 LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
@@ -204,39 +208,40 @@ RERUNS = {
     "mcNG2's steps": (
         {"nets": {"mcng2": {"steps": 30000}}},
         [j for r in PER_NET_STAGES for j in jobs(r, ["mcng2"])] + jobs("trials")
-        + [(r, "") for r in TABLE_STAGES]),
+        + TABLE_JOBS),
     "the dimension's radii": (
         {"dimension": {"n_radii": 30}},
         jobs("dimension") + jobs("dimension_figure", seeds=SEEDS[:1])
         + [j for r in PER_NET_STAGES for j in jobs(r, CONTROLLED_NETS)]
-        + jobs("trials") + [(r, "") for r in TABLE_STAGES]),
+        + jobs("trials") + TABLE_JOBS),
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials")
         + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
-                             "report", "all")]),
+                             "report", "all")] + [BEHAVIOUR_FIGURE]),
     "the anticipation depth (the exploration policy's learning does not read it)": (
         {"sensorimotor": {"depth": 3}},
         jobs("trials")
         + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
-                             "report", "all")]),
+                             "report", "all")] + [BEHAVIOUR_FIGURE]),
     "the magnification check": (
         {"magnification": {"replicates": 2}},
         MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
-        + [("magnification_check", ""), ("claims", ""), ("report", ""), ("all", "")]),
+        + [("magnification_check", ""), MAGNIFICATION_FIGURE, ("claims", ""), ("report", ""),
+           ("all", "")]),
     "the smoothed nets' schedule": (
         {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
         [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)] + jobs("trials")
-        + [(r, "") for r in TABLE_STAGES]),
+        + TABLE_JOBS),
     "the literal nets' schedule": (
         {"nets": {net: {"lambda_final": 0.02} for net in LITERAL_NETS}},
         [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)] + jobs("trials")
-        + [(r, "") for r in TABLE_STAGES]),
+        + TABLE_JOBS),
     "the literal rule's eps0": (
         {"gas": {"eps0": 0.5}},
         [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)] + jobs("trials")
-        + MAGNIFICATION_CASES["literal"] + [("magnification_check", "")]
-        + [(r, "") for r in TABLE_STAGES]),
+        + MAGNIFICATION_CASES["literal"] + [("magnification_check", ""), MAGNIFICATION_FIGURE]
+        + TABLE_JOBS),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
 }
 
@@ -370,12 +375,10 @@ def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
     planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
                            "config/sweep-neurons.yaml")
     new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
-    # One trials job per seed runs every net: it reruns for the new nets' trials.
+    # One trials job per seed runs every net: it reruns for the new nets' trials, and with it
+    # every stage that reads a trials file (Figure 3 and its animations too).
     expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)] + jobs("trials")
-    expected += [(r, "") for r in TABLE_STAGES
-                 if r not in ("gas_figures", "behaviour_figures", "animations")]
-    # The figures show the configured nets; they rerun only because their tables change.
-    expected += [("gas_figures", ""), ("behaviour_figures", ""), ("sweep_table", "")]
+    expected += [*TABLE_JOBS, ("sweep_table", ""), ("table_figure", "figure=sweep")]
     assert planned == sorted(expected)
 
 

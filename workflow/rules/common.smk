@@ -12,7 +12,8 @@ from mcng.config import (ConfigError, base_net, net_settings, online_learning_se
                          plain_counterparts, sweep_nets, theory_check_gas_settings,
                          validate_config)
 from mcng.nets import needs_dimension
-from mcng.sources import file_sources
+from mcng.report_sections import report_inputs, table_figures
+from mcng.sources import file_sources, module_sources
 from mcng.stale_locks import claim_run
 
 try:
@@ -70,9 +71,25 @@ def code(script):
     return sorted(os.path.relpath(source) for source in file_sources(path))
 
 
+# The figures drawn from the tables (the section list's entries with draw=), by name.
+TABLE_FIGURES = table_figures()
+# The report's templates and style sheet: an edit of one reruns the report, as code does.
+REPORT_TEMPLATES = sorted(
+    os.path.relpath(os.path.join(folder, name))
+    for folder, _, names in os.walk(os.path.join(workflow.basedir, "src/mcng/templates/report"))
+    for name in names)
+
+
 def world_params():
     """The simulator's settings, as plain values (params: trigger reruns when they change)."""
     return {key: config[key] for key in ("robot", "camera", "reward")}
+
+
+def table_figure_code(wildcards):
+    """The table_figure script's code and the figure module its entry names."""
+    drawn_by = TABLE_FIGURES[wildcards.figure].draw.partition(":")[0]
+    return sorted(set(code("table_figure"))
+                  | {os.path.relpath(path) for path in module_sources(drawn_by)})
 
 
 def net_params(wildcards):

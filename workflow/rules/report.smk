@@ -30,7 +30,6 @@ rule magnification_check:
     output:
         table="reports/tables/magnification.csv",
         verdicts=VERDICTS.format(source="magnification"),
-        figure="reports/figures/magnification.png",
     log:
         "logs/magnification_check.log",
     benchmark:
@@ -110,12 +109,10 @@ rule behaviour_table:
 rule behaviour_figures:
     input:
         trials=expand(TRIALS, seed=FIGURE_SEED, net=FIGURE_NETS),
-        table="reports/tables/behaviour.csv",
         scenario=config["scenario"],
         code=code("behaviour_figures"),
     output:
         trials="reports/figures/trials.png",
-        stats="reports/figures/behaviour_stats.png",
     params:
         nets=FIGURE_NETS,
         seed=FIGURE_SEED,
@@ -158,7 +155,6 @@ rule sweep_table:
     output:
         table="reports/tables/sweep.csv",
         verdicts=VERDICTS.format(source="sweep"),
-        figure="reports/figures/sweep.png",
     params:
         base_nets={net: base_net(config, net) for net in NETS},
     log:
@@ -184,27 +180,41 @@ rule claims:
         "../scripts/claims.py"
 
 
+rule table_figure:
+    # A figure of the section list (mcng.report_sections) drawn from the tables it names.
+    input:
+        tables=lambda wildcards: TABLE_FIGURES[wildcards.figure].table_paths,
+        code=table_figure_code,
+    output:
+        "reports/figures/{figure}.png",
+    wildcard_constraints:
+        figure="|".join(TABLE_FIGURES),
+    params:
+        draw=lambda wildcards: TABLE_FIGURES[wildcards.figure].draw,
+    log:
+        "logs/table_figure/{figure}.log",
+    benchmark:
+        "logs/benchmarks/table_figure/{figure}.tsv"
+    script:
+        "../scripts/table_figure.py"
+
+
+def report_files(wildcards):
+    """Every table, figure and animation the page embeds, from the section list."""
+    return report_inputs(config)
+
+
 rule report:
     input:
-        sweep=["reports/tables/sweep.csv", "reports/figures/sweep.png"] if SWEEP else [],
-        tables=multiext("reports/tables/", "entropy.csv", "entropy_by_seed.csv",
-                        "magnification.csv", "behaviour.csv", "behaviour_by_seed.csv",
-                        "figure3_counts.csv", "claims.csv", "sensory.csv",
-                        "clearance_histogram.csv", "representation.csv",
-                        "representation_by_seed.csv"),
+        unpack(report_files),
         dimensions=expand(DIMENSION, seed=SEEDS),
-        figures=multiext("reports/figures/", "scenario.png", "camera_pipeline.png",
-                         "prototypes.png", "entropy_traces.png", "magnification.png",
-                         "trials.png", "behaviour_stats.png", "sensory_statistics.png"),
-        correlation_sum=f"reports/figures/seed{FIGURE_SEED}/correlation_sum.png",
         scenario=config["scenario"],
-        animations=expand("reports/figures/trial_{net}.gif", net=FIGURE_NETS),
+        templates=REPORT_TEMPLATES,
         code=code("report"),
     output:
         "reports/report.html",
     params:
         config=config,
-        seed=FIGURE_SEED,
         benchmarks="logs/benchmarks",
     log:
         "logs/report.log",

@@ -1,8 +1,7 @@
-"""Stage behaviour_figures: Figure 3 for one seed, and the collision statistics."""
+"""Stage behaviour_figures: Figure 3 for one seed (the collision statistics are the section
+list's, drawn by the table_figure rule)."""
 
-import pandas as pd
-
-from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
+from mcng.figures.behaviour import figure_trials
 from mcng.intermediates import load_trials
 from mcng.io import save_figure
 from mcng.scenario import load_scenario
@@ -20,6 +19,4 @@ with stage_log(snakemake.log[0]) as log:
     scenario = load_scenario(snakemake.input.scenario)
     save_figure(snakemake.output.trials, figure_trials(trials_by_net, scenario,
                                                       snakemake.params.body_diameter))
-    save_figure(snakemake.output.stats,
-                figure_behaviour_stats(pd.read_csv(snakemake.input.table)))
     log.write(f"Figure 3 from seed {snakemake.params.seed}\n")

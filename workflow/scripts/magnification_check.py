@@ -1,9 +1,10 @@
-"""Stage magnification_check: the measured exponents of every case against the theory α(m+1)."""
+"""Stage magnification_check: the measured exponents of every case against the theory α(m+1).
+
+Its figure is the section list's (mcng.report_sections), drawn by the table_figure rule."""
 
 import pandas as pd
 
-from mcng.figures.gas import figure_magnification
-from mcng.io import save_figure, write_csv
+from mcng.io import write_csv
 from mcng.magnification import magnification_verdicts
 from mcng.stagelog import stage_log
 from mcng.verdicts import verdict_frame
@@ -13,5 +14,4 @@ with stage_log(snakemake.log[0]) as log:
     write_csv(snakemake.output.table, table)
     write_csv(snakemake.output.verdicts,
               verdict_frame("magnification", magnification_verdicts(table)))
-    save_figure(snakemake.output.figure, figure_magnification(table))
     log.write(table.to_string() + "\n")

@@ -1,4 +1,4 @@
-"""Stage report: the self-contained HTML page (see mcng.report)."""
+"""Stage report: the self-contained HTML page (see mcng.report and mcng.report_sections)."""
 
 from pathlib import Path
 
@@ -9,19 +9,13 @@ from mcng.scenario import load_scenario
 from mcng.stagelog import stage_log
 
 inputs = snakemake.input
-tables = {Path(path).stem: Path(path) for path in inputs.tables}
-figures = {Path(path).stem: Path(path) for path in inputs.figures}
-figures["correlation_sum"] = Path(inputs.correlation_sum)
-animations = {Path(path).stem.removeprefix("trial_"): Path(path) for path in inputs.animations}
-for path in map(Path, inputs.sweep):
-    (tables if path.suffix == ".csv" else figures)["sweep"] = path
 with stage_log(snakemake.log[0]) as log:
-    dimensions = [load_intermediate(path, DIMENSION) for path in inputs.dimensions]
+    # The tables, figures and animations are the section list's files (the rule's inputs
+    # come from the same list), read from the working directory.
     page = render_report(ReportInputs(
-        tables=tables, figures=figures, dimensions=dimensions,
-        seeds=list(snakemake.params.config["seeds"]), figure_seed=snakemake.params.seed,
-        config=snakemake.params.config, benchmarks=Path(snakemake.params.benchmarks),
-        animations=animations,
+        config=snakemake.params.config,
+        dimensions=[load_intermediate(path, DIMENSION) for path in inputs.dimensions],
+        benchmarks=Path(snakemake.params.benchmarks),
         repository=Path(snakemake.scriptdir).parent.parent,
         scenario_description=load_scenario(inputs.scenario).description,
     ))

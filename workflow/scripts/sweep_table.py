@@ -3,8 +3,7 @@ verdict on the paper's "too few neurons"."""
 
 import pandas as pd
 
-from mcng.figures.sweep import figure_sweep
-from mcng.io import save_figure, write_csv
+from mcng.io import write_csv
 from mcng.stagelog import stage_log
 from mcng.sweep import sweep_table, sweep_verdict
 from mcng.verdicts import verdict_frame
@@ -16,5 +15,4 @@ with stage_log(snakemake.log[0]) as log:
     verdict = verdict_frame("sweep", [sweep_verdict(table, metrics)])
     write_csv(snakemake.output.table, table)
     write_csv(snakemake.output.verdicts, verdict)
-    save_figure(snakemake.output.figure, figure_sweep(table))
     log.write(table.to_string() + "\n" + verdict["observed"].iloc[0] + "\n")
