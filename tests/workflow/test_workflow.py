@@ -183,11 +183,15 @@ def edit_overlay(workspace: Path, edit: dict) -> str:
 
 PER_NET_STAGES = ["train_gas", "train_sensorimotor"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
-                "sensory_statistics", "animations", "claims", "report", "all"]
+                "sensory_statistics", "claims", "report", "all"]
 # The section list's figures drawn from a table (the table_figure rule), one job each.
 BEHAVIOUR_FIGURE = ("table_figure", "figure=behaviour_stats")
 MAGNIFICATION_FIGURE = ("table_figure", "figure=magnification")
-TABLE_JOBS = [(r, "") for r in TABLE_STAGES] + [BEHAVIOUR_FIGURE]
+# Figure 3 as GIFs, one job per net; a trials file of the figure seed changes all of them (one
+# trials job per seed writes every net's).
+ANIMATIONS = [("animation", f"net={net}") for net in ("ng", "mcng1", "mcng2", "mcng1_smoothed",
+                                                      "mcng2_smoothed")]
+TABLE_JOBS = [(r, "") for r in TABLE_STAGES] + [BEHAVIOUR_FIGURE] + ANIMATIONS
 SEEDS = (0, 1)
 LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
@@ -217,13 +221,13 @@ RERUNS = {
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
-                             "report", "all")] + [BEHAVIOUR_FIGURE]),
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "report", "all")]
+        + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     "the anticipation depth (the exploration policy's learning does not read it)": (
         {"sensorimotor": {"depth": 3}},
         jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "animations", "claims",
-                             "report", "all")] + [BEHAVIOUR_FIGURE]),
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "report", "all")]
+        + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     "the magnification check": (
         {"magnification": {"replicates": 2}},
         MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]

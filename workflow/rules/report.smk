@@ -125,26 +125,26 @@ rule behaviour_figures:
         "../scripts/behaviour_figures.py"
 
 
-rule animations:
+# One job per net: a GIF takes longer than most stages, and the report waits for all of them.
+rule animation:
     input:
-        trials=expand(TRIALS, seed=FIGURE_SEED, net=FIGURE_NETS),
-        gases=expand(GAS, seed=FIGURE_SEED, net=FIGURE_NETS),
+        trials=expand(TRIALS, seed=FIGURE_SEED, allow_missing=True),
+        gas=expand(GAS, seed=FIGURE_SEED, allow_missing=True),
         scenario=config["scenario"],
-        code=code("animations"),
+        code=code("animation"),
     output:
-        expand("reports/figures/trial_{net}.gif", net=FIGURE_NETS),
+        "reports/figures/trial_{net}.gif",
     params:
-        nets=FIGURE_NETS,
         seed=FIGURE_SEED,
         fields=config["camera"]["receptive_fields"],
         behaviour=config["behaviour"],
         body_diameter=config["robot"]["body_diameter"],
     log:
-        "logs/animations.log",
+        "logs/animation/{net}.log",
     benchmark:
-        "logs/benchmarks/animations.tsv"
+        "logs/benchmarks/animation/{net}.tsv"
     script:
-        "../scripts/animations.py"
+        "../scripts/animation.py"
 
 
 rule sweep_table:
