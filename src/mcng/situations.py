@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from mcng.gas import winners
 from mcng.scenario import Scenario
 from mcng.seedstats import newcombe_interval
 from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
@@ -117,23 +118,21 @@ def clearance_histogram(values: np.ndarray, edges: Sequence[float]) -> pd.DataFr
                          "share": counts / max(len(values), 1)})
 
 
-def winners(prototypes: np.ndarray, data: np.ndarray) -> np.ndarray:
-    """Index of the nearest prototype (Euclidean) for every data vector."""
-    d2 = ((data[:, None, :] - prototypes[None, :, :]) ** 2).sum(axis=2)
-    return np.argmin(d2, axis=1)
-
-
 def prototype_placement(prototypes: np.ndarray, data: np.ndarray, clearances: np.ndarray,
                         near: float) -> pd.DataFrame:
     """Per prototype: frames won, their median clearance, and whether most of them are near.
 
     A prototype that wins no frame has no clearance (NaN) and codes no near view.
     """
-    prototypes = np.asarray(prototypes, dtype=np.float64)
-    data = np.asarray(data, dtype=np.float64)
-    won = winners(prototypes, data)
+    prototypes = np.ascontiguousarray(prototypes, dtype=np.float64)
+    data = np.ascontiguousarray(data, dtype=np.float64)
+    return _placement(winners(data, prototypes), prototypes.shape[0], clearances, near)
+
+
+def _placement(won: np.ndarray, n_units: int, clearances: np.ndarray,
+               near: float) -> pd.DataFrame:
     rows = []
-    for unit in range(prototypes.shape[0]):
+    for unit in range(n_units):
         mine = clearances[won == unit]
         rows.append({"unit": unit, "frames": int(mine.size),
                      "median_clearance": float(np.median(mine)) if mine.size else np.nan,
@@ -146,10 +145,10 @@ def representation_summary(prototypes: np.ndarray, data: np.ndarray, clearances:
                            near: float) -> dict[str, Any]:
     """One gas on one random walk: share of units coding near views against the data's share,
     and the quantisation error on near and on free frames."""
-    prototypes = np.asarray(prototypes, dtype=np.float64)
-    data = np.asarray(data, dtype=np.float64)
-    placement = prototype_placement(prototypes, data, clearances, near)
-    won = winners(prototypes, data)
+    prototypes = np.ascontiguousarray(prototypes, dtype=np.float64)
+    data = np.ascontiguousarray(data, dtype=np.float64)
+    won = winners(data, prototypes)
+    placement = _placement(won, prototypes.shape[0], clearances, near)
     error = np.linalg.norm(data - prototypes[won], axis=1)
     is_near = clearances < near
     return {
