@@ -128,8 +128,8 @@ rule behaviour_figures:
 # One job per net: a GIF takes longer than most stages, and the report waits for all of them.
 rule animation:
     input:
-        trials=expand(TRIALS, seed=FIGURE_SEED, allow_missing=True),
-        gas=expand(GAS, seed=FIGURE_SEED, allow_missing=True),
+        trials=lambda wildcards: TRIALS.format(seed=FIGURE_SEED, net=wildcards.net),
+        gas=lambda wildcards: GAS.format(seed=FIGURE_SEED, net=wildcards.net),
         scenario=config["scenario"],
         code=code("animation"),
     output:
