@@ -313,27 +313,16 @@ def test_same_tables_with_one_job_at_a_time(small_run, tmp_path):
     assert table_bytes(workspace) == table_bytes(small_run)
 
 
-def wait_until_a_gas_is_training(workspace: Path, process: subprocess.Popen[str]) -> None:
-    """Return once the run is in the middle of a stage: a gas is being trained."""
+def wait_until_stage_runs(workspace: Path, process: subprocess.Popen[str], stage: str,
+                          since: float) -> None:
+    """Return once ``process`` is in the middle of a job of ``stage``: one of its logs was
+    written after ``since`` (a rerun of an interrupted job writes the same log again)."""
     deadline = time.monotonic() + 300
-    while not list((workspace / "logs/train_gas").rglob("*.log")):
+    logs = workspace / "logs" / stage
+    while not any(path.stat().st_mtime >= since for path in logs.rglob("*.log")):
         assert process.poll() is None, process.stdout.read()
-        assert time.monotonic() < deadline, "no gas training started"
+        assert time.monotonic() < deadline, f"no {stage} job started"
         time.sleep(0.05)
-
-
-@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
-def test_an_interrupted_run_resumes_to_the_same_tables(small_run, tmp_path, signum):
-    workspace = make_workspace(tmp_path / "interrupted")
-    process = snakemake_popen(workspace, "-j2")
-    wait_until_a_gas_is_training(workspace, process)
-    process.send_signal(signum)
-    output, _ = process.communicate(timeout=120)
-    assert process.returncode != 0, output[-3000:]
-    assert not (workspace / "reports/report.html").exists()
-    assert not list(workspace.rglob(".*.tmp")), "a partial output was left behind"
-    snakemake(workspace, "-j2")
-    assert table_bytes(workspace) == table_bytes(small_run)
 
 
 def output_files(workspace: Path) -> dict[str, bytes]:
@@ -344,13 +333,39 @@ def output_files(workspace: Path) -> dict[str, bytes]:
             if path.is_file() and not path.name.startswith(".")}
 
 
-def test_a_run_killed_hard_is_recovered_by_a_plain_rerun(small_run, tmp_path):
-    workspace = make_workspace(tmp_path / "killed")
+def assert_only_complete_outputs(workspace: Path, finished: dict[str, bytes]) -> None:
+    assert not (workspace / "reports/report.html").exists()
+    assert not list(workspace.rglob(".*.tmp")), "a partial output was left behind"
+    left = output_files(workspace)
+    assert left and all(content == finished[name] for name, content in left.items())
+
+
+def test_runs_stopped_by_sigint_sigterm_and_sigkill_resume_to_the_same_tables(small_run,
+                                                                              tmp_path):
+    """One workspace, stopped three times in three stages, then finished by a plain rerun.
+
+    Ctrl-C while a gas trains and SIGTERM while the sensorimotor learning runs: each run stops
+    with an error and leaves at every output path a complete file or nothing.  Then a power cut
+    while the trials run: frozen (SIGSTOP), the run is alive and a second run must refuse and
+    keep its locks; killed with its jobs (SIGKILL), it leaves the locks behind; a plain rerun
+    removes them, says so, and finishes with the tables of the uninterrupted run.
+    """
+    workspace = make_workspace(tmp_path / "stopped")
+    finished = output_files(small_run)
+    for signum, stage in ((signal.SIGINT, "train_gas"), (signal.SIGTERM, "train_sensorimotor")):
+        since = time.time()
+        process = snakemake_popen(workspace, "-j2")
+        wait_until_stage_runs(workspace, process, stage, since)
+        process.send_signal(signum)
+        output, _ = process.communicate(timeout=120)
+        assert process.returncode != 0, output[-3000:]
+        assert_only_complete_outputs(workspace, finished)
+
+    since = time.time()
     process = snakemake_popen(workspace, "-j2", new_session=True)
     lock_dir = workspace / ".snakemake/locks"
     try:
-        wait_until_a_gas_is_training(workspace, process)
-        # Frozen, the run is alive and holds its locks: a second run must refuse, keep them.
+        wait_until_stage_runs(workspace, process, "trials", since)
         os.killpg(process.pid, signal.SIGSTOP)
         locks = sorted(lock_dir.iterdir())
         assert locks
@@ -364,11 +379,7 @@ def test_a_run_killed_hard_is_recovered_by_a_plain_rerun(small_run, tmp_path):
         os.killpg(process.pid, signal.SIGKILL)
         process.communicate(timeout=60)
     assert sorted(lock_dir.iterdir()) == locks, "SIGKILL leaves Snakemake's locks behind"
-    assert not (workspace / "reports/report.html").exists()
-    # No partial output in place: whatever exists at an output path is complete.
-    finished = output_files(small_run)
-    left = output_files(workspace)
-    assert left and all(content == finished[name] for name, content in left.items())
+    assert_only_complete_outputs(workspace, finished)
 
     rerun = snakemake(workspace, "-j2")
     assert "Removed Snakemake's locks, left by a run that was killed" in rerun.stderr
