@@ -15,7 +15,7 @@ import json
 import os
 import tempfile
 import zipfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
@@ -115,25 +115,26 @@ def save_figure(path: str | os.PathLike[str], figure: Any, dpi: int = 120) -> No
         figure.savefig(tmp, format=suffix, dpi=dpi, metadata=metadata, bbox_inches="tight")
 
 
-def save_animation(path: str | os.PathLike[str], figure: Any, draw: Any, n_frames: int,
-                   fps: int, dpi: int) -> None:
-    """Save ``n_frames`` frames of ``figure`` as a GIF with matplotlib's PillowWriter,
-    atomically; ``draw(i)`` updates the figure to frame ``i`` before it is grabbed.
+def save_gif(path: str | os.PathLike[str], frames: Iterable[np.ndarray], fps: int) -> int:
+    """Write RGBA ``frames`` (height x width x 4 uint8 arrays) as a looping GIF, atomically;
+    return the number of frames.
 
-    Pillow picks the format from the file name, so the frames go to a ``.gif`` beside the
-    temporary file first.  (The writer is driven directly rather than through
-    ``FuncAnimation.save``, which renders every frame twice.)
+    The frames are handed to Pillow exactly as matplotlib's ``PillowWriter`` does, but are
+    taken from the caller, so a figure can be drawn by blitting instead of a full redraw per
+    frame.  Pillow picks the format from the file name, so they go to a ``.gif`` beside the
+    temporary file first.
     """
-    from matplotlib.animation import PillowWriter
+    from PIL import Image
 
+    images = [Image.fromarray(np.ascontiguousarray(frame)) for frame in frames]
+    if not images:
+        raise ValueError(f"{path}: an animation needs at least one frame")
     with atomic_path(path) as tmp:
         gif = tmp.with_suffix(".gif")
         try:
-            writer = PillowWriter(fps=fps)
-            with writer.saving(figure, str(gif), dpi):
-                for index in range(n_frames):
-                    draw(index)
-                    writer.grab_frame()
+            images[0].save(gif, save_all=True, append_images=images[1:],
+                           duration=int(1000 / fps), loop=0)
             os.replace(gif, tmp)
         finally:
             gif.unlink(missing_ok=True)
+    return len(images)

@@ -391,6 +391,41 @@ def test_animation_writes_a_small_gif_with_a_frame_per_step(tmp_path):
     assert list(tmp_path.iterdir()) == [path]  # no temporary file left behind
 
 
+def test_blitted_frames_are_full_redraws_of_each_state():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from mcng.figures.animation import _blitted_frames
+
+    figure = Figure(figsize=(3, 2), dpi=50)
+    FigureCanvasAgg(figure)
+    ax = figure.add_subplot()
+    ax.plot([0, 1], [0, 1], color="black")  # still
+    ax.set_xlim(-0.2, 1.2)
+    ax.set_ylim(-0.2, 1.2)
+    (point,) = ax.plot([], [], "o", color="red", markersize=8)
+    label = ax.set_title("")
+    positions = [0.1, 0.5, 0.9]
+
+    def draw(index):
+        point.set_data([positions[index]], [1 - positions[index]])
+        label.set_text(f"frame {index}")
+
+    blitted = list(_blitted_frames(figure, [point, label], draw, len(positions)))
+    for index, frame in enumerate(blitted):
+        draw(index)
+        for artist in (point, label):
+            artist.set_animated(False)
+        figure.canvas.draw()
+        full = np.asarray(figure.canvas.buffer_rgba())
+        for artist in (point, label):
+            artist.set_animated(True)
+        assert frame.shape == full.shape
+        assert np.array_equal(frame, full), index
+    # The moving point moved: no two frames alike.
+    assert not np.array_equal(blitted[0], blitted[1])
+
+
 def test_trials_split_from_the_long_frame_are_the_groupby_trials_in_step_order():
     from mcng.trial_path import TrialPath, split_trials
     from mcng.trials import trial_metrics

@@ -3,13 +3,13 @@
 Each frame shows the arena from above with the path so far and the robot's body, beside it
 two of the paper's octagons -- the sensory vector of the step and the prototype of the
 winning assembly (marked when it codes free space) -- and underneath the evaluation signal so
-far.  Written as a GIF with matplotlib's ``PillowWriter`` (Pillow comes with matplotlib), small
-enough to embed in the report: a low resolution and a few frames per second.
+far.  Written as a GIF with Pillow (it comes with matplotlib), small enough to embed in the report:
+a low resolution and a few frames per second, the still part of each frame drawn only once.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +21,7 @@ from matplotlib.patches import Circle
 
 from mcng.figures.behaviour import draw_arena, side_colour
 from mcng.figures.octagon import draw_octagon
-from mcng.io import save_animation
+from mcng.io import save_gif
 from mcng.scenario import Scenario
 from mcng.trials import sensory_columns
 
@@ -113,15 +113,36 @@ def animate_trials(
         label.set_text(f"{title}: {side} start, step {int(row['step'])}"
                        + (" — collision" if bool(row["collision"]) else ""))
 
-    # Laid out once, for the first frame, then without a layout engine: with any engine (also
-    # the placeholder that set_layout_engine("none") leaves) savefig draws every frame twice,
-    # and a constrained one lays it out again each time (29 frames: 30 draws this way, 59
-    # with "none", 59 and 29 layouts with the constrained engine left on).
+    # Laid out once, for the first frame, then without a layout engine (any engine would lay
+    # the figure out again on every draw).
     draw(0)
     figure.draw_without_rendering()
     figure.set_layout_engine(None)
-    save_animation(path, figure, draw, len(frames), fps, dpi)
-    return len(frames)
+    moving = [trace, body, *seen, *proto, bars, proto_ax.title, label]
+    return save_gif(path, _blitted_frames(figure, moving, draw, len(frames)), fps)
+
+
+def _blitted_frames(figure: Figure, moving: Sequence[Any], draw: Callable[[int], None],
+                    n_frames: int) -> Iterator[np.ndarray]:
+    """Frame after frame as RGBA arrays: the still part of the figure is rendered once and
+    each frame draws only the ``moving`` artists over a copy of it.
+
+    A full redraw per frame spends most of its time on the unchanging arena, axes and tick
+    labels (about a quarter of a second a frame at 72 dpi; blitting is several times quicker).
+    The moving artists are drawn above the axes' spines rather than below them, the only
+    difference to a full redraw.
+    """
+    canvas = figure.canvas
+    for artist in moving:
+        artist.set_animated(True)
+    canvas.draw()  # every artist that is not animated
+    still = canvas.copy_from_bbox(figure.bbox)
+    for index in range(n_frames):
+        draw(index)
+        canvas.restore_region(still)
+        for artist in moving:
+            figure.draw_artist(artist)
+        yield np.array(canvas.buffer_rgba())
 
 
 def _shown_steps(n_rows: int) -> list[int]:
