@@ -197,6 +197,11 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
         if settings["n_units"] > transitions:
             problems.append(f"nets.{name}.n_units: {settings['n_units']} is more than "
                             f"collect.transitions ({transitions}) points to start from")
+    configured = list(config["nets"])
+    for i, net in enumerate(_listed_sweep_nets(config)):
+        if net not in configured:
+            problems.append(f"sweep.nets[{i}]: {net!r} is not a configured net (configured: "
+                            f"{', '.join(configured)})")
     for i, n_units in enumerate(config["sweep"]["n_units"]):
         if n_units > transitions:
             problems.append(f"sweep.n_units[{i}]: {n_units} is more than collect.transitions "
@@ -239,14 +244,28 @@ def validate_config(
         raise ConfigError(f"invalid configuration ({len(problems)} problem(s)):\n{listing}")
 
 
+def _listed_sweep_nets(config: Mapping[str, Any]) -> list[str]:
+    listed = config.get("sweep", {}).get("nets", "all")
+    return list(config["nets"]) if listed == "all" else list(listed)
+
+
+def swept_nets(config: Mapping[str, Any]) -> list[str]:
+    """The configured nets the neuron sweep trains at other sizes (``sweep.nets``: ``all`` or
+    a list), in the order of ``nets``."""
+    listed = set(_listed_sweep_nets(config))
+    return [name for name in config["nets"] if name in listed]
+
+
 def sweep_nets(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """Every net the run trains: the configured ones, and their copies for the neuron sweep.
 
     A net keeps its name at its configured size; ``sweep.n_units`` adds a copy ``{net}_n{N}``
-    for every other size N, so the paper's three nets stay what the claims and figures name.
+    of every net of ``sweep.nets`` for every other size N, so the paper's nets stay what the
+    claims and figures name.
     """
     nets = {name: dict(settings) for name, settings in config["nets"].items()}
-    for name, settings in config["nets"].items():
+    for name in swept_nets(config):
+        settings = config["nets"][name]
         for n_units in config.get("sweep", {}).get("n_units", []):
             if n_units != settings["n_units"]:
                 nets[f"{name}_n{n_units}"] = {**settings, "n_units": n_units}

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.config import ConfigError, base_net, net_settings, sweep_nets
+from mcng.config import ConfigError, base_net, net_settings, sweep_nets, swept_nets
 from mcng.sweep import sweep_table, sweep_verdict
 
 CONFIG = {
@@ -25,6 +25,16 @@ def test_sweep_adds_size_variants_and_keeps_the_configured_nets():
     with pytest.raises(ConfigError, match=r"nets\.ng_n5"):
         net_settings(CONFIG, "ng_n5")
     assert list(sweep_nets({**CONFIG, "sweep": {"n_units": []}})) == ["ng", "mcng2"]
+
+
+def test_sweep_of_listed_nets_only_sizes_those():
+    config = {**CONFIG, "sweep": {"n_units": [10, 30, 80], "nets": ["mcng2"]}}
+    assert swept_nets(config) == ["mcng2"]
+    assert list(sweep_nets(config)) == ["ng", "mcng2", "mcng2_n10", "mcng2_n80"]
+    # "all", the default, and a list naming every net in another order are the same sweep.
+    everything = {**CONFIG, "sweep": {"n_units": [10, 30, 80], "nets": ["mcng2", "ng"]}}
+    assert (list(sweep_nets(everything)) == list(sweep_nets(CONFIG))
+            == list(sweep_nets({**CONFIG, "sweep": {**CONFIG["sweep"], "nets": "all"}})))
 
 
 def tables(collisions_by_size, n_seeds=2, per_seed=20):

@@ -9,7 +9,7 @@ from snakemake.exceptions import WorkflowError
 
 from mcng.claims import load_claims, load_figure3
 from mcng.config import (ConfigError, base_net, net_settings, online_learning_settings,
-                         plain_counterparts, sweep_nets, theory_check_gas_settings,
+                         plain_counterparts, sweep_nets, swept_nets, theory_check_gas_settings,
                          validate_config)
 from mcng.nets import needs_dimension
 from mcng.report_sections import report_inputs, table_figures

@@ -156,7 +156,8 @@ rule sweep_table:
         table="reports/tables/sweep.csv",
         verdicts=VERDICTS.format(source="sweep"),
     params:
-        base_nets={net: base_net(config, net) for net in NETS},
+        base_nets={net: base_net(config, net) for net in NETS
+                   if base_net(config, net) in swept_nets(config)},
     log:
         "logs/sweep_table.log",
     benchmark:

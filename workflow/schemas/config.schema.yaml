@@ -212,8 +212,8 @@ properties:
 
   sweep:
     description: >
-      the neuron-count sweep; every net is also trained with each of these numbers of neurons
-      (as {net}_n{N}); an empty list runs the configured nets only
+      the neuron-count sweep; every net of `nets` is also trained with each of these numbers
+      of neurons (as {net}_n{N}); an empty list runs the configured nets only
     type: object
     additionalProperties: false
     required: [n_units]
@@ -222,3 +222,10 @@ properties:
         type: array
         uniqueItems: true
         items: {type: integer, minimum: 2, maximum: 1000}
+      nets:
+        description: >
+          the configured nets the sweep trains at the other sizes: all of them (the default),
+          or a list such as [mcng2], the net the paper's question is about
+        oneOf:
+          - {const: all}
+          - {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
