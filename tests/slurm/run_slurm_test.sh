@@ -5,16 +5,20 @@
 #
 # 1. brings up the single-node SLURM of slurm_up.sh (torn down again by a trap,
 #    pass or fail, with slurm_down.sh);
-# 2. makes two throw-away workspaces of the repository (tests/workspace.py,
-#    the same copies the workflow tests use);
-# 3. runs the small config in one locally (snakemake -j2) and in the other
-#    through SLURM (snakemake --profile profiles/slurm, -j from the profile);
+# 2. makes throw-away workspaces of the repository (tests/workspace.py, the
+#    same copies the workflow tests use);
+# 3. runs the small config in one through SLURM (snakemake --profile
+#    profiles/slurm, -j from the profile) and, unless MCNG_SLURM_REFERENCE names
+#    a finished local run to compare with, in another locally (snakemake -j2),
 #    both at once: the SLURM run mostly waits (sbatch, status polling), so the
 #    local run's computing fills the gaps instead of adding to the wall time;
 # 4. checks that every job of the SLURM run was a SLURM job -- a SLURM job id
 #    in Snakemake's log, and that id allocated and completed with exit 0 in
 #    slurmctld's own log -- and prints the ids;
 # 5. checks that every CSV under reports/tables/ is byte-identical in both.
+# By default the whole small pipeline; MCNG_SLURM_TARGETS narrows it to some
+# targets (the pytest wrapper: the tables of every kind of job, per seed, per
+# net, per seed for all nets and across seeds, without the figures).
 # Exits non-zero with a message saying what failed; prints timings.
 #
 # Environment knobs (all optional):
@@ -22,6 +26,13 @@
 #                          the SLURM jobs run this interpreter too
 #   MCNG_SLURM_DIR         SLURM state dir, as for slurm_up.sh
 #   MCNG_SLURM_RUN_TIMEOUT seconds each Snakemake run may take (default 600)
+#   MCNG_SLURM_REFERENCE   a workspace in which the small config has run
+#                          locally (the pytest wrapper passes the workflow
+#                          tests' shared run): its tables are the local side,
+#                          and no local run is made here
+#   MCNG_SLURM_TARGETS     Snakemake targets, space-separated (default: none,
+#                          i.e. the whole pipeline); the SLURM run must run
+#                          exactly the jobs a dry run plans for them
 #   MCNG_KEEP_WORKSPACES=1 keep the workspaces even if the test passes
 #                          (they are always kept when it fails)
 set -euo pipefail
@@ -33,6 +44,7 @@ RUN_TIMEOUT="${MCNG_SLURM_RUN_TIMEOUT:-600}"
 export MCNG_SLURM_DIR="${MCNG_SLURM_DIR:-${TMPDIR:-/tmp}/mcng-slurm}"
 CTLD_LOG="$MCNG_SLURM_DIR/log/slurmctld.log"
 SMALL=(--configfile config/small.yaml)
+read -r -a TARGETS <<<"${MCNG_SLURM_TARGETS:-}"
 
 log() { printf '[slurm_test] %s\n' "$*" >&2; }
 die() { log "FAILED: $*"; exit 1; }
@@ -67,7 +79,7 @@ cleanup() {
         if ((rc == 0)) && [[ ${MCNG_KEEP_WORKSPACES:-0} != 1 ]]; then
             rm -rf "$WORK"
         else
-            log "workspaces kept for inspection: $WORK/{local,slurm}; logs of both runs and of SLURM in $WORK"
+            log "workspaces kept for inspection: $WORK/ (slurm, and local unless MCNG_SLURM_REFERENCE was given); logs of the runs and of SLURM in $WORK"
         fi
     fi
     log "timing: total $(since "$T0")"
@@ -112,7 +124,10 @@ log "timing: slurm_up $(since "$t")"
 # ----------------------------------------------------------------------------
 t="$(now)"
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/mcng-slurm-test.XXXXXX")"
-for name in local slurm; do
+REFERENCE="${MCNG_SLURM_REFERENCE:-}"
+names=(slurm)
+[[ -n $REFERENCE ]] || names+=(local)
+for name in "${names[@]}"; do
     "$PY" "$REPO/tests/workspace.py" make "$WORK/$name" \
         || die "could not make the workspace $WORK/$name"
 done
@@ -129,50 +144,65 @@ snakemake_in() {
 }
 
 # ----------------------------------------------------------------------------
-# The two runs, at the same time
+# The local run (made here, alongside the SLURM run, or reused) and the SLURM run
 # ----------------------------------------------------------------------------
-LOCAL_LOG="$WORK/local.log"
 SLURM_LOG="$WORK/slurm.log"
-t_local="$(now)"
-log "local run: snakemake -j2 ${SMALL[*]}  (log: $LOCAL_LOG)"
-snakemake_in "$WORK/local"
-# A plain command, not a function, in the background: $! is then timeout
-# itself, which passes the cleanup's TERM on to Snakemake.
-"${cmd[@]}" -j2 >"$LOCAL_LOG" 2>&1 &
-LOCAL_PID=$!
+if [[ -n $REFERENCE ]]; then
+    LOCAL_DIR="$REFERENCE"
+    [[ -d $LOCAL_DIR/reports/tables ]] \
+        || die "MCNG_SLURM_REFERENCE=$REFERENCE has no reports/tables/: run the small config there first"
+    log "local run: the finished run in $LOCAL_DIR"
+else
+    LOCAL_DIR="$WORK/local"
+    LOCAL_LOG="$WORK/local.log"
+    t_local="$(now)"
+    log "local run: snakemake -j2 ${SMALL[*]}  (log: $LOCAL_LOG)"
+    snakemake_in "$LOCAL_DIR"
+    # A plain command, not a function, in the background: $! is then timeout
+    # itself, which passes the cleanup's TERM on to Snakemake.
+    "${cmd[@]}" -j2 "${TARGETS[@]}" >"$LOCAL_LOG" 2>&1 &
+    LOCAL_PID=$!
+fi
+
+# What the SLURM run must run: the jobs a dry run plans for the targets there.
+PLAN_LOG="$WORK/plan.log"
+snakemake_in "$WORK/slurm"
+"${cmd[@]}" -n "${TARGETS[@]}" >"$PLAN_LOG" 2>&1 || die "the dry run failed (log: $PLAN_LOG)"
 
 t_slurm="$(now)"
-log "SLURM run: snakemake --profile profiles/slurm ${SMALL[*]}  (log: $SLURM_LOG)"
-snakemake_in "$WORK/slurm"
-if ! "${cmd[@]}" --profile profiles/slurm >"$SLURM_LOG" 2>&1; then
+log "SLURM run: snakemake --profile profiles/slurm ${SMALL[*]} ${TARGETS[*]}  (log: $SLURM_LOG)"
+if ! "${cmd[@]}" --profile profiles/slurm "${TARGETS[@]}" >"$SLURM_LOG" 2>&1; then
     tail -n 60 "$SLURM_LOG" >&2
     die "the SLURM run failed (full log: $SLURM_LOG)"
 fi
 log "timing: SLURM run $(since "$t_slurm")"
 
-if ! wait "$LOCAL_PID"; then
+if [[ -n $LOCAL_PID ]]; then
+    if ! wait "$LOCAL_PID"; then
+        LOCAL_PID=""
+        tail -n 60 "$LOCAL_LOG" >&2
+        die "the local run failed (full log: $LOCAL_LOG)"
+    fi
     LOCAL_PID=""
-    tail -n 60 "$LOCAL_LOG" >&2
-    die "the local run failed (full log: $LOCAL_LOG)"
+    # It may have finished long before the SLURM run: its end is the last write
+    # to its log (Snakemake's closing lines), not the moment we waited for it.
+    log "timing: local run $(awk -v a="$t_local" -v b="$(date -r "$LOCAL_LOG" +%s.%N)" \
+        'BEGIN { printf "%.1f s", b - a }') (alongside the SLURM run, sharing the cores)"
 fi
-LOCAL_PID=""
-# It may have finished long before the SLURM run: its end is the last write
-# to its log (Snakemake's closing lines), not the moment we waited for it.
-log "timing: local run $(awk -v a="$t_local" -v b="$(date -r "$LOCAL_LOG" +%s.%N)" \
-    'BEGIN { printf "%.1f s", b - a }') (alongside the SLURM run, sharing the cores)"
 
 # ----------------------------------------------------------------------------
-# Did every job go through SLURM?  Evidence from both sides: Snakemake's
-# "Job N has been submitted with SLURM jobid M" and slurmctld's own log of M
-# being allocated and completing with exit status 0.
+# Did the SLURM run run the planned jobs, and every one through SLURM?
+# Evidence from both sides: Snakemake's "Job N has been submitted with SLURM
+# jobid M" and slurmctld's own log of M being allocated and completing with
+# exit status 0.
 # ----------------------------------------------------------------------------
-"$PY" - "$SLURM_LOG" "$LOCAL_LOG" "$CTLD_LOG" <<'PY' || die "not every job went through SLURM (see above)"
+"$PY" - "$SLURM_LOG" "$PLAN_LOG" "$CTLD_LOG" <<'PY' || die "not every planned job went through SLURM (see above)"
 import re
 import sys
 from collections import Counter
 
-slurm_log, local_log, ctld_log = (open(p, encoding="utf-8", errors="replace").read()
-                                  for p in sys.argv[1:])
+slurm_log, plan_log, ctld_log = (open(p, encoding="utf-8", errors="replace").read()
+                                 for p in sys.argv[1:])
 
 
 def jobs(text):
@@ -191,7 +221,7 @@ def jobs(text):
 
 
 problems = []
-slurm_jobs, local_jobs = jobs(slurm_log), jobs(local_log)
+slurm_jobs, planned_jobs = jobs(slurm_log), jobs(plan_log)
 submitted = {int(a): int(b) for a, b in
              re.findall(r"Job (\d+) has been submitted with SLURM jobid (\d+)", slurm_log)}
 
@@ -201,9 +231,9 @@ def rules(found):
 
 if not slurm_jobs:
     problems.append("the SLURM run's log lists no jobs")
-if rules(slurm_jobs) != rules(local_jobs):
-    problems.append(f"the runs had different jobs: SLURM {dict(rules(slurm_jobs))}, "
-                    f"local {dict(rules(local_jobs))}")
+if rules(slurm_jobs) != rules(planned_jobs):
+    problems.append(f"the SLURM run's jobs are not the planned ones: SLURM "
+                    f"{dict(rules(slurm_jobs))}, planned {dict(rules(planned_jobs))}")
 
 remote = {j for j, (_, is_local) in slurm_jobs.items() if not is_local}
 kept_local = sorted({rule for rule, is_local in slurm_jobs.values() if is_local})
@@ -240,17 +270,19 @@ PY
 # Same tables, byte for byte
 # ----------------------------------------------------------------------------
 list_tables() { (cd "$1/reports/tables" && find . -name '*.csv' -type f | sort); }
-[[ -d $WORK/local/reports/tables && -d $WORK/slurm/reports/tables ]] \
+[[ -d $LOCAL_DIR/reports/tables && -d $WORK/slurm/reports/tables ]] \
     || die "a run left no reports/tables/"
-local_tables="$(list_tables "$WORK/local")"
+local_tables="$(list_tables "$LOCAL_DIR")"
 slurm_tables="$(list_tables "$WORK/slurm")"
-[[ -n $local_tables ]] || die "the local run wrote no CSV under reports/tables/"
-[[ $local_tables == "$slurm_tables" ]] \
-    || die "different CSV files under reports/tables/: local [${local_tables//$'\n'/ }], SLURM [${slurm_tables//$'\n'/ }]"
+[[ -n $slurm_tables ]] || die "the SLURM run wrote no CSV under reports/tables/"
+if ((${#TARGETS[@]} == 0)); then
+    [[ $local_tables == "$slurm_tables" ]] \
+        || die "different CSV files under reports/tables/: local [${local_tables//$'\n'/ }], SLURM [${slurm_tables//$'\n'/ }]"
+fi
 differ=()
 while IFS= read -r table; do
-    cmp -s "$WORK/local/reports/tables/$table" "$WORK/slurm/reports/tables/$table" \
+    cmp -s "$LOCAL_DIR/reports/tables/$table" "$WORK/slurm/reports/tables/$table" \
         || differ+=("${table#./}")
-done <<<"$local_tables"
-((${#differ[@]} == 0)) || die "CSV files differ between the local and the SLURM run: ${differ[*]}"
-log "$(wc -l <<<"$local_tables") CSV files under reports/tables/ are byte-identical: ${local_tables//$'\n'/ }"
+done <<<"$slurm_tables"
+((${#differ[@]} == 0)) || die "CSV files differ between (or missing from) the local and the SLURM run: ${differ[*]}"
+log "$(wc -l <<<"$slurm_tables") CSV files under reports/tables/ are byte-identical: ${slurm_tables//$'\n'/ }"

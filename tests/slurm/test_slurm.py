@@ -1,8 +1,10 @@
 """The small pipeline through a real single-node SLURM gives the local run's tables.
 
-All the work is in run_slurm_test.sh (bash: it brings SLURM up and down as root); this only runs
-it, so that the README's test command covers it. It needs root and apt-get (slurm_up.sh installs
-and starts SLURM), so without them it is skipped; MCNG_SKIP_SLURM=1 skips it on purpose.
+All the work is in run_slurm_test.sh (bash: it brings SLURM up and down as root); this only
+runs it, so that the README's test command covers it, and gives it the session's local run of
+the small config (the workflow tests' ``small_run``) to compare with instead of a second one.
+It needs root and apt-get (slurm_up.sh installs and starts SLURM), so without them it is
+skipped; MCNG_SKIP_SLURM=1 skips it on purpose.
 """
 
 from __future__ import annotations
@@ -20,8 +22,15 @@ import pytest
 pytestmark = pytest.mark.slurm
 
 SCRIPT = Path(__file__).resolve().parent / "run_slurm_test.sh"
-# About 3 minutes on an idle 2-core machine (under 4 when shared); a hung run must not hold
-# CI for ever.
+# What goes through SLURM here: the tables of every kind of job -- per seed (collect,
+# dimension), per net (train_gas, train_sensorimotor), per seed for all nets (trials) and
+# across seeds (the two table stages) -- 28 of the small run's 46 jobs; the figures, the theory
+# check and the report add job after job of the same kind, and each SLURM job starts Snakemake
+# twice (sbatch, then srun), seconds of overhead that CI pays for every one.  The script alone
+# (`bash tests/slurm/run_slurm_test.sh`) runs the whole pipeline.
+TARGETS = ["reports/tables/entropy.csv", "reports/tables/behaviour.csv"]
+# The SLURM run alone: about 2 minutes on an idle 2-core machine (4 when shared); a hung run
+# must not hold CI for ever.
 TIMEOUT = float(os.environ.get("MCNG_SLURM_TEST_TIMEOUT", "480"))
 
 
@@ -36,8 +45,9 @@ def skip_reason() -> str | None:
 
 
 @pytest.mark.skipif(skip_reason() is not None, reason=f"SLURM test skipped: {skip_reason()}")
-def test_small_pipeline_through_slurm_gives_the_local_tables(capsys):
-    env = dict(os.environ, PYTHON=sys.executable)
+def test_small_pipeline_through_slurm_gives_the_local_tables(small_run, capsys):
+    env = dict(os.environ, PYTHON=sys.executable, MCNG_SLURM_REFERENCE=str(small_run),
+               MCNG_SLURM_TARGETS=" ".join(TARGETS))
     # Own session: on a timeout the whole tree gets SIGTERM, so the script's trap still tears
     # SLURM down and Snakemake cancels its jobs.
     process = subprocess.Popen(["bash", str(SCRIPT)], stdout=subprocess.PIPE,
