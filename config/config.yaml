@@ -123,4 +123,5 @@ magnification:               # the theory check on inputs of known density (no r
 
 sweep:                       # the neuron-count sweep (config/sweep-neurons.yaml sets it)
   n_units: []                # e.g. [10, 20, 50, 80]: each net is also trained with these sizes
-  nets: all                  # or a list of configured nets, e.g. [mcng2] (a fifth of the cost)
+  nets: all                  # or a list of configured nets, e.g. [ng, mcng2]: a plain net of
+                             # each size is needed, for the sensory statistics' comparison

@@ -55,7 +55,23 @@ BAD_EDITS = [
      "robot.turn_deg: must be a finite number, got nan"),
     ("infinite reward", lambda c: c["reward"].update(straight=float("inf")),
      "reward.straight: must be a finite number, got inf"),
+    ("sweep of an unknown net", lambda c: c["sweep"].update(n_units=[10], nets=["mcng9"]),
+     "sweep.nets[0]: 'mcng9' is not a configured net"),
+    ("sweep of no net", lambda c: c["sweep"].update(nets=[]), "sweep.nets"),
+    ("sweep of a controlled net alone",
+     lambda c: c["sweep"].update(n_units=[10], nets=["mcng2"]),
+     "sweep.nets: mcng2 is sized to 10 neurons but no plain net is"),
     ("robot too large for its starts", lambda c: c["robot"].update(body_diameter=0.3),
      "robot.body_diameter: the robot does not fit at"),
 ]
 BAD_IDS = [kind for kind, _, _ in BAD_EDITS]
+
+# Every kind above is refused by mcng.config.validate_config (the unit tests check each one's
+# message); the Snakefile calls it once, before any job.  That wiring -- refused on Snakemake's
+# terminal, no job started, no output touched -- is checked by a full Snakemake start (seconds
+# each) on one kind per layer of the validator: the schema, a value check, a check across
+# sections, and the files the config names.
+WORKFLOW_KINDS = ["wrong type", "unknown key", "huge Theiler window", "controlled net alone",
+                  "more units than transitions", "missing scenario",
+                  "scenario without a left start"]
+WORKFLOW_EDITS = [dict(zip(BAD_IDS, BAD_EDITS, strict=True))[kind] for kind in WORKFLOW_KINDS]

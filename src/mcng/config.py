@@ -315,9 +315,13 @@ def plain_counterparts(config: Mapping[str, Any]) -> dict[str, str | None]:
             out[net] = None
         elif settings["n_units"] in plain:
             out[net] = plain[settings["n_units"]]
-        else:
+        elif net in config["nets"]:
             raise ConfigError(f"nets.{net}: no plain net with n_units = {settings['n_units']} "
                               "to compare it with")
+        else:
+            raise ConfigError(f"sweep.nets: {base_net(config, net)} is sized to "
+                              f"{settings['n_units']} neurons but no plain net is; list a plain "
+                              "net too, to compare it with")
     return out
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from bad_configs import BAD_EDITS, BAD_IDS
+from bad_configs import WORKFLOW_EDITS, WORKFLOW_KINDS
 from snakemake_runs import snakemake, snakemake_popen
 from workspace import make_workspace
 
@@ -258,7 +258,7 @@ def test_a_config_edit_reruns_exactly_what_depends_on_it(copy_of_small_run, edit
     assert planned == sorted(expected)
 
 
-@pytest.mark.parametrize(("kind", "edit", "key"), BAD_EDITS, ids=BAD_IDS)
+@pytest.mark.parametrize(("kind", "edit", "key"), WORKFLOW_EDITS, ids=WORKFLOW_KINDS)
 def test_a_bad_config_is_refused_before_any_job_and_touches_nothing(copy_of_small_run, kind,
                                                                      edit, key):
     workspace = copy_of_small_run
@@ -307,12 +307,6 @@ def table_bytes(workspace: Path) -> dict[str, bytes]:
     return {name: (workspace / "reports/tables" / name).read_bytes() for name in TABLES}
 
 
-def test_same_tables_with_one_job_at_a_time(small_run, tmp_path):
-    workspace = make_workspace(tmp_path / "j1")
-    snakemake(workspace, "-j1")
-    assert table_bytes(workspace) == table_bytes(small_run)
-
-
 def wait_until_stage_runs(workspace: Path, process: subprocess.Popen[str], stage: str,
                           since: float) -> None:
     """Return once ``process`` is in the middle of a job of ``stage``: one of its logs was
@@ -340,21 +334,23 @@ def assert_only_complete_outputs(workspace: Path, finished: dict[str, bytes]) ->
     assert left and all(content == finished[name] for name, content in left.items())
 
 
-def test_runs_stopped_by_sigint_sigterm_and_sigkill_resume_to_the_same_tables(small_run,
-                                                                              tmp_path):
-    """One workspace, stopped three times in three stages, then finished by a plain rerun.
+def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_run(
+        small_run, tmp_path):
+    """One workspace, run with -j1, stopped three times in three stages, then finished by a
+    plain rerun: the tables are those of the uninterrupted -j2 run, byte for byte.
 
     Ctrl-C while a gas trains and SIGTERM while the sensorimotor learning runs: each run stops
     with an error and leaves at every output path a complete file or nothing.  Then a power cut
     while the trials run: frozen (SIGSTOP), the run is alive and a second run must refuse and
     keep its locks; killed with its jobs (SIGKILL), it leaves the locks behind; a plain rerun
-    removes them, says so, and finishes with the tables of the uninterrupted run.
+    removes them, says so, and finishes.  (One job at a time and a resumed run are checked in
+    one go: each is a full run of the small config.)
     """
     workspace = make_workspace(tmp_path / "stopped")
     finished = output_files(small_run)
     for signum, stage in ((signal.SIGINT, "train_gas"), (signal.SIGTERM, "train_sensorimotor")):
         since = time.time()
-        process = snakemake_popen(workspace, "-j2")
+        process = snakemake_popen(workspace, "-j1")
         wait_until_stage_runs(workspace, process, stage, since)
         process.send_signal(signum)
         output, _ = process.communicate(timeout=120)
@@ -362,7 +358,7 @@ def test_runs_stopped_by_sigint_sigterm_and_sigkill_resume_to_the_same_tables(sm
         assert_only_complete_outputs(workspace, finished)
 
     since = time.time()
-    process = snakemake_popen(workspace, "-j2", new_session=True)
+    process = snakemake_popen(workspace, "-j1", new_session=True)
     lock_dir = workspace / ".snakemake/locks"
     try:
         wait_until_stage_runs(workspace, process, "trials", since)
@@ -381,7 +377,7 @@ def test_runs_stopped_by_sigint_sigterm_and_sigkill_resume_to_the_same_tables(sm
     assert sorted(lock_dir.iterdir()) == locks, "SIGKILL leaves Snakemake's locks behind"
     assert_only_complete_outputs(workspace, finished)
 
-    rerun = snakemake(workspace, "-j2")
+    rerun = snakemake(workspace, "-j1")
     assert "Removed Snakemake's locks, left by a run that was killed" in rerun.stderr
     assert table_bytes(workspace) == table_bytes(small_run)
 
@@ -401,13 +397,16 @@ def test_a_sweep_run_puts_its_table_figure_and_answer_in_the_report(copy_of_smal
     import csv
 
     workspace = copy_of_small_run
-    overlay = edit_overlay(workspace, {"sweep": {"n_units": [10, 30, 50]}})
+    # The paper's question is about mcNG2: a sweep of it and of the plain net it is compared
+    # with is two fifths of a full one.
+    overlay = edit_overlay(workspace, {"sweep": {"n_units": [10, 30, 50],
+                                                 "nets": ["ng", "mcng2"]}})
     snakemake(workspace, "-j2", "--configfile", "config/small.yaml", overlay)
     tables = workspace / "reports/tables"
     assert table_problems(tables, workspace / "workflow/schemas/tables.yaml") == []
     with open(tables / "sweep.csv", encoding="utf-8", newline="") as handle:
         sweep = list(csv.reader(handle))
-    assert len(sweep) == 1 + 5 * 3  # header, five nets at three sizes
+    assert len(sweep) == 1 + 2 * 3  # header, NG and mcNG2 at three sizes
     parser = _TableParser()
     page = (workspace / "reports/report.html").read_text(encoding="utf-8")
     parser.feed(page)
