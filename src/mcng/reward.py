@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
+import numpy as np
+
 from mcng.commands import STRAIGHT
 from mcng.config_sections import ConfigSection, coerce_numbers
 
@@ -28,3 +30,10 @@ class RewardConfig(ConfigSection):
         if collision:
             return self.collision
         return self.straight if action == STRAIGHT else self.turn
+
+    def of_steps(self, actions: np.ndarray, collisions: np.ndarray) -> np.ndarray:
+        """The rewards of a sequence of steps (float32, as the random walk records them):
+        the same values as calling this config once per step."""
+        actions, collisions = np.asarray(actions), np.asarray(collisions, dtype=bool)
+        moved = np.where(actions == STRAIGHT, self.straight, self.turn)
+        return np.where(collisions, self.collision, moved).astype(np.float32)

@@ -7,6 +7,7 @@ import pytest
 
 from mcng.collect import collect_random_walk
 from mcng.commands import STRAIGHT
+from mcng.reward import RewardConfig as RewardConfig
 from mcng.robot import RobotConfig
 
 DTYPES = {
@@ -88,3 +89,17 @@ def test_progress_is_reported():
     progress = RecordingProgress()
     collect_random_walk(20, seed=0, progress=progress)
     assert progress.updates[-1] == 20 and progress.closed
+
+
+def test_the_walk_does_not_depend_on_the_reward_and_its_rewards_follow_from_it(walk):
+    """Why a reward variant reuses the default's walks (mcng.stages.RECORD_ONLY): the path,
+    the views and the collisions are the same under another reward, and train_sensorimotor
+    evaluates them under its own (RewardConfig.of_steps, the numbers the walk records)."""
+    other = collect_random_walk(N, seed=4, reward={"straight": 1.0, "turn": 0.8,
+                                                   "collision": -5.0})
+    for key in set(DTYPES) - {"rewards"}:
+        assert walk[key].tobytes() == other[key].tobytes(), key
+    for reward, recorded in ((REWARD, walk), ({"turn": 0.8, "collision": -5.0}, other)):
+        evaluated = RewardConfig.from_dict(reward).of_steps(walk["actions"], walk["collisions"])
+        assert evaluated.dtype == np.float32
+        assert evaluated.tobytes() == recorded["rewards"].tobytes()

@@ -8,8 +8,7 @@ rule collect:
     output:
         RANDOM_WALK,
     params:
-        world=world_params(),
-        settings=config["collect"],
+        **stage_params(config, "collect"),
     log:
         "logs/collect/seed{seed}.log",
     benchmark:
@@ -29,7 +28,7 @@ rule world_figures:
         scenario="reports/figures/scenario.png",
         camera="reports/figures/camera_pipeline.png",
     params:
-        world=world_params(),
+        world=world_params(config),
         seed=FIGURE_SEED,
     log:
         "logs/world_figures.log",

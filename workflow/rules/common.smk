@@ -8,12 +8,11 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 from snakemake.exceptions import WorkflowError
 
 from mcng.claims import load_claims, load_figure3
-from mcng.config import (ConfigError, base_net, net_settings, online_learning_settings,
-                         plain_counterparts, sweep_nets, theory_check_gas_settings,
-                         validate_config)
+from mcng.config import ConfigError, base_net, net_settings, sweep_nets, validate_config
 from mcng.nets import needs_dimension
 from mcng.report_sections import report_inputs, table_figures
 from mcng.sources import file_sources, module_sources
+from mcng.stages import stage_params, world_params
 from mcng.stale_locks import claim_run
 
 try:
@@ -80,9 +79,19 @@ REPORT_TEMPLATES = sorted(
     for name in names)
 
 
-def world_params():
-    """The simulator's settings, as plain values (params: trigger reruns when they change)."""
-    return {key: config[key] for key in ("robot", "camera", "reward")}
+def stage_param_functions(stage, part_of, config_of=lambda wildcards: config):
+    """A stage's params: (mcng.stages) as one function of a job's wildcards per param, for a
+    stage whose slice depends on the job: its net or control rule (part_of), or its variant's
+    config (config_of)."""
+
+    def param(name):
+        return lambda wildcards: stage_params(config_of(wildcards), stage,
+                                              part_of(wildcards))[name]
+
+    # The names are the same for every part; any part of this config tells them.
+    sample_part = {"train_gas": NETS[0], "train_sensorimotor": NETS[0],
+                   "magnification_cases": "literal"}.get(stage)
+    return {name: param(name) for name in stage_params(config, stage, sample_part)}
 
 
 def table_figure_code(wildcards):
@@ -90,10 +99,6 @@ def table_figure_code(wildcards):
     drawn_by = TABLE_FIGURES[wildcards.figure].draw.partition(":")[0]
     return sorted(set(code("table_figure"))
                   | {os.path.relpath(path) for path in module_sources(drawn_by)})
-
-
-def net_params(wildcards):
-    return net_settings(config, wildcards.net)
 
 
 def dimension_input(wildcards):

@@ -8,7 +8,7 @@ rule dimension:
     output:
         result=DIMENSION,
     params:
-        settings=config["dimension"],
+        **stage_params(config, "dimension"),
     log:
         "logs/dimension/seed{seed}.log",
     benchmark:

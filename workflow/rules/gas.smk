@@ -9,7 +9,7 @@ rule train_gas:
     output:
         GAS,
     params:
-        settings=net_params,
+        **stage_param_functions("train_gas", part_of=lambda wildcards: wildcards.net),
     log:
         "logs/train_gas/seed{seed}/{net}.log",
     benchmark:

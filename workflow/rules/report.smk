@@ -7,10 +7,7 @@ rule magnification_cases:
     output:
         MAGNIFICATION_CASES,
     params:
-        cases=config["magnification"]["cases"],
-        replicates=config["magnification"]["replicates"],
-        # The robot nets' schedule (the gas: section), ending at this job's lambda_final.
-        gas=lambda wildcards: theory_check_gas_settings(config, wildcards.control),
+        **stage_param_functions("magnification_cases", part_of=lambda wildcards: wildcards.control),
     log:
         "logs/magnification_cases/{control}_lambda{lambda_final}.log",
     benchmark:
@@ -48,8 +45,7 @@ rule entropy_table:
         by_seed="reports/tables/entropy_by_seed.csv",
         verdicts=VERDICTS.format(source="entropy"),
     params:
-        seeds=SEEDS,
-        nets=NETS,
+        **stage_params(config, "entropy_table"),
     log:
         "logs/entropy_table.log",
     benchmark:
@@ -93,11 +89,7 @@ rule behaviour_table:
         figure3="reports/tables/figure3_counts.csv",
         verdicts=VERDICTS.format(source="behaviour"),
     params:
-        seeds=SEEDS,
-        nets=NETS,
-        robot=config["robot"],
-        fields=config["camera"]["receptive_fields"],
-        behaviour=config["behaviour"],
+        **stage_params(config, "behaviour_table"),
     log:
         "logs/behaviour_table.log",
     benchmark:

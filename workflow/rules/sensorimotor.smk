@@ -10,8 +10,7 @@ rule train_sensorimotor:
     output:
         SENSORIMOTOR,
     params:
-        world=world_params(),
-        settings=online_learning_settings(config),
+        **stage_params(config, "train_sensorimotor"),
     log:
         "logs/train_sensorimotor/seed{seed}/{net}.log",
     benchmark:

@@ -16,11 +16,7 @@ rule sensory_statistics:
         verdicts=VERDICTS.format(source="representation"),
         figure="reports/figures/sensory_statistics.png",
     params:
-        seeds=SEEDS,
-        references=plain_counterparts(config),
-        figure_nets=FIGURE_NETS,
-        settings=config["situations"],
-        body_diameter=config["robot"]["body_diameter"],
+        **stage_params(config, "sensory_statistics"),
     log:
         "logs/sensory_statistics.log",
     benchmark:

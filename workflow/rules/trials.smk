@@ -13,10 +13,7 @@ rule trials:
     output:
         expand(TRIALS, net=NETS, allow_missing=True),
     params:
-        nets=NETS,
-        world=world_params(),
-        settings=config["trials"],
-        depth=config["sensorimotor"]["depth"],
+        **stage_params(config, "trials"),
     log:
         "logs/trials/seed{seed}.log",
     benchmark:

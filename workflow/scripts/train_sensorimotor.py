@@ -9,6 +9,7 @@ from mcng.gas import NeuralGas
 from mcng.intermediates import GAS, RANDOM_WALK, load_intermediate
 from mcng.io import save_npz
 from mcng.progress import Progress
+from mcng.reward import RewardConfig
 from mcng.seeding import stream_int
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
 from mcng.stagelog import stage_log
@@ -22,8 +23,13 @@ with stage_log(snakemake.log[0]) as log:
     architecture = SensorimotorArchitecture(
         gas.n_units, discount=settings["discount"],
         random_state=stream_int(seed, "sensorimotor", net))
+    # The walk's steps evaluated under this stage's reward: section, not the walk's record of
+    # them, so that a reward variant (mcng.sensitivity) reuses the walk (its path does not
+    # depend on the reward); under the walk's own reward: they are the same numbers.
+    rewards = RewardConfig.from_dict(snakemake.params.world["reward"]).of_steps(
+        walk["actions"], walk["collisions"])
     architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
-                             gas.predict(walk["next_observations"]), walk["rewards"],
+                             gas.predict(walk["next_observations"]), rewards,
                              terminals=walk["collisions"])
     log.write(f"{net}, seed {seed}: learned {len(walk['actions'])} random transitions\n")
     env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
