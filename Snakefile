@@ -14,6 +14,7 @@ include: "workflow/rules/sensorimotor.smk"
 include: "workflow/rules/trials.smk"
 include: "workflow/rules/situations.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/sensitivity.smk"
 
 
 rule all:

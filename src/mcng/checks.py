@@ -105,14 +105,14 @@ def _entropy_bounds(frame: pd.DataFrame, name: str, columns: list[str]) -> list[
     return problems
 
 
-def _verdict_problems(claims: pd.DataFrame) -> list[str]:
+def _verdict_problems(claims: pd.DataFrame, name: str = "claims") -> list[str]:
     """A verdict is one of the three of :mod:`mcng.behaviour`; anything else is a bug."""
     if "verdict" not in claims.columns:
         return []
     bad = claims[~claims["verdict"].isin(VERDICTS)]
     ids = bad["id"].tolist() if "id" in claims.columns else bad.index.tolist()
     return [] if bad.empty else [
-        f"claims.verdict: {sorted(set(bad['verdict'].astype(str)))} in claims {ids} is not "
+        f"{name}.verdict: {sorted(set(bad['verdict'].astype(str)))} in claims {ids} is not "
         f"one of {list(VERDICTS)}"]
 
 
@@ -149,9 +149,10 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
         for prefix in ("collision", "goal"):
             problems += _ordered(frame, name, f"{prefix}_low", f"{prefix}_rate",
                                  f"{prefix}_high")
-    if "claims" in tables:
-        problems += _in_unit_interval(tables["claims"], "claims", ["p_value"])
-        problems += _verdict_problems(tables["claims"])
+    for name in ("claims", "sensitivity"):
+        if name in tables:
+            problems += _in_unit_interval(tables[name], name, ["p_value"])
+            problems += _verdict_problems(tables[name], name)
     if "sensory" in tables:
         frame = tables["sensory"]
         shares = [c for c in frame.columns if c.endswith("_share") or c.startswith("share_")]

@@ -231,9 +231,17 @@ def validate_config(
     root: str | os.PathLike[str] = ".",
 ) -> None:
     """Raise :class:`ConfigError` listing every problem of ``config``; return if it is runnable."""
+    raise_problems(config_problems(config, load_schema(schema_path), root))
+
+
+def load_schema(schema_path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The config's JSON schema (``workflow/schemas/config.schema.yaml``)."""
     with open(schema_path, encoding="utf-8") as handle:
-        schema = yaml.safe_load(handle)
-    problems = config_problems(config, schema, root)
+        return yaml.safe_load(handle)
+
+
+def raise_problems(problems: list[str]) -> None:
+    """Raise :class:`ConfigError` listing ``problems``, if there are any."""
     if problems:
         listing = "\n".join(f"  - {problem}" for problem in problems)
         raise ConfigError(f"invalid configuration ({len(problems)} problem(s)):\n{listing}")

@@ -219,6 +219,12 @@ def _sweep_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str
             "answer": " ".join(claims.loc[claims["source"] == "sweep", "observed"].astype(str))}
 
 
+def _sensitivity_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    summary = _read(inputs, "sensitivity_summary")
+    return {"claims": [{"claim": row.claim, "summary": row.summary}
+                       for row in summary.itertuples(index=False)]}
+
+
 def _provenance(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {
         "code_version": provenance.code_version(inputs.repository),
@@ -244,5 +250,6 @@ VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = 
     "dimensions": _dimensions,
     "sensory_summary": _sensory_summary,
     "sweep_summary": _sweep_summary,
+    "sensitivity_summary": _sensitivity_summary,
     "provenance": _provenance,
 }

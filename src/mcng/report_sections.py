@@ -107,6 +107,12 @@ def _has_sweep(config: Mapping[str, Any]) -> bool:
     return bool(config.get("sweep", {}).get("n_units"))
 
 
+def _has_sensitivity(config: Mapping[str, Any]) -> bool:
+    # Any variant at all (mcng.sensitivity; not imported: this module stays light).
+    axes = (config.get("sensitivity") or {}).get("axes") or {}
+    return any(axes.values())
+
+
 @dataclass(frozen=True)
 class Section:
     """A section of the page: its title, its items in order, and when it is shown."""
@@ -227,6 +233,19 @@ SECTIONS: tuple[Section, ...] = (
                "number of neurons.",
                draw="mcng.figures.sweep:figure_sweep", tables=("sweep",)),
     ), shown=_has_sweep),
+    Section("Sensitivity: the choices the paper leaves open", (
+        Text("<p>Each variant changes one choice the paper does not state (an overlay of the "
+             "config, <code>config/sensitivity.yaml</code>) and reruns only what reads it; "
+             "every claim the robot's data decide is judged again, as in the default run. The "
+             "control rule's form needs no variant: the literal and smoothed nets run side by "
+             "side in every run. The theory check reads no robot data and is not varied.</p>"),
+        View("sensitivity_summary", tables=("sensitivity_summary",)),
+        Figure("sensitivity.png",
+               "Every claim's verdict in the default run and in each variant (one choice "
+               "changed); × marks a verdict that differs from the default's.",
+               draw="mcng.figures.sensitivity:figure_sensitivity", tables=("sensitivity",)),
+        Table("sensitivity"),
+    ), shown=_has_sensitivity),
     Section("The world and the camera", (
         Figure("scenario.png", "The scenario from above, with the start poses."),
         Figure("camera_pipeline.png",

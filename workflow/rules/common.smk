@@ -11,12 +11,16 @@ from mcng.claims import load_claims, load_figure3
 from mcng.config import ConfigError, base_net, net_settings, sweep_nets, validate_config
 from mcng.nets import needs_dimension
 from mcng.report_sections import report_inputs, table_figures
+from mcng.sensitivity import validate_sensitivity
 from mcng.sources import file_sources, module_sources
 from mcng.stages import stage_params, world_params
 from mcng.stale_locks import claim_run
 
+CONFIG_SCHEMA = os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml")
 try:
-    validate_config(config, os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml"))
+    validate_config(config, CONFIG_SCHEMA)
+    # Every variant of a sensitivity run, its merged config checked by the same validator.
+    validate_sensitivity(config, CONFIG_SCHEMA)
 except ConfigError as error:
     # Refuse before any job is planned, so nothing already computed is touched.
     raise WorkflowError(str(error)) from None

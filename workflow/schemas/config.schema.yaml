@@ -222,3 +222,21 @@ properties:
         type: array
         uniqueItems: true
         items: {type: integer, minimum: 2, maximum: 1000}
+
+  sensitivity:
+    description: >
+      the sensitivity run (config/sensitivity.yaml sets it; optional): named axes, each with
+      named variants, each variant an overlay of config keys merged onto this config (one axis
+      at a time around the default). A variant's merged config is checked like this one, its
+      problems named under sensitivity.axes.<axis>.<variant>.
+    type: object
+    additionalProperties: false
+    properties:
+      axes:
+        type: object
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        additionalProperties:
+          type: object
+          # A variant's name is a path component (data/sensitivity/<variant>/) and a wildcard.
+          propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"}
+          additionalProperties: {type: object}

@@ -159,6 +159,32 @@ tables:
       collision_low: float
       collision_high: float
       goal_rate: float
+  sensitivity:        # the sensitivity run (only with config/sensitivity.yaml): per claim and
+    optional: true    # variant (the default's rows as variant "default"), the claims table's cells
+    columns:
+      id: str
+      source: str
+      claim: str
+      axis: str?        # empty for the default
+      variant: str
+      setting: str?     # the variant's overlay in words; empty for the default
+      verdict: str
+      effect: float?
+      effect_low: float?
+      effect_high: float?
+      p_value: float?
+  sensitivity_summary:  # per claim: robust (the same verdict in every variant) or what flips it
+    optional: true
+    columns:
+      id: str
+      source: str
+      claim: str
+      default_verdict: str
+      n_variants: int
+      robust: bool
+      flipped_by: str?
+      flipping_axes: str?
+      summary: str
   sensory:            # per seed's random walk: near, far, collisions, kinds of situation
     columns:
       seed: int
