@@ -32,3 +32,17 @@ def snakemake_popen(workspace: Path, *args: str,
     return subprocess.Popen(command, cwd=workspace, env=workflow_env(workspace),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=new_session)
+
+
+def planned_jobs(workspace: Path, *args: str) -> list[tuple[str, str]]:
+    """(rule, wildcards) of every job a dry run plans."""
+    import re
+
+    output = snakemake(workspace, "-n", *args).stdout
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
+        match = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if match:
+            wildcards = re.search(r"wildcards: (.*)", block)
+            jobs.append((match.group(1), wildcards.group(1).strip() if wildcards else ""))
+    return sorted(jobs)

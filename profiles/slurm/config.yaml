@@ -97,6 +97,19 @@ set-resources:
   behaviour_table:     {mem_mb: 900, runtime: 5}
   behaviour_figures:   {mem_mb: 900, runtime: 5}
   report:              {mem_mb: 900, runtime: 5}
+  # The sensitivity run (config/sensitivity.yaml): each variant's stage is its default rule's
+  # (the same script on the same amount of data), so it gets that rule's figures; the
+  # sensitivity table reads small tables, as the report does.
+  sensitivity_collect:             {mem_mb: 900, runtime: 10}
+  sensitivity_dimension:           {mem_mb: 700, runtime: 5}
+  sensitivity_train_gas:           {mem_mb: 800, runtime: 5}
+  sensitivity_train_sensorimotor:  {mem_mb: 800, runtime: 5}
+  sensitivity_trials:              {mem_mb: 900, runtime: 10}
+  sensitivity_entropy_table:       {mem_mb: 900, runtime: 5}
+  sensitivity_behaviour_table:     {mem_mb: 900, runtime: 5}
+  sensitivity_sensory_statistics:  {mem_mb: 900, runtime: 5}
+  sensitivity_claims:              {mem_mb: 900, runtime: 5}
+  sensitivity_table:               {mem_mb: 900, runtime: 5}
 
 # Every stage is single-threaded (src/ and workflow/scripts/ use no numba
 # parallel=True, multiprocessing or thread pools), so one core each. The rules
@@ -117,6 +130,16 @@ set-threads:
   behaviour_table: 1
   behaviour_figures: 1
   report: 1
+  sensitivity_collect: 1
+  sensitivity_dimension: 1
+  sensitivity_train_gas: 1
+  sensitivity_train_sensorimotor: 1
+  sensitivity_trials: 1
+  sensitivity_entropy_table: 1
+  sensitivity_behaviour_table: 1
+  sensitivity_sensory_statistics: 1
+  sensitivity_claims: 1
+  sensitivity_table: 1
 
 # Jobs inside SLURM run `<this python> -m snakemake`: with the default
 # shared-fs-usage (all, incl. software-deployment) the plugin uses the

@@ -1,0 +1,210 @@
+"""The sensitivity run's library: its variants, their checks, what they reuse, and its tables."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from matplotlib.figure import Figure
+
+from mcng import sensitivity as sens
+from mcng.config import ConfigError, load_config, load_schema, merge
+from mcng.figures.sensitivity import figure_sensitivity
+from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+
+REPO = Path(__file__).resolve().parents[2]
+SCHEMA = REPO / "workflow/schemas/config.schema.yaml"
+NETS = ["ng", "mcng1", "mcng2", "mcng1_smoothed", "mcng2_smoothed"]
+SIMULATED = ("train_sensorimotor", "trials", "behaviour_table", "claims")
+
+
+@pytest.fixture(scope="module")
+def config() -> dict:
+    return load_config([REPO / "config/config.yaml"])
+
+
+@pytest.fixture(scope="module")
+def schema() -> dict:
+    return load_schema(SCHEMA)
+
+
+def with_axes(config: dict, axes: dict) -> dict:
+    return merge(config, {"sensitivity": {"axes": axes}})
+
+
+def plan(config: dict, overlay: dict) -> dict:
+    return sens.reuse_plan(config, merge(config, overlay))
+
+
+def rerun(plan_: dict) -> set:
+    """The (stage, part) pairs a variant runs itself."""
+    return {key for key, reused in plan_.items() if not reused}
+
+
+def test_the_config_files_variants_are_valid_and_the_cramped_one_is_cramped_yaml(config):
+    run = load_config([REPO / "config/config.yaml", REPO / "config/sensitivity.yaml"])
+    sens.validate_sensitivity(run, str(SCHEMA), root=str(REPO))
+    found = sens.variants(run)
+    assert list(found) == ["depth1", "depth3", "depth8", "turn0.8", "collision-5", "reactive",
+                           "cramped"]
+    assert found["cramped"].overlay == load_config([REPO / "config/cramped.yaml"])
+    assert found["depth3"].axis == "depth" and found["depth3"].setting == "sensorimotor.depth = 3"
+    assert "sensitivity" not in found["depth3"].config
+    assert found["depth3"].config["sensorimotor"]["depth"] == 3
+
+
+def test_without_a_sensitivity_section_there_are_no_variants(config, schema):
+    assert sens.variants(config) == {}
+    assert sens.variants(with_axes(config, {})) == {}
+    assert sens.sensitivity_problems(config, schema, str(REPO)) == []
+
+
+def test_a_depth_variant_runs_only_its_trials_and_what_reads_them(config):
+    # The exploration policy's online learning does not read the depth.
+    assert rerun(plan(config, {"sensorimotor": {"depth": 3}})) == {
+        ("trials", None), ("behaviour_table", None), ("claims", None)}
+
+
+@pytest.mark.parametrize("overlay", [{"reward": {"turn": 0.8}}, {"reward": {"collision": -5.0}},
+                                     {"sensorimotor": {"policy": "reactive"}}],
+                         ids=["turn reward", "collision reward", "reactive policy"])
+def test_a_reward_or_policy_variant_reuses_the_walks_and_the_gases(config, overlay):
+    assert rerun(plan(config, overlay)) == (
+        {("train_sensorimotor", net) for net in NETS}
+        | {("trials", None), ("behaviour_table", None), ("claims", None)})
+
+
+def test_under_the_reactive_policy_the_online_learning_reads_the_depth(config):
+    reactive = merge(config, {"sensorimotor": {"policy": "reactive"}})
+    assert ("train_sensorimotor", "ng") in rerun(plan(reactive, {"sensorimotor": {"depth": 3}}))
+
+
+def test_another_world_recollects_everything_but_the_theory_check(config):
+    rerun_ = rerun(plan(config, {"scenario": "data/scenarios/cramped.yaml"}))
+    every = set(sens.reuse_plan(config, config))
+    assert rerun_ == {key for key in every if key[0] != "magnification_cases"}
+
+
+def test_one_nets_schedule_retrains_that_net_only(config):
+    rerun_ = rerun(plan(config, {"nets": {"mcng2": {"lambda_final": 0.1}}}))
+    assert rerun_ == {("train_gas", "mcng2"), ("train_sensorimotor", "mcng2"), ("trials", None),
+                      ("entropy_table", None), ("behaviour_table", None),
+                      ("sensory_statistics", None), ("claims", None)}
+
+
+def test_the_dimension_reruns_the_controlled_nets_only(config):
+    rerun_ = rerun(plan(config, {"dimension": {"n_radii": 30}}))
+    assert ("dimension", None) in rerun_
+    assert ("train_gas", "ng") not in rerun_ and ("train_gas", "mcng1") in rerun_
+
+
+def test_a_variant_equal_to_the_default_reuses_everything(config):
+    assert rerun(plan(config, {"sensorimotor": {"depth": 5}})) == set()
+
+
+BAD_VARIANTS = [
+    ("unknown key", {"turn": {"t": {"reward": {"turnn": 0.8}}}},
+     "sensitivity.axes.turn.t.reward.turnn: unknown key"),
+    ("bad value", {"depth": {"d0": {"sensorimotor": {"depth": 0}}}},
+     "sensitivity.axes.depth.d0.sensorimotor.depth:"),
+    ("unknown top-level key", {"x": {"v": {"rewards": {"turn": 0.8}}}},
+     "sensitivity.axes.x.v.rewards: unknown key"),
+    ("missing scenario", {"world": {"w": {"scenario": "data/scenarios/none.yaml"}}},
+     "sensitivity.axes.world.w.scenario: file not found"),
+    ("non-finite reward", {"r": {"nan": {"reward": {"collision": float("nan")}}}},
+     "sensitivity.axes.r.nan.reward.collision"),
+    ("the seeds", {"s": {"more": {"seeds": [0, 1]}}}, "sensitivity.axes.s.more.seeds:"),
+    ("a new net", {"n": {"big": {"nets": {"ng100": {"n_units": 100, "steps": 1000,
+                                                     "control": "none"}}}}},
+     "sensitivity.axes.n.big.nets.ng100: a variant cannot add a net"),
+    ("the theory check's schedule", {"g": {"e": {"gas": {"eps0": 0.5}}}},
+     "sensitivity.axes.g.e.gas.eps0: the theory check reads it"),
+    ("the default's name", {"a": {sens.DEFAULT: {"sensorimotor": {"depth": 3}}}},
+     f"sensitivity.axes.a.{sens.DEFAULT}: '{sens.DEFAULT}' names the default's own rows"),
+    ("a name twice", {"a": {"v": {"sensorimotor": {"depth": 3}}},
+                      "b": {"v": {"sensorimotor": {"depth": 8}}}},
+     "sensitivity.axes.b.v: the variant name is also used in axis 'a'"),
+]
+
+
+@pytest.mark.parametrize(("kind", "axes", "message"), BAD_VARIANTS,
+                         ids=[kind for kind, _, _ in BAD_VARIANTS])
+def test_a_bad_variant_is_refused_naming_its_key(config, schema, kind, axes, message):
+    problems = sens.sensitivity_problems(with_axes(config, axes), schema, str(REPO))
+    assert any(message in problem for problem in problems), problems
+    with pytest.raises(ConfigError, match="invalid configuration"):
+        sens.validate_sensitivity(with_axes(config, axes), str(SCHEMA), root=str(REPO))
+
+
+def test_a_sensitivity_run_does_not_combine_with_a_sweep(config, schema):
+    swept = merge(with_axes(config, {"d": {"d3": {"sensorimotor": {"depth": 3}}}}),
+                  {"sweep": {"n_units": [10]}})
+    assert any(p.startswith("sensitivity: cannot be combined with a neuron sweep")
+               for p in sens.sensitivity_problems(swept, schema, str(REPO)))
+
+
+def test_a_badly_named_variant_fails_the_schema(config, schema):
+    from mcng.config import schema_problems
+
+    problems = schema_problems(with_axes(config, {"d": {"a/b": {}}}), schema)
+    assert problems and problems[0].startswith("sensitivity.axes.d")
+
+
+def claims_frame(verdicts: dict[str, str]) -> pd.DataFrame:
+    rows = [{"source": "behaviour", "id": claim, "claim": f"the claim {claim}",
+             "verdict": verdict, "effect": 0.1, "effect_low": 0.0, "effect_high": 0.2,
+             "p_value": 0.01} for claim, verdict in verdicts.items()]
+    rows.append({"source": "magnification", "id": "theory", "claim": "theory",
+                 "verdict": SUPPORTED})
+    return pd.DataFrame(rows)
+
+
+@pytest.fixture
+def two_variants() -> tuple[dict, list]:
+    run = {"sensitivity": {"axes": {"depth": {"depth3": {"sensorimotor": {"depth": 3}}},
+                                    "turn": {"turn0.8": {"reward": {"turn": 0.8}}}}}}
+    claims = {sens.DEFAULT: claims_frame({"a": SUPPORTED, "b": UNDECIDABLE}),
+              "depth3": claims_frame({"b": NOT_SUPPORTED, "a": SUPPORTED}),
+              "turn0.8": claims_frame({"a": UNDECIDABLE, "b": UNDECIDABLE})}
+    return claims, list(sens.variants(run).values())
+
+
+def test_the_table_has_one_row_per_claim_and_variant_in_the_defaults_order(two_variants):
+    table = sens.sensitivity_table(*two_variants)
+    assert list(zip(table["id"], table["variant"], strict=True)) == [
+        ("a", sens.DEFAULT), ("a", "depth3"), ("a", "turn0.8"),
+        ("b", sens.DEFAULT), ("b", "depth3"), ("b", "turn0.8")]
+    assert "theory" not in set(table["id"])  # the theory check is never varied
+    assert table.loc[1, "axis"] == "depth" and table.loc[1, "setting"] == "sensorimotor.depth = 3"
+    assert table.loc[0, "effect_low"] == 0.0 and table.loc[0, "p_value"] == 0.01
+
+
+def test_the_summary_says_robust_or_which_choice_flips_a_claim(two_variants):
+    summary = sens.sensitivity_summary(sens.sensitivity_table(*two_variants)).set_index("id")
+    assert not summary.loc["a", "robust"] and summary.loc["a", "flipped_by"] == "turn0.8"
+    assert summary.loc["a", "summary"] == (
+        f"Supported by default, but {UNDECIDABLE} with reward.turn = 0.8 (turn).")
+    assert summary.loc["b", "flipping_axes"] == "depth"
+    robust = sens.sensitivity_summary(sens.sensitivity_table(
+        {**two_variants[0], "depth3": two_variants[0][sens.DEFAULT],
+         "turn0.8": two_variants[0][sens.DEFAULT]}, two_variants[1]))
+    assert robust["robust"].all()
+    assert robust["summary"].iloc[0] == (
+        f"Robust: {SUPPORTED} in every variant (2 besides the default).")
+
+
+def test_a_variant_without_a_claim_is_refused(two_variants):
+    claims, found = two_variants
+    claims = {**claims, "depth3": claims["depth3"].iloc[1:]}
+    with pytest.raises(ValueError, match="variant 'depth3': no verdict on claim 'b'"):
+        sens.sensitivity_table(claims, found)
+
+
+def test_the_figure_is_a_figure_with_a_cell_per_claim_and_variant(two_variants):
+    figure = figure_sensitivity(sens.sensitivity_table(*two_variants))
+    assert isinstance(figure, Figure)
+    ax = figure.axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == [sens.DEFAULT, "depth3", "turn0.8"]
+    assert ax.images[0].get_array().shape == (2, 3)
+
