@@ -1,0 +1,109 @@
+"""The sensitivity run on the small config: what a variant plans, what it writes, and that a run
+without variants plans what it always did.
+
+The overlay has two axes of one variant each beside the default (the anticipation depth 3 and
+the turn reward 0.8), so that the run on top of the finished small run stays short: the depth
+variant runs only its trials, the reward variant its sensorimotor learning and trials.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+import yaml
+from markupsafe import escape
+from snakemake_runs import planned_jobs, snakemake
+from workspace import make_workspace
+
+from mcng.checks import table_problems
+from mcng.verdicts import VERDICTS
+
+pytestmark = pytest.mark.workflow
+
+SEEDS = (0, 1)
+NETS = ("ng", "mcng1", "mcng2", "mcng1_smoothed", "mcng2_smoothed")
+AXES = {"depth": {"depth3": {"sensorimotor": {"depth": 3}}},
+        "turn_reward": {"turn0.8": {"reward": {"turn": 0.8}}}}
+# The claims a variant can change (the theory check's are never varied).
+VARIED_SOURCES = ("entropy", "behaviour", "representation")
+
+
+def sensitivity_overlay(workspace: Path, axes: dict = AXES) -> list[str]:
+    """The --configfile arguments of the small config with the given sensitivity axes."""
+    (workspace / "config/sensitivity-test.yaml").write_text(
+        yaml.safe_dump({"sensitivity": {"axes": axes}}))
+    return ["--configfile", "config/small.yaml", "config/sensitivity-test.yaml"]
+
+
+def variant_jobs(rule: str, variant: str, nets: tuple[str, ...] | None = None,
+                 seeds: tuple[int, ...] | None = SEEDS) -> list[tuple[str, str]]:
+    if seeds is None:
+        return [(f"sensitivity_{rule}", f"variant={variant}")]
+    if nets is None:
+        return [(f"sensitivity_{rule}", f"variant={variant}, seed={s}") for s in seeds]
+    return [(f"sensitivity_{rule}", f"variant={variant}, seed={s}, net={n}")
+            for s in seeds for n in nets]
+
+
+def test_each_variant_plans_only_the_jobs_it_does_not_share_with_the_default(
+        copy_of_small_run):
+    planned = planned_jobs(copy_of_small_run, *sensitivity_overlay(copy_of_small_run))
+    tables = [job for variant in ("depth3", "turn0.8")
+              for rule in ("behaviour_table", "claims")
+              for job in variant_jobs(rule, variant, seeds=None)]
+    expected = (variant_jobs("trials", "depth3")
+                + variant_jobs("train_sensorimotor", "turn0.8", NETS)
+                + variant_jobs("trials", "turn0.8") + tables
+                + [("sensitivity_table", ""), ("table_figure", "figure=sensitivity"),
+                   # The report shows the config it ran with, and the new section.
+                   ("report", ""), ("all", "")])
+    assert planned == sorted(expected)
+
+
+def test_without_variants_the_plan_is_the_plain_runs(tmp_path):
+    """No sensitivity section, or an empty one: no job of a variant, no sensitivity table,
+    and the same jobs either way."""
+    workspace = make_workspace(tmp_path / "fresh")
+    plain = planned_jobs(workspace)
+    assert plain and not [job for job in plain
+                          if "sensitivity" in job[0] + job[1] or "variant=" in job[1]]
+    assert planned_jobs(workspace, *sensitivity_overlay(workspace, {})) == plain
+    assert planned_jobs(workspace, *sensitivity_overlay(workspace, {"depth": {}})) == plain
+
+
+def read_csv(path: Path) -> list[dict[str, str]]:
+    with open(path, encoding="utf-8", newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_a_sensitivity_run_gives_every_claims_verdict_per_variant_and_a_report_section(
+        small_run, copy_of_small_run):
+    workspace = copy_of_small_run
+    snakemake(workspace, "-j2", *sensitivity_overlay(workspace))
+    tables = workspace / "reports/tables"
+    assert table_problems(tables, workspace / "workflow/schemas/tables.yaml") == []
+    claims = [row["id"] for row in read_csv(tables / "claims.csv")
+              if row["source"] in VARIED_SOURCES]
+    rows = read_csv(tables / "sensitivity.csv")
+    assert [(row["id"], row["variant"]) for row in rows] == [
+        (claim, variant) for claim in claims for variant in ("default", "depth3", "turn0.8")]
+    assert {row["verdict"] for row in rows} <= set(VERDICTS)
+    # The default's rows are the default's claims, untouched by the variants.
+    default = {row["id"]: row["verdict"] for row in read_csv(tables / "claims.csv")}
+    assert all(row["verdict"] == default[row["id"]] for row in rows
+               if row["variant"] == "default")
+    for name in ("claims", "behaviour", "trial_metrics", "entropy", "representation"):
+        assert ((tables / f"{name}.csv").read_bytes()
+                == (small_run / f"reports/tables/{name}.csv").read_bytes()), name
+    # The variants' results live under their own directories; the depth variant reused the
+    # default's sensorimotor learning.
+    assert (workspace / "data/sensitivity/depth3/tables/claims.csv").is_file()
+    assert not (workspace / "data/sensitivity/depth3/interim").exists()
+    summary = read_csv(tables / "sensitivity_summary.csv")
+    assert [row["id"] for row in summary] == claims
+    page = (workspace / "reports/report.html").read_text(encoding="utf-8")
+    assert "Sensitivity: the choices the paper leaves open" in page
+    assert all(str(escape(row["summary"])) in page for row in summary)
+    assert (workspace / "reports/figures/sensitivity.png").stat().st_size > 0
