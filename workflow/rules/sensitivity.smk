@@ -35,11 +35,14 @@ def variant_log(path):
     raise ValueError(f"not a log path: {path}")
 
 
-def variant_outputs(rule):
-    """A rule's outputs in a variant, as its script reads them: (positional, named); a rule
-    names all of its outputs or none."""
-    named = {name: in_variant(path) for name, path in rule.output.items()}
-    return ([] if named else [in_variant(path) for path in rule.output]), named
+def variant_paths(rule):
+    """A rule's unnamed outputs in a variant (a rule names all of its outputs or none)."""
+    return [] if rule.output.keys() else [in_variant(path) for path in rule.output]
+
+
+def variant_named_paths(rule):
+    """A rule's named outputs in a variant, by the names its script reads."""
+    return {name: in_variant(path) for name, path in rule.output.items()}
 
 
 def variant_file(variant, path, stage, part=None, **wildcards):
@@ -89,7 +92,7 @@ use rule collect as sensitivity_collect with:
         scenario=scenario_of,
         code=code("collect"),
     output:
-        *variant_outputs(rules.collect)[0], **variant_outputs(rules.collect)[1],
+        *variant_paths(rules.collect), **variant_named_paths(rules.collect),
     params:
         **variant_params("collect"),
     log:
@@ -103,7 +106,7 @@ use rule dimension as sensitivity_dimension with:
         walk=walk_of,
         code=code("dimension"),
     output:
-        *variant_outputs(rules.dimension)[0], **variant_outputs(rules.dimension)[1],
+        *variant_paths(rules.dimension), **variant_named_paths(rules.dimension),
     params:
         **variant_params("dimension"),
     log:
@@ -118,7 +121,7 @@ use rule train_gas as sensitivity_train_gas with:
         dimension=variant_dimension,
         code=code("train_gas"),
     output:
-        *variant_outputs(rules.train_gas)[0], **variant_outputs(rules.train_gas)[1],
+        *variant_paths(rules.train_gas), **variant_named_paths(rules.train_gas),
     params:
         **variant_params("train_gas", part_of=lambda wildcards: wildcards.net),
     log:
@@ -135,7 +138,7 @@ use rule train_sensorimotor as sensitivity_train_sensorimotor with:
         scenario=scenario_of,
         code=code("train_sensorimotor"),
     output:
-        *variant_outputs(rules.train_sensorimotor)[0], **variant_outputs(rules.train_sensorimotor)[1],
+        *variant_paths(rules.train_sensorimotor), **variant_named_paths(rules.train_sensorimotor),
     params:
         **variant_params("train_sensorimotor", part_of=lambda wildcards: wildcards.net),
     log:
@@ -153,7 +156,7 @@ use rule trials as sensitivity_trials with:
         scenario=scenario_of,
         code=code("trials"),
     output:
-        *variant_outputs(rules.trials)[0], **variant_outputs(rules.trials)[1],
+        *variant_paths(rules.trials), **variant_named_paths(rules.trials),
     params:
         **variant_params("trials"),
     log:
@@ -168,7 +171,7 @@ use rule entropy_table as sensitivity_entropy_table with:
         paper="data/paper/table1.csv",
         code=code("entropy_table"),
     output:
-        *variant_outputs(rules.entropy_table)[0], **variant_outputs(rules.entropy_table)[1],
+        *variant_paths(rules.entropy_table), **variant_named_paths(rules.entropy_table),
     params:
         **variant_params("entropy_table"),
     log:
@@ -187,7 +190,7 @@ use rule behaviour_table as sensitivity_behaviour_table with:
         claims=CLAIMS,
         code=code("behaviour_table"),
     output:
-        *variant_outputs(rules.behaviour_table)[0], **variant_outputs(rules.behaviour_table)[1],
+        *variant_paths(rules.behaviour_table), **variant_named_paths(rules.behaviour_table),
     params:
         **variant_params("behaviour_table"),
     log:
@@ -203,7 +206,7 @@ use rule sensory_statistics as sensitivity_sensory_statistics with:
         scenario=scenario_of,
         code=code("sensory_statistics"),
     output:
-        *variant_outputs(rules.sensory_statistics)[0], **variant_outputs(rules.sensory_statistics)[1],
+        *variant_paths(rules.sensory_statistics), **variant_named_paths(rules.sensory_statistics),
     params:
         **variant_params("sensory_statistics"),
     log:
@@ -230,7 +233,7 @@ use rule claims as sensitivity_claims with:
                                    for source in VERDICT_SOURCES],
         code=code("claims"),
     output:
-        *variant_outputs(rules.claims)[0], **variant_outputs(rules.claims)[1],
+        *variant_paths(rules.claims), **variant_named_paths(rules.claims),
     log:
         variant_log(rules.claims.log[0]),
     benchmark:
