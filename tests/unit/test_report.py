@@ -115,6 +115,12 @@ def test_the_rule_inputs_are_every_file_the_page_embeds(config):
     sweep = report_inputs({**config, "sweep": {"n_units": [10, 30]}})
     assert "reports/tables/sweep.csv" in sweep["tables"]
     assert "reports/figures/sweep.png" in sweep["figures"]
+    # The sensitivity section only with variants (an empty section has none).
+    assert report_inputs({**config, "sensitivity": {"axes": {"depth": {}}}}) == files
+    sensitivity = report_inputs(
+        {**config, "sensitivity": {"axes": {"depth": {"depth3": {"sensorimotor": {"depth": 3}}}}}})
+    assert "reports/tables/sensitivity_summary.csv" in sensitivity["tables"]
+    assert "reports/figures/sensitivity.png" in sensitivity["figures"]
 
 
 def test_every_view_has_a_template_and_every_drawn_figure_a_function():
@@ -123,7 +129,7 @@ def test_every_view_has_a_template_and_every_drawn_figure_a_function():
     assert views == set(VIEWS)
     assert all((TEMPLATE_DIR / "views" / f"{name}.html.j2").is_file() for name in views)
     drawn = table_figures()
-    assert set(drawn) == {"magnification", "behaviour_stats", "sweep"}
+    assert set(drawn) == {"magnification", "behaviour_stats", "sweep", "sensitivity"}
     for figure in drawn.values():
         module, _, function = figure.draw.partition(":")
         assert module.startswith("mcng.figures.")
