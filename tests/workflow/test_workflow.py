@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import re
 import signal
 import subprocess
 import time
@@ -19,7 +18,7 @@ import numpy as np
 import pytest
 import yaml
 from bad_configs import WORKFLOW_EDITS, WORKFLOW_KINDS
-from snakemake_runs import snakemake, snakemake_popen
+from snakemake_runs import planned_jobs, snakemake, snakemake_popen
 from workspace import make_workspace
 
 from mcng.checks import result_checks, table_problems
@@ -43,18 +42,6 @@ def output_digests(workspace: Path) -> dict[str, tuple[float, str]]:
                 digests[str(path.relative_to(workspace))] = (
                     path.stat().st_mtime, hashlib.sha256(path.read_bytes()).hexdigest())
     return digests
-
-
-def planned_jobs(workspace: Path, *args: str) -> list[tuple[str, str]]:
-    """(rule, wildcards) of every job a dry run plans."""
-    output = snakemake(workspace, "-n", *args).stdout
-    jobs = []
-    for block in re.split(r"\n(?=(?:local)?rule \w+:)", output):
-        match = re.match(r"(?:local)?rule (\w+):", block.strip())
-        if match:
-            wildcards = re.search(r"wildcards: (.*)", block)
-            jobs.append((match.group(1), wildcards.group(1).strip() if wildcards else ""))
-    return sorted(jobs)
 
 
 def test_random_walk_has_the_documented_shapes_and_ranges(small_run):

@@ -225,7 +225,26 @@ properties:
       nets:
         description: >
           the configured nets the sweep trains at the other sizes: all of them (the default),
-          or a list such as [mcng2], the net the paper's question is about
+          or a list such as [ng, mcng2], the net the paper's question is about and the plain
+          net it is compared with
         oneOf:
           - {const: all}
           - {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+
+  sensitivity:
+    description: >
+      the sensitivity run (config/sensitivity.yaml sets it; optional): named axes, each with
+      named variants, each variant an overlay of config keys merged onto this config (one axis
+      at a time around the default). A variant's merged config is checked like this one, its
+      problems named under sensitivity.axes.<axis>.<variant>.
+    type: object
+    additionalProperties: false
+    properties:
+      axes:
+        type: object
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        additionalProperties:
+          type: object
+          # A variant's name is a path component (data/sensitivity/<variant>/) and a wildcard.
+          propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"}
+          additionalProperties: {type: object}
