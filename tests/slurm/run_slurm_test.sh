@@ -15,7 +15,8 @@
 # 4. checks that every job of the SLURM run was a SLURM job -- a SLURM job id
 #    in Snakemake's log, and that id allocated and completed with exit 0 in
 #    slurmctld's own log -- and prints the ids;
-# 5. checks that every CSV under reports/tables/ is byte-identical in both.
+# 5. checks that every CSV under reports/tables/ is byte-identical in both
+#    (with MCNG_SLURM_REMAKE: every file the SLURM run wrote).
 # By default the whole small pipeline; MCNG_SLURM_TARGETS narrows it to some
 # targets (the pytest wrapper: the tables of every kind of job, per seed, per
 # net, per seed for all nets and across seeds, without the figures).
@@ -33,6 +34,13 @@
 #   MCNG_SLURM_TARGETS     Snakemake targets, space-separated (default: none,
 #                          i.e. the whole pipeline); the SLURM run must run
 #                          exactly the jobs a dry run plans for them
+#   MCNG_SLURM_REMAKE      with MCNG_SLURM_REFERENCE: paths of that run
+#                          (space-separated, relative), e.g. one seed's
+#                          results; the SLURM workspace is then a copy of the
+#                          finished reference run without them (nor the
+#                          targets), so the SLURM run remakes them and the
+#                          targets (a resumed run), and every file it wrote
+#                          must be byte-identical to the reference's
 #   MCNG_KEEP_WORKSPACES=1 keep the workspaces even if the test passes
 #                          (they are always kept when it fails)
 set -euo pipefail
@@ -125,12 +133,29 @@ log "timing: slurm_up $(since "$t")"
 t="$(now)"
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/mcng-slurm-test.XXXXXX")"
 REFERENCE="${MCNG_SLURM_REFERENCE:-}"
-names=(slurm)
-[[ -n $REFERENCE ]] || names+=(local)
-for name in "${names[@]}"; do
-    "$PY" "$REPO/tests/workspace.py" make "$WORK/$name" \
-        || die "could not make the workspace $WORK/$name"
-done
+read -r -a REMAKE <<<"${MCNG_SLURM_REMAKE:-}"
+if ((${#REMAKE[@]})); then
+    [[ -n $REFERENCE ]] || die "MCNG_SLURM_REMAKE needs MCNG_SLURM_REFERENCE (the run to copy)"
+    for path in "${REMAKE[@]}"; do
+        [[ $path != /* && $path != *..* ]] \
+            || die "MCNG_SLURM_REMAKE: '$path' is not a path inside the workspace"
+        [[ -e $REFERENCE/$path ]] || die "MCNG_SLURM_REMAKE: '$path' is not in $REFERENCE"
+    done
+    # cp -a keeps the modification times and .snakemake/'s records, so Snakemake sees the
+    # copy as the finished run it is, less what is removed.
+    cp -a "$REFERENCE" "$WORK/slurm" || die "could not copy $REFERENCE to $WORK/slurm"
+    # The targets go too: Snakemake does not remake a missing intermediate file for a target
+    # that exists and is newer than the inputs still there.
+    for path in "${REMAKE[@]}" "${TARGETS[@]}"; do rm -rf "${WORK:?}/slurm/$path"; done
+    log "SLURM workspace: a copy of $REFERENCE without ${REMAKE[*]} ${TARGETS[*]}"
+else
+    names=(slurm)
+    [[ -n $REFERENCE ]] || names+=(local)
+    for name in "${names[@]}"; do
+        "$PY" "$REPO/tests/workspace.py" make "$WORK/$name" \
+            || die "could not make the workspace $WORK/$name"
+    done
+fi
 log "timing: workspaces $(since "$t") ($WORK)"
 
 # snakemake_in WORKSPACE: the command that runs Snakemake on the small config in
@@ -168,7 +193,10 @@ fi
 PLAN_LOG="$WORK/plan.log"
 snakemake_in "$WORK/slurm"
 "${cmd[@]}" -n "${TARGETS[@]}" >"$PLAN_LOG" 2>&1 || die "the dry run failed (log: $PLAN_LOG)"
+grep -q "^Job stats:" "$PLAN_LOG" || die "the dry run plans no job (log: $PLAN_LOG)"
 
+# Files older than this are the copied reference's (MCNG_SLURM_REMAKE), not the SLURM run's.
+touch "$WORK/slurm-start"
 t_slurm="$(now)"
 log "SLURM run: snakemake --profile profiles/slurm ${SMALL[*]} ${TARGETS[*]}  (log: $SLURM_LOG)"
 if ! "${cmd[@]}" --profile profiles/slurm "${TARGETS[@]}" >"$SLURM_LOG" 2>&1; then
@@ -269,20 +297,28 @@ PY
 # ----------------------------------------------------------------------------
 # Same tables, byte for byte
 # ----------------------------------------------------------------------------
-list_tables() { (cd "$1/reports/tables" && find . -name '*.csv' -type f | sort); }
-[[ -d $LOCAL_DIR/reports/tables && -d $WORK/slurm/reports/tables ]] \
-    || die "a run left no reports/tables/"
-local_tables="$(list_tables "$LOCAL_DIR")"
-slurm_tables="$(list_tables "$WORK/slurm")"
-[[ -n $slurm_tables ]] || die "the SLURM run wrote no CSV under reports/tables/"
-if ((${#TARGETS[@]} == 0)); then
-    [[ $local_tables == "$slurm_tables" ]] \
-        || die "different CSV files under reports/tables/: local [${local_tables//$'\n'/ }], SLURM [${slurm_tables//$'\n'/ }]"
+if ((${#REMAKE[@]})); then
+    # Everything the SLURM run wrote: the remade files and the targets' tables (the rest of
+    # the workspace is the reference's own copy, the same by construction).
+    what="files the SLURM run wrote"
+    compared="$(cd "$WORK/slurm" && find data reports -type f -newer "$WORK/slurm-start" | sort)"
+    for path in "${REMAKE[@]}"; do
+        [[ -e $WORK/slurm/$path ]] || die "the SLURM run did not remake $path"
+    done
+else
+    what="CSV files under reports/tables/"
+    list_tables() { (cd "$1" && find reports/tables -name '*.csv' -type f 2>/dev/null | sort); }
+    compared="$(list_tables "$WORK/slurm")"
+    if ((${#TARGETS[@]} == 0)); then
+        local_tables="$(list_tables "$LOCAL_DIR")"
+        [[ $local_tables == "$compared" ]] \
+            || die "different CSV files under reports/tables/: local [${local_tables//$'\n'/ }], SLURM [${compared//$'\n'/ }]"
+    fi
 fi
+[[ -n $compared ]] || die "the SLURM run wrote no $what"
 differ=()
-while IFS= read -r table; do
-    cmp -s "$LOCAL_DIR/reports/tables/$table" "$WORK/slurm/reports/tables/$table" \
-        || differ+=("${table#./}")
-done <<<"$slurm_tables"
-((${#differ[@]} == 0)) || die "CSV files differ between (or missing from) the local and the SLURM run: ${differ[*]}"
-log "$(wc -l <<<"$slurm_tables") CSV files under reports/tables/ are byte-identical: ${slurm_tables//$'\n'/ }"
+while IFS= read -r file; do
+    cmp -s "$LOCAL_DIR/$file" "$WORK/slurm/$file" || differ+=("$file")
+done <<<"$compared"
+((${#differ[@]} == 0)) || die "files differ between (or missing from) the local and the SLURM run: ${differ[*]}"
+log "$(wc -l <<<"$compared") $what are byte-identical to the local run's: ${compared//$'\n'/ }"

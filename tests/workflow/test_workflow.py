@@ -331,13 +331,15 @@ def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_
     while the trials run: frozen (SIGSTOP), the run is alive and a second run must refuse and
     keep its locks; killed with its jobs (SIGKILL), it leaves the locks behind; a plain rerun
     removes them, says so, and finishes.  (One job at a time and a resumed run are checked in
-    one go: each is a full run of the small config.)
+    one go.  The targets are the tables: the figures, animations and report only draw them,
+    and one at a time they would add a minute.)
     """
     workspace = make_workspace(tmp_path / "stopped")
     finished = output_files(small_run)
+    targets = [f"reports/tables/{name}" for name in TABLES]
     for signum, stage in ((signal.SIGINT, "train_gas"), (signal.SIGTERM, "train_sensorimotor")):
         since = time.time()
-        process = snakemake_popen(workspace, "-j1")
+        process = snakemake_popen(workspace, "-j1", *targets)
         wait_until_stage_runs(workspace, process, stage, since)
         process.send_signal(signum)
         output, _ = process.communicate(timeout=120)
@@ -345,14 +347,14 @@ def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_
         assert_only_complete_outputs(workspace, finished)
 
     since = time.time()
-    process = snakemake_popen(workspace, "-j1", new_session=True)
+    process = snakemake_popen(workspace, "-j1", *targets, new_session=True)
     lock_dir = workspace / ".snakemake/locks"
     try:
         wait_until_stage_runs(workspace, process, "trials", since)
         os.killpg(process.pid, signal.SIGSTOP)
         locks = sorted(lock_dir.iterdir())
         assert locks
-        refused = snakemake(workspace, "-j2", check=False)
+        refused = snakemake(workspace, "-j2", *targets, check=False)
         assert refused.returncode != 0
         assert "held by a live run" in refused.stderr
         assert "LockException" in refused.stderr
@@ -364,7 +366,7 @@ def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_
     assert sorted(lock_dir.iterdir()) == locks, "SIGKILL leaves Snakemake's locks behind"
     assert_only_complete_outputs(workspace, finished)
 
-    rerun = snakemake(workspace, "-j1")
+    rerun = snakemake(workspace, "-j1", *targets)
     assert "Removed Snakemake's locks, left by a run that was killed" in rerun.stderr
     assert table_bytes(workspace) == table_bytes(small_run)
 
