@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+import numpy.typing as npt
 
 from mcng.commands import STRAIGHT
 from mcng.config_sections import ConfigSection, coerce_numbers
@@ -31,9 +32,11 @@ class RewardConfig(ConfigSection):
             return self.collision
         return self.straight if action == STRAIGHT else self.turn
 
-    def of_steps(self, actions: np.ndarray, collisions: np.ndarray) -> np.ndarray:
-        """The rewards of a sequence of steps (float32, as the random walk records them):
-        the same values as calling this config once per step."""
+    def of_steps(self, actions: np.ndarray, collisions: np.ndarray,
+                 dtype: npt.DTypeLike = np.float32) -> np.ndarray:
+        """The rewards of a sequence of steps: the same values as calling this config once per
+        step, as ``dtype`` (float32 by default, as the random walk records them; float64 for the
+        online steps, which record the env's Python floats)."""
         actions, collisions = np.asarray(actions), np.asarray(collisions, dtype=bool)
         moved = np.where(actions == STRAIGHT, self.straight, self.turn)
-        return np.where(collisions, self.collision, moved).astype(np.float32)
+        return np.where(collisions, self.collision, moved).astype(dtype)

@@ -58,8 +58,8 @@ preferred to an unknown one, an unknown one to a command known to collide.  Ties
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import numba
 import numpy as np
@@ -68,7 +68,12 @@ from mcng.commands import N_COMMANDS
 from mcng.gas import NeuralGas, winners
 from mcng.progress import ProgressLike
 
+if TYPE_CHECKING:
+    from mcng.reward import RewardConfig
+
 POLICIES = ("exploration", "reactive")
+# The online record's arrays in a saved architecture (mcng.intermediates.SENSORIMOTOR).
+ONLINE_PREFIX = "online_"
 _TIE_TOLERANCE = 1e-12
 
 
@@ -232,7 +237,11 @@ class SensorimotorArchitecture:
 
     def select_exploration(self, i: int) -> int:
         """The command tried least often in situation ``i`` (seeded tie-break)."""
-        counts = self.visits_[i]
+        return self._least_tried(self.visits_[i])
+
+    def _least_tried(self, counts: np.ndarray) -> int:
+        # The generator is drawn only on a tie of the counts: the exploration path depends on
+        # the visit counts and the seed alone, never on the evaluation (see replay_online).
         return self._choose(np.flatnonzero(counts == counts.min()))
 
     def select_reactive(self, i: int, depth: int = 1) -> int:
@@ -363,10 +372,62 @@ def train_online(
     return _as_arrays(record)
 
 
-def _as_arrays(record: dict[str, list[Any]]) -> dict[str, np.ndarray]:
+def replay_online(
+    architecture: SensorimotorArchitecture,
+    transitions: Mapping[str, np.ndarray],
+    reward: RewardConfig,
+) -> dict[str, np.ndarray]:
+    """Learn from recorded exploration steps under ``reward``, as :func:`train_online` would.
+
+    Under the ``exploration`` policy the online path -- the situations, the commands, the
+    collisions, the poses and the resets -- does not depend on the reward: the policy picks
+    the least-tried command, its generator is drawn only on ties of the visit counts, and the
+    visit counts follow from the path alone.  So an architecture in the state another one was
+    in before :func:`train_online` (the same random transitions, the same seed), whatever their
+    rewards, learns the same steps again without simulating them: ``transitions`` (what
+    :func:`train_online` returned, e.g. :func:`recorded_online` of a saved architecture) are
+    learned in order, each step's reward recomputed under ``reward`` and a collision terminal.
+    The architecture ends in the state, and the result is the record, that
+    :func:`train_online` with the ``exploration`` policy under ``reward`` gives (to the bit).
+
+    Every recorded command is checked against the one the exploration policy picks here (which
+    also draws the generator as the simulation did): a record of another policy, seed or
+    random walk is refused with ``ValueError`` rather than replayed into a wrong result.
+    """
+    record = _as_arrays(dict(transitions))
+    situations, commands = record["situation"], record["command"]
+    visits = architecture.visits_.copy()
+    for step, (situation, command) in enumerate(zip(situations, commands, strict=True)):
+        chosen = architecture._least_tried(visits[situation])
+        if chosen != command:
+            raise ValueError(
+                f"step {step}: the record has command {command} in situation {situation}, the "
+                f"exploration policy picks {chosen}: not this architecture's exploration path "
+                "(another policy, seed or random walk), so it cannot be replayed")
+        visits[situation, command] += 1
+    record["reward"] = reward.of_steps(commands, record["collision"], dtype=np.float64)
+    architecture.learn_batch(situations, commands, record["next_situation"], record["reward"],
+                             terminals=record["collision"])
+    return record
+
+
+def online_arrays(online: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """:func:`train_online`'s record as the ``online_*`` arrays of a saved architecture."""
+    return {f"{ONLINE_PREFIX}{key}": value for key, value in online.items()}
+
+
+def recorded_online(arrays: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The online record kept in a saved architecture's arrays (:func:`online_arrays`)."""
+    return {key.removeprefix(ONLINE_PREFIX): value for key, value in arrays.items()
+            if key.startswith(ONLINE_PREFIX)}
+
+
+def _as_arrays(record: Mapping[str, Any]) -> dict[str, np.ndarray]:
     dtypes = {"situation": np.int64, "command": np.int64, "next_situation": np.int64,
               "reward": float, "collision": bool, "goal_reached": bool, "episode_end": bool,
               "pose": float}
+    if set(record) != set(dtypes):
+        raise ValueError(f"an online record has the keys {sorted(dtypes)}, not {sorted(record)}")
     arrays = {key: np.asarray(values, dtype=dtypes[key]) for key, values in record.items()}
     arrays["pose"] = arrays["pose"].reshape(-1, 3)
     return arrays

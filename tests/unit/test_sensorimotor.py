@@ -7,7 +7,12 @@ import numpy as np
 import pytest
 from architectures import trap_architecture
 
+from mcng import sensorimotor
+from mcng.collect import collect_random_walk
 from mcng.commands import LEFT, RIGHT, STRAIGHT
+from mcng.env import KheperaEnv
+from mcng.gas import NeuralGas
+from mcng.reward import RewardConfig
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
 
 
@@ -301,6 +306,96 @@ def test_train_online_reports_progress():
     train_online(arch, CorridorEnv(5), corridor_classify(5), 10, "exploration", 0,
                  progress=progress)
     assert progress.done[-1] == 10 and progress.closed
+
+
+# ---------------------------------------------------------------------- replaying online steps
+
+# The default's reward and the sensitivity run's two reward variants' values at once.
+REWARD_A = {"straight": 1.0, "turn": 0.5, "collision": -1.0}
+REWARD_B = {"straight": 1.0, "turn": 0.8, "collision": -5.0}
+ONLINE_STEPS = 400
+
+
+@pytest.fixture(scope="module")
+def khepera_walk_and_gas():
+    """A short random walk in the paper's arena and a gas on its views (as train_sensorimotor
+    gets them from collect and train_gas)."""
+    walk = collect_random_walk(300, seed=4, reward=REWARD_A)
+    gas = NeuralGas.from_prototypes(walk["observations"][::25])
+    return walk, gas
+
+
+def khepera_architecture(walk, gas, reward: dict, random_state: int = 11):
+    """An architecture after train_sensorimotor's random transitions under ``reward``."""
+    architecture = SensorimotorArchitecture(gas.n_units, random_state=random_state)
+    architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
+                             gas.predict(walk["next_observations"]),
+                             RewardConfig.from_dict(reward).of_steps(walk["actions"],
+                                                                     walk["collisions"]),
+                             terminals=walk["collisions"])
+    return architecture
+
+
+def simulated(walk, gas, reward: dict, policy: str = "exploration"):
+    """train_sensorimotor's online steps in the simulator under ``reward``."""
+    architecture = khepera_architecture(walk, gas, reward)
+    env = KheperaEnv(terminate_on_collision=True, reward=reward)
+    online = train_online(architecture, env, classifier_from_gas(gas), ONLINE_STEPS, policy,
+                          seed=5)
+    return architecture, online
+
+
+def test_replaying_exploration_steps_under_another_reward_equals_simulating_them(
+        khepera_walk_and_gas):
+    walk, gas = khepera_walk_and_gas
+    _, recorded = simulated(walk, gas, REWARD_A)
+    expected_architecture, expected = simulated(walk, gas, REWARD_B)
+    architecture = khepera_architecture(walk, gas, REWARD_B)
+    # Through the saved arrays, as the workflow hands the record over.
+    replayed = sensorimotor.replay_online(
+        architecture, sensorimotor.recorded_online(sensorimotor.online_arrays(recorded)),
+        RewardConfig.from_dict(REWARD_B))
+    # Not vacuous: the steps collide and turn, so the rewards (and what is learned) differ.
+    assert recorded["collision"].any() and (recorded["command"] != STRAIGHT).any()
+    assert not np.array_equal(recorded["reward"], expected["reward"])
+    assert set(replayed) == set(expected)
+    for key in expected:
+        assert replayed[key].dtype == expected[key].dtype, key
+        assert np.array_equal(replayed[key], expected[key]), key
+    arrays, expected_arrays = architecture.to_arrays(), expected_architecture.to_arrays()
+    assert set(arrays) == set(expected_arrays)
+    for key in expected_arrays:
+        assert arrays[key].dtype == expected_arrays[key].dtype, key
+        assert np.array_equal(arrays[key], expected_arrays[key]), key
+    assert not np.array_equal(arrays["evaluation"],
+                              simulated(walk, gas, REWARD_A)[0].to_arrays()["evaluation"])
+    # The tie-breaks drew the generator as the simulation did (and it was drawn at all).
+    assert (architecture.rng.bit_generator.state
+            == expected_architecture.rng.bit_generator.state
+            != np.random.default_rng(11).bit_generator.state)
+
+
+def test_a_reactive_record_is_not_replayed(khepera_walk_and_gas):
+    # The reactive policy picks by the learned evaluation: its path reads the reward.
+    walk, gas = khepera_walk_and_gas
+    _, recorded = simulated(walk, gas, REWARD_A, policy="reactive")
+    with pytest.raises(ValueError, match="not this architecture's exploration path"):
+        sensorimotor.replay_online(khepera_architecture(walk, gas, REWARD_B), recorded,
+                      RewardConfig.from_dict(REWARD_B))
+
+
+def test_an_exploration_record_of_another_seed_is_not_replayed(khepera_walk_and_gas):
+    walk, gas = khepera_walk_and_gas
+    _, recorded = simulated(walk, gas, REWARD_A)
+    other = khepera_architecture(walk, gas, REWARD_B, random_state=12)
+    with pytest.raises(ValueError, match=r"step \d+: the record has command"):
+        sensorimotor.replay_online(other, recorded, RewardConfig.from_dict(REWARD_B))
+
+
+def test_an_online_record_with_a_missing_array_is_refused():
+    record = {"situation": [0], "command": [0], "next_situation": [0], "reward": [1.0]}
+    with pytest.raises(ValueError, match="an online record has the keys"):
+        sensorimotor.replay_online(SensorimotorArchitecture(2), record, RewardConfig())
 
 
 def test_classifier_from_gas_uses_predict_on_one_row():
