@@ -10,7 +10,10 @@ the default (not the product of the axes).  This module
 * decides which of the default's results a variant reuses (:func:`reuse_plan`): a stage's
   result is the default's when the variant's config does not differ in anything the stage
   reads (:func:`mcng.stages.stage_reads`, the slices the rules take as params) and every result
-  it reads is the default's too;
+  it reads is the default's too; a stage whose config differs only in what its recorded path
+  does not read (:func:`mcng.stages.path_reads`: a reward variant's sensorimotor learning under
+  the exploration policy) replays the default's path under the variant's config instead of
+  simulating it (:class:`Reuse`);
 * puts the default's and every variant's verdicts side by side (:func:`sensitivity_table`) and
   says per claim whether it is robust or which choices flip it (:func:`sensitivity_summary`).
 
@@ -23,11 +26,12 @@ from __future__ import annotations
 import copy
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from enum import StrEnum
 from functools import cache
 from typing import TYPE_CHECKING, Any
 
 from mcng.config import config_problems, load_schema, merge, raise_problems, sweep_nets
-from mcng.stages import STAGE_PARAMS, UPSTREAM, Part, stage_reads
+from mcng.stages import STAGE_PARAMS, UPSTREAM, Part, path_reads, stage_reads
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -161,22 +165,49 @@ def validate_sensitivity(config: Mapping[str, Any], schema_path: str, root: str 
     raise_problems(sensitivity_problems(config, load_schema(schema_path), root))
 
 
+class Reuse(StrEnum):
+    """What a variant does for one stage's result (:func:`reuse_plan`)."""
+
+    # The default's result, as it is: the stage reads nothing the variant changes, nor any
+    # result that does.
+    REUSE = "reuse"
+    # Its own result, but learned along the default's recorded path instead of simulating it:
+    # the stage's reads differ only in what its path does not read (mcng.stages.REPLAYABLE),
+    # and every result it reads is the default's.  The job reads the default's result too.
+    REPLAY = "replay"
+    # Its own result, from scratch.
+    RERUN = "rerun"
+
+    def __bool__(self) -> bool:
+        # reuse_plan's values were booleans ("reused") once; a caller still testing them so
+        # would take every state for reused, silently.
+        raise TypeError("compare a Reuse with Reuse.REUSE, REPLAY or RERUN, not as a boolean")
+
+
 def reuse_plan(default: Mapping[str, Any],
-               variant: Mapping[str, Any]) -> dict[tuple[str, Part], bool]:
-    """For every stage (and net, or control rule) whether the variant reuses the default's
-    result: the stage reads the same of both configs, and every result it reads is reused."""
+               variant: Mapping[str, Any]) -> dict[tuple[str, Part], Reuse]:
+    """For every stage (and net, or control rule) what the variant does for its result:
+    :attr:`Reuse.REUSE` the default's where the stage reads the same of both configs and every
+    result it reads is reused; else :attr:`Reuse.REPLAY` where the two differ only in what the
+    stage's recorded path does not read (:func:`mcng.stages.path_reads`) and every result it
+    reads is reused; else :attr:`Reuse.RERUN`."""
     default, variant = copy.deepcopy(dict(default)), copy.deepcopy(dict(variant))
 
     @cache
-    def reused(stage: str, part: Part) -> bool:
-        if stage_reads(default, stage, part) != stage_reads(variant, stage, part):
-            return False
-        return all(reused(*upstream) for upstream in UPSTREAM[stage](variant, part))
+    def plan(stage: str, part: Part) -> Reuse:
+        if not all(plan(*upstream) is Reuse.REUSE
+                   for upstream in UPSTREAM[stage](variant, part)):
+            return Reuse.RERUN
+        if stage_reads(default, stage, part) == stage_reads(variant, stage, part):
+            return Reuse.REUSE
+        if path_reads(default, stage, part) == path_reads(variant, stage, part):
+            return Reuse.REPLAY
+        return Reuse.RERUN
 
     parts: dict[str, Sequence[Part]] = {
         "train_gas": list(sweep_nets(variant)), "train_sensorimotor": list(sweep_nets(variant)),
         "magnification_cases": list(variant["magnification"]["controls"])}
-    return {(stage, part): reused(stage, part)
+    return {(stage, part): plan(stage, part)
             for stage in STAGE_PARAMS for part in parts.get(stage, [None])}
 
 

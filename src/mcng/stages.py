@@ -4,8 +4,10 @@ Every rule takes its slice of the config through ``params:`` (Snakemake reruns a
 params changed: the "an edit reruns only what depends on it" guarantee).  Those slices are
 defined here, once: the rules' ``params:`` are :func:`stage_params`, and
 :mod:`mcng.sensitivity` compares the same slices of a variant and of the default config to
-decide which of the default's results a variant can reuse.  :data:`UPSTREAM` is the part of the
-stage graph that decision follows.
+decide which of the default's results a variant can reuse, and (:func:`path_reads`, less what
+a stage's recorded path does not read: :data:`REPLAYABLE`) which it can replay, learning the
+default's recorded path again under its own config instead of simulating it.
+:data:`UPSTREAM` is the part of the stage graph that decision follows.
 
 Light on purpose (no NumPy or pandas): the workflow imports it when it loads.
 """
@@ -82,6 +84,19 @@ STAGE_FILES: dict[str, tuple[str, ...]] = {
 # the default's walks.
 RECORD_ONLY: dict[str, tuple[tuple[str, str], ...]] = {"collect": (("world", "reward"),)}
 
+# Params a stage's *path* does not read, given the stage's reads (its slice of the config): a
+# stage that records a path through the simulator and learns along it can take another config's
+# recorded path where the two differ only here, and learn it again under its own values instead
+# of simulating it.  Under the exploration policy train_sensorimotor's online steps (the poses,
+# views, situations, commands, collisions and resets) do not depend on the reward: the policy
+# picks the least-tried command, drawing its seeded generator only on ties of the visit counts,
+# and the visit counts follow from the path alone (mcng.sensorimotor.replay_online).  The
+# reactive policy picks by the learned evaluation, so its path reads the reward.
+REPLAYABLE: dict[str, Callable[[Mapping[str, Any]], tuple[tuple[str, str], ...]]] = {
+    "train_sensorimotor": lambda reads: (
+        (("world", "reward"),) if reads["settings"]["policy"] == "exploration" else ()),
+}
+
 
 def stage_params(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
     """The ``params:`` of ``stage``'s job for ``part``."""
@@ -96,6 +111,15 @@ def stage_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]
     for param, key in RECORD_ONLY.get(stage, ()):
         reads[param].pop(key)
     reads.update({key: config[key] for key in STAGE_FILES.get(stage, ())})
+    return reads
+
+
+def path_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
+    """What the path ``stage``'s result records depends on: :func:`stage_reads` less what the
+    path does not read (:data:`REPLAYABLE`; all of it for a stage without a replayable path)."""
+    reads = stage_reads(config, stage, part)
+    for param, key in REPLAYABLE.get(stage, lambda _: ())(reads):
+        reads[param].pop(key)
     return reads
 
 

@@ -38,8 +38,13 @@ def plan(config: dict, overlay: dict) -> dict:
 
 
 def rerun(plan_: dict) -> set:
-    """The (stage, part) pairs a variant runs itself."""
-    return {key for key, reused in plan_.items() if not reused}
+    """The (stage, part) pairs a variant runs itself (in full or replaying the default's path)."""
+    return {key for key, state in plan_.items() if state is not sens.Reuse.REUSE}
+
+
+def replayed(plan_: dict) -> set:
+    """The (stage, part) pairs a variant runs along the default's recorded path."""
+    return {key for key, state in plan_.items() if state is sens.Reuse.REPLAY}
 
 
 def test_the_config_files_variants_are_valid_and_the_cramped_one_is_cramped_yaml(config):
@@ -73,6 +78,43 @@ def test_a_reward_or_policy_variant_reuses_the_walks_and_the_gases(config, overl
     assert rerun(plan(config, overlay)) == (
         {("train_sensorimotor", net) for net in NETS}
         | {("trials", None), ("behaviour_table", None), ("claims", None)})
+
+
+@pytest.mark.parametrize("overlay", [{"reward": {"turn": 0.8}}, {"reward": {"collision": -5.0}}],
+                         ids=["turn reward", "collision reward"])
+def test_a_reward_variant_replays_the_defaults_online_path_under_exploration(config, overlay):
+    # The path does not read the reward; what learns along it does, and so does all downstream.
+    assert replayed(plan(config, overlay)) == {("train_sensorimotor", net) for net in NETS}
+
+
+def test_the_reactive_policy_and_another_world_replay_nothing(config):
+    # The reactive policy picks by the learned evaluation: its path reads the reward.
+    reactive = merge(config, {"sensorimotor": {"policy": "reactive"}})
+    assert replayed(plan(reactive, {"reward": {"turn": 0.8}})) == set()
+    assert replayed(plan(config, {"sensorimotor": {"policy": "reactive"}})) == set()
+    # Another world's walks and gases are its own: nothing upstream of the learning is reused.
+    assert replayed(plan(config, {"scenario": "data/scenarios/cramped.yaml",
+                                  "reward": {"turn": 0.8}})) == set()
+    assert replayed(plan(config, {"scenario": "data/scenarios/cramped.yaml"})) == set()
+
+
+def test_a_reward_variant_with_one_net_retrained_replays_the_other_nets_only(config):
+    # A net's replay reads the default's gas of that net: retrained, it has another path.
+    variant = {"reward": {"turn": 0.8}, "nets": {"mcng2": {"lambda_final": 0.1}}}
+    assert replayed(plan(config, variant)) == {("train_sensorimotor", net)
+                                               for net in NETS if net != "mcng2"}
+    assert ("train_sensorimotor", "mcng2") in rerun(plan(config, variant))
+
+
+def test_a_reward_variant_with_more_online_steps_reruns(config):
+    variant = {"reward": {"turn": 0.8}, "sensorimotor": {"online_steps": 7000}}
+    assert replayed(plan(config, variant)) == set()
+
+
+def test_a_plan_state_is_not_a_boolean(config):
+    # The plan's values were "reused" booleans once: a caller testing them so must fail loudly.
+    with pytest.raises(TypeError, match=r"Reuse\.REUSE"):
+        bool(plan(config, {})[("collect", None)])
 
 
 def test_under_the_reactive_policy_the_online_learning_reads_the_depth(config):

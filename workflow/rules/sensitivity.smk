@@ -6,7 +6,7 @@
 # sensitivity section nothing here is planned.
 import re
 
-from mcng.sensitivity import default_config, reuse_plan, variants
+from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
 
 VARIANTS = variants(config)
 REUSE = {name: reuse_plan(default_config(config), variant.config)
@@ -48,7 +48,7 @@ def variant_named_paths(rule):
 def variant_file(variant, path, stage, part=None, **wildcards):
     """The file a variant's job reads: the default's where the variant reuses the result of the
     stage that writes it, else the variant's own."""
-    if REUSE[variant][(stage, part)]:
+    if REUSE[variant][(stage, part)] is Reuse.REUSE:
         return path.format(**wildcards)
     return in_variant(path).format(variant=variant, **wildcards)
 
