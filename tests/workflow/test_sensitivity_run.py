@@ -3,7 +3,8 @@ without variants plans what it always did.
 
 The overlay has two axes of one variant each beside the default (the anticipation depth 3 and
 the turn reward 0.8), so that the run on top of the finished small run stays short: the depth
-variant runs only its trials, the reward variant its sensorimotor learning and trials.
+variant runs only its trials, the reward variant its sensorimotor learning (replaying the
+default's online steps rather than simulating them) and trials.
 """
 
 from __future__ import annotations
@@ -101,6 +102,15 @@ def test_a_sensitivity_run_gives_every_claims_verdict_per_variant_and_a_report_s
     # default's sensorimotor learning.
     assert (workspace / "data/sensitivity/depth3/tables/claims.csv").is_file()
     assert not (workspace / "data/sensitivity/depth3/interim").exists()
+    # The reward variant learned along the default's recorded online steps (the exploration
+    # policy's path does not depend on the reward) instead of simulating them.
+    for seed in SEEDS:
+        for net in NETS:
+            default = f"data/interim/seed{seed}/sensorimotor_{net}.npz"
+            log = (workspace / f"logs/sensitivity/turn0.8/train_sensorimotor/seed{seed}/{net}.log"
+                   ).read_text(encoding="utf-8")
+            assert f"online: replayed 600 transitions from {default}" in log, log
+            assert (workspace / "data/sensitivity/turn0.8" / default.split("/", 1)[1]).is_file()
     summary = read_csv(tables / "sensitivity_summary.csv")
     assert [row["id"] for row in summary] == claims
     page = (workspace / "reports/report.html").read_text(encoding="utf-8")

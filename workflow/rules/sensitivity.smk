@@ -2,8 +2,10 @@
 # (`use rule`) with the variant as a wildcard, their results under data/sensitivity/{variant}/
 # and their logs under logs/sensitivity/{variant}/. A variant's job reads the default's file
 # wherever the variant reuses it (mcng.sensitivity.reuse_plan: the stage reads nothing the
-# variant changes, nor any result that does), so only the stages that differ run. Without a
-# sensitivity section nothing here is planned.
+# variant changes, nor any result that does), so only the stages that differ run. A stage the
+# plan replays (a reward variant's sensorimotor learning under the exploration policy) runs, but
+# reads the default's result as its input replay= and learns the default's recorded path again
+# instead of simulating it. Without a sensitivity section nothing here is planned.
 import re
 
 from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
@@ -51,6 +53,13 @@ def variant_file(variant, path, stage, part=None, **wildcards):
     if REUSE[variant][(stage, part)] is Reuse.REUSE:
         return path.format(**wildcards)
     return in_variant(path).format(variant=variant, **wildcards)
+
+
+def replayed_sensorimotor(wildcards):
+    """The default's sensorimotor result, where the variant replays its online path."""
+    if REUSE[wildcards.variant][("train_sensorimotor", wildcards.net)] is Reuse.REPLAY:
+        return SENSORIMOTOR.format(seed=wildcards.seed, net=wildcards.net)
+    return []
 
 
 def variant_config(wildcards):
@@ -136,6 +145,7 @@ use rule train_sensorimotor as sensitivity_train_sensorimotor with:
         gas=lambda wildcards: variant_file(wildcards.variant, GAS, "train_gas", wildcards.net,
                                            seed=wildcards.seed, net=wildcards.net),
         scenario=scenario_of,
+        replay=replayed_sensorimotor,
         code=code("train_sensorimotor"),
     output:
         *variant_paths(rules.train_sensorimotor), **variant_named_paths(rules.train_sensorimotor),

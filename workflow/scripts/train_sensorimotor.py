@@ -1,22 +1,34 @@
 """Stage train_sensorimotor: competence and evaluation weights of one net's assemblies.
 
-First the random transitions of the world stage, then further steps in the simulator with the
-configured policy, learning as it goes (see mcng.sensorimotor).
+First the random transitions of the world stage, then further steps with the configured policy,
+learning as it goes (see mcng.sensorimotor): in the simulator, or -- for a sensitivity variant
+whose online path is the default's (mcng.stages.REPLAYABLE: a reward variant under the
+exploration policy), given as the input ``replay`` -- replayed from the default's record under
+this job's reward.
 """
 
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
-from mcng.intermediates import GAS, RANDOM_WALK, load_intermediate
+from mcng.intermediates import GAS, RANDOM_WALK, SENSORIMOTOR, load_intermediate
 from mcng.io import save_npz
 from mcng.progress import Progress
 from mcng.reward import RewardConfig
 from mcng.seeding import stream_int
-from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
+from mcng.sensorimotor import (
+    SensorimotorArchitecture,
+    classifier_from_gas,
+    online_arrays,
+    recorded_online,
+    replay_online,
+    train_online,
+)
 from mcng.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 net = snakemake.wildcards.net
 settings = snakemake.params.settings
+# Only a sensitivity variant's job has it (workflow/rules/sensitivity.smk).
+replay = snakemake.input.get("replay")
 with stage_log(snakemake.log[0]) as log:
     walk = load_intermediate(snakemake.input.walk, RANDOM_WALK)
     gas = NeuralGas.from_prototypes(load_intermediate(snakemake.input.gas, GAS)["prototypes"])
@@ -26,21 +38,30 @@ with stage_log(snakemake.log[0]) as log:
     # The walk's steps evaluated under this stage's reward: section, not the walk's record of
     # them, so that a reward variant (mcng.sensitivity) reuses the walk (its path does not
     # depend on the reward); under the walk's own reward: they are the same numbers.
-    rewards = RewardConfig.from_dict(snakemake.params.world["reward"]).of_steps(
-        walk["actions"], walk["collisions"])
+    reward = RewardConfig.from_dict(snakemake.params.world["reward"])
+    rewards = reward.of_steps(walk["actions"], walk["collisions"])
     architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
                              gas.predict(walk["next_observations"]), rewards,
                              terminals=walk["collisions"])
     log.write(f"{net}, seed {seed}: learned {len(walk['actions'])} random transitions\n")
-    env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
-                     **snakemake.params.world)
     steps = settings["online_steps"]
-    online = train_online(architecture, env, classifier_from_gas(gas), steps,
-                          settings["policy"], seed=stream_int(seed, "online", net),
-                          depth=settings.get("depth", 1),
-                          progress=Progress(steps, f"{net} seed {seed} online", stream=log))
-    save_npz(snakemake.output[0], {**architecture.to_arrays(),
-                                   **{f"online_{key}": value for key, value in online.items()}})
+    if replay:
+        online = replay_online(architecture,
+                               recorded_online(load_intermediate(replay, SENSORIMOTOR)), reward)
+        if len(online["command"]) != steps:
+            raise ValueError(f"{replay}: {len(online['command'])} online steps, this job's "
+                             f"config asks for {steps}")
+        log.write(f"online: replayed {len(online['command'])} transitions from {replay} "
+                  f"({settings['policy']}: the path does not depend on the reward), "
+                  "rewards recomputed\n")
+    else:
+        env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
+                         **snakemake.params.world)
+        online = train_online(architecture, env, classifier_from_gas(gas), steps,
+                              settings["policy"], seed=stream_int(seed, "online", net),
+                              depth=settings.get("depth", 1),
+                              progress=Progress(steps, f"{net} seed {seed} online", stream=log))
+    save_npz(snakemake.output[0], {**architecture.to_arrays(), **online_arrays(online)})
     if steps:
         log.write(f"online: {steps} steps ({settings['policy']}), "
                   f"{int(online['collision'].sum())} collisions\n")
