@@ -2,11 +2,13 @@
 # (`use rule`) with the variant as a wildcard, their results under data/sensitivity/{variant}/
 # and their logs under logs/sensitivity/{variant}/. A variant's job reads the default's file
 # wherever the variant reuses it (mcng.sensitivity.reuse_plan: the stage reads nothing the
-# variant changes, nor any result that does), so only the stages that differ run. Without a
-# sensitivity section nothing here is planned.
+# variant changes, nor any result that does), so only the stages that differ run. A stage the
+# plan replays (a reward variant's sensorimotor learning under the exploration policy) runs, but
+# reads the default's result as its input replay= and learns the default's recorded path again
+# instead of simulating it. Without a sensitivity section nothing here is planned.
 import re
 
-from mcng.sensitivity import default_config, reuse_plan, variants
+from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
 
 VARIANTS = variants(config)
 REUSE = {name: reuse_plan(default_config(config), variant.config)
@@ -48,9 +50,16 @@ def variant_named_paths(rule):
 def variant_file(variant, path, stage, part=None, **wildcards):
     """The file a variant's job reads: the default's where the variant reuses the result of the
     stage that writes it, else the variant's own."""
-    if REUSE[variant][(stage, part)]:
+    if REUSE[variant][(stage, part)] is Reuse.REUSE:
         return path.format(**wildcards)
     return in_variant(path).format(variant=variant, **wildcards)
+
+
+def replayed_sensorimotor(wildcards):
+    """The default's sensorimotor result, where the variant replays its online path."""
+    if REUSE[wildcards.variant][("train_sensorimotor", wildcards.net)] is Reuse.REPLAY:
+        return SENSORIMOTOR.format(seed=wildcards.seed, net=wildcards.net)
+    return []
 
 
 def variant_config(wildcards):
@@ -136,6 +145,7 @@ use rule train_sensorimotor as sensitivity_train_sensorimotor with:
         gas=lambda wildcards: variant_file(wildcards.variant, GAS, "train_gas", wildcards.net,
                                            seed=wildcards.seed, net=wildcards.net),
         scenario=scenario_of,
+        replay=replayed_sensorimotor,
         code=code("train_sensorimotor"),
     output:
         *variant_paths(rules.train_sensorimotor), **variant_named_paths(rules.train_sensorimotor),
