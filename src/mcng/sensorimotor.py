@@ -303,6 +303,26 @@ class SensorimotorArchitecture:
         return architecture
 
 
+def learn_random_walk(
+    architecture: SensorimotorArchitecture,
+    walk: Mapping[str, np.ndarray],
+    gas: Any,
+    reward: RewardConfig,
+) -> SensorimotorArchitecture:
+    """Learn a random walk's transitions (the collect stage's record) in order.
+
+    A step's situation and the next one are the gas's winners (anything with ``predict``) for
+    its views, and a collision ends a sequence.  Its evaluation is ``reward``'s for its command
+    and collision, not the walk's record of it: the walk's path does not depend on the reward,
+    so a reward variant reuses it.  The values are float64, the env's own, so that a turn earns
+    the same in a random transition as in an online step (a float32 0.8 would not).
+    """
+    rewards = reward.of_steps(walk["actions"], walk["collisions"], dtype=np.float64)
+    return architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
+                                    gas.predict(walk["next_observations"]), rewards,
+                                    terminals=walk["collisions"])
+
+
 def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
     """``classify(obs) -> assembly``: the winner of a fitted gas (anything with ``predict``).
 

@@ -328,12 +328,23 @@ def khepera_walk_and_gas():
 def khepera_architecture(walk, gas, reward: dict, random_state: int = 11):
     """An architecture after train_sensorimotor's random transitions under ``reward``."""
     architecture = SensorimotorArchitecture(gas.n_units, random_state=random_state)
-    architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
-                             gas.predict(walk["next_observations"]),
-                             RewardConfig.from_dict(reward).of_steps(walk["actions"],
-                                                                     walk["collisions"]),
-                             terminals=walk["collisions"])
-    return architecture
+    return sensorimotor.learn_random_walk(architecture, walk, gas, RewardConfig.from_dict(reward))
+
+
+def test_a_random_transition_earns_what_the_env_pays_for_the_same_step(khepera_walk_and_gas):
+    """The walk's steps are learned under the stage's reward in the env's float64: a turn of
+    0.8 is 0.8 in a random transition as in an online step, not float32's 0.800000011920929."""
+    walk, gas = khepera_walk_and_gas
+    reward = RewardConfig.from_dict(REWARD_B)
+    architecture = khepera_architecture(walk, gas, REWARD_B)
+    learned = architecture.transition_counts_ > 0
+    paid = {(command, collided): reward(command, collided)
+            for command in (LEFT, STRAIGHT, RIGHT) for collided in (False, True)}
+    # Every transition that only ever turned without a collision holds the env's turn value.
+    turned = learned[:, [LEFT, RIGHT], :] & (architecture.termination_[:, [LEFT, RIGHT], :] == 0)
+    assert turned.any()
+    assert set(architecture.evaluation_[:, [LEFT, RIGHT], :][turned]) == {paid[(LEFT, False)]}
+    assert paid[(LEFT, False)] == 0.8 != float(np.float32(0.8))
 
 
 def simulated(walk, gas, reward: dict, policy: str = "exploration"):

@@ -17,6 +17,7 @@ from mcng.seeding import stream_int
 from mcng.sensorimotor import (
     SensorimotorArchitecture,
     classifier_from_gas,
+    learn_random_walk,
     online_arrays,
     recorded_online,
     replay_online,
@@ -35,14 +36,9 @@ with stage_log(snakemake.log[0]) as log:
     architecture = SensorimotorArchitecture(
         gas.n_units, discount=settings["discount"],
         random_state=stream_int(seed, "sensorimotor", net))
-    # The walk's steps evaluated under this stage's reward: section, not the walk's record of
-    # them, so that a reward variant (mcng.sensitivity) reuses the walk (its path does not
-    # depend on the reward); under the walk's own reward: they are the same numbers.
+    # Under this stage's reward: section (a reward variant reuses the default's walk).
     reward = RewardConfig.from_dict(snakemake.params.world["reward"])
-    rewards = reward.of_steps(walk["actions"], walk["collisions"])
-    architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
-                             gas.predict(walk["next_observations"]), rewards,
-                             terminals=walk["collisions"])
+    learn_random_walk(architecture, walk, gas, reward)
     log.write(f"{net}, seed {seed}: learned {len(walk['actions'])} random transitions\n")
     steps = settings["online_steps"]
     if replay:
