@@ -4,8 +4,10 @@ import sys
 
 # The library next to this Snakefile, even where another copy of mcng is installed.
 sys.path.insert(0, os.path.join(workflow.basedir, "src"))
+sys.path.insert(1, os.path.join(workflow.basedir, "workflow"))
 
 from snakemake.exceptions import WorkflowError
+from snakemake_timers import coalesce_reevaluations
 
 from mcng.claims import load_claims, load_figure3
 from mcng.config import (ConfigError, base_net, net_settings, sweep_nets, swept_nets,
@@ -43,6 +45,10 @@ if workflow.is_main_process:
               f"({', '.join(RUN_OWNER.dead_owners)}, no longer running).", file=sys.stderr)
     elif RUN_OWNER.undecided:
         print(f"Snakemake's locks are {RUN_OWNER.undecided}: left in place.", file=sys.stderr)
+
+# Snakemake's scheduler wakes itself once a second per timer, and its timers multiply with the
+# jobs finished (workflow/snakemake_timers.py: over half a core of scheduling in a long run).
+coalesce_reevaluations()
 
 # Every stage is single-threaded (one core per job, as Snakemake schedules it). Snakemake
 # limits the BLAS and OpenMP thread pools of a job to its threads; OpenCV's own pool it does
