@@ -31,10 +31,13 @@ class Scheduler:
         threading.Timer(delay, lambda: self._open_jobs.release()).start()
 
 
-def wake_ups(scheduler: Scheduler, wait: float = 6 * DELAY) -> int:
-    """How many times the loop would be woken within ``wait``."""
-    time.sleep(wait)
+def wake_ups(scheduler: Scheduler, expected: int) -> int:
+    """How many times the loop is woken: waits (up to seconds, for a loaded machine) for the
+    ``expected`` wake-ups, then a few timer delays more for any further one."""
     count = 0
+    while count < expected and scheduler._open_jobs.acquire(timeout=5.0):
+        count += 1
+    time.sleep(4 * DELAY)
     while scheduler._open_jobs.acquire(blocking=False):
         count += 1
     return count
@@ -54,14 +57,14 @@ def test_unpatched_every_call_arms_a_timer_of_its_own():
     scheduler = Scheduler()
     for _ in range(5):
         scheduler._schedule_reevalutation(DELAY)
-    assert wake_ups(scheduler) == 5
+    assert wake_ups(scheduler, expected=5) == 5
 
 
 def test_calls_while_a_timer_is_pending_add_none(patched):
     scheduler = patched()
     for _ in range(5):
         scheduler._schedule_reevalutation(DELAY)
-    assert wake_ups(scheduler) == 1
+    assert wake_ups(scheduler, expected=1) == 1
 
 
 def test_the_pass_a_timer_wakes_arms_the_next(patched):
@@ -69,7 +72,7 @@ def test_the_pass_a_timer_wakes_arms_the_next(patched):
     scheduler = patched()
     for _ in range(3):
         scheduler._schedule_reevalutation(DELAY)
-        assert wake_ups(scheduler) == 1
+        assert wake_ups(scheduler, expected=1) == 1
 
 
 def test_its_timer_does_not_hold_the_process_at_exit(patched):
