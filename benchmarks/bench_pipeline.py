@@ -1,20 +1,30 @@
 """Benchmark: the whole pipeline from a clean checkout, each stage's start-up, work and memory.
 
-    python benchmarks/bench_pipeline.py              # one seed, the default run, ten seeds
-    python benchmarks/bench_pipeline.py --only ten   # just the ten-seed run
+    python benchmarks/bench_pipeline.py                # one seed, then the default run
+    python benchmarks/bench_pipeline.py --only full    # just the default run (ten seeds)
 
 Each run starts from a fresh ``git clone`` of this repository's HEAD (so uncommitted edits are
-not measured) and runs ``snakemake -j2`` on the default config; the single-seed run adds
-``config/single-seed.yaml`` (seeds: [0]), the ten-seed run ``--config seeds=[0..9]``.  Per
-stage it prints the number of jobs, the total, mean and largest job time and the largest peak
-memory, from the rules' ``benchmark:`` files (wall ``s`` and ``cpu_time``); and the stage's
-*start-up*, measured apart in a fresh interpreter in the same workspace (median of three, CPU
-seconds of the child, so that a machine loaded by others inflates it less than wall time):
-starting Python, the imports of Snakemake's script preamble and the script's own imports —
-what a job spends before its first line of work.  *Work* is the mean job CPU time minus the
-start-up.  Then the figures against the
-goals (ten seeds <= 90 s, a single seed <= 20 s, every job <= 1 GB, start-up <= 0.5 s for the
-compute stages).  It prints; it asserts nothing.
+not measured) and runs ``snakemake -j2`` on the default config (ten seeds); the single-seed
+run adds ``config/single-seed.yaml`` (seeds: [0]).  Per stage it prints the number of jobs,
+the total, mean and largest job time and the largest peak memory, from the rules'
+``benchmark:`` files (wall ``s`` and ``cpu_time``); and the stage's *start-up*, measured apart
+in a fresh interpreter in the same workspace (median of three, CPU seconds of the child, so
+that a machine loaded by others inflates it less than wall time): starting Python, the imports
+of Snakemake's script preamble and the script's own imports -- what a job spends before its
+first line of work.  *Work* is the mean job CPU time minus the start-up.
+
+Then the run's *floor* on this machine, measured in the same run: what its jobs must spend
+whatever our code does.  Every job starts Python and Snakemake's script preamble; a job of a
+stage that runs a compiled kernel also imports numba and makes a first call, which loads
+numba's registries even for a kernel read from the cache.  Every frame the run simulated (the
+random walks, the online steps, the trials, counted from the outputs) needs OpenCV's polar
+unwrap of the image and the frame's noise draws, the stream that keeps observations identical
+byte for byte.  The floor leaves out everything else (rendering, ray casting, the nets'
+training, the theory check, Snakemake's own scheduling), so no run of this job graph can be
+faster than it on this machine with this many cores.  Last, the figures against the goals
+(issue 11: the default run <= 3 min; issue 13: ten seeds <= 90 s, a single seed <= 20 s,
+every job <= 1 GB, start-up <= 0.5 s for the compute stages), each beside the floor.  It
+prints; it asserts nothing.
 """
 
 from __future__ import annotations
@@ -30,14 +40,23 @@ import tempfile
 import time
 from pathlib import Path
 
+# One OpenCV thread, as in the workflow's jobs (workflow/rules/common.smk), for the frame floor;
+# set before cv2 is first imported.
+os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")
+
+import numpy as np
 import pandas as pd
 
+from mcng.camera import OmniCamera, uniform_uint16
+from mcng.config import load_config
+from mcng.scenario import load_scenario
+
 REPO = Path(__file__).resolve().parents[1]
-# name: (extra snakemake arguments, wall-time goal in seconds)
-RUNS = {"single": (["--configfile", "config/single-seed.yaml"], 20.0), "full": ([], 90.0),
-        "ten": (["--config", "seeds=[0,1,2,3,4,5,6,7,8,9]"], 90.0)}
-TITLES = {"single": "paper-scale single seed", "full": "whole default run (5 seeds)",
-          "ten": "default run with ten seeds"}
+# name: (extra snakemake arguments, wall-time goals in seconds: {goal: seconds})
+RUNS = {"single": (["--configfile", "config/single-seed.yaml"],
+                   {"issue 13, a single seed": 20.0}),
+        "full": ([], {"issue 13, ten seeds": 90.0, "issue 11, the default run": 180.0})}
+TITLES = {"single": "paper-scale single seed", "full": "the default run (ten seeds)"}
 MEMORY_GOAL_MB = 1000.0
 STARTUP_GOAL_S = 0.5
 # The stages that compute (the others plot, test or write the report).
@@ -45,6 +64,20 @@ COMPUTE_STAGES = ("collect", "dimension", "train_gas", "train_sensorimotor", "tr
                   "magnification_check")
 # What Snakemake's preamble of a ``script:`` job imports before the script runs.
 PREAMBLE = "import pickle\nfrom snakemake import script"
+# The stages every job of which calls a compiled kernel: the camera (collect, and the online
+# steps and trials), the NG (train_gas, magnification_cases).
+KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnification_cases")
+# The least a job that calls a compiled kernel pays for numba: its import and a first call of
+# a kernel from the cache.
+FLOOR_KERNEL = """import numba
+
+
+@numba.njit(cache=True)
+def one(x):
+    return x + 1
+"""
+FLOOR_KERNEL_CALL = "import floor_kernel\nfloor_kernel.one(1)"
+FRAME_FLOOR_REPEATS = (7, 300)  # batches, frames per batch
 
 
 def clean_checkout(destination: Path) -> Path:
@@ -87,20 +120,25 @@ def script_imports(script: Path) -> str:
                      if isinstance(node, ast.Import | ast.ImportFrom))
 
 
-def startup_seconds(workspace: Path, rule: str, repeats: int = 3) -> float:
+def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
+                      repeats: int = 3) -> float:
+    """Median CPU time (user + system) of a fresh interpreter running ``code``."""
+    times = []
+    for _ in range(repeats):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        subprocess.run([sys.executable, "-c", code], cwd=cwd, check=True, env=environment)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        times.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return statistics.median(times)
+
+
+def startup_seconds(workspace: Path, rule: str) -> float:
     """Median CPU time of a fresh interpreter doing what a job of ``rule`` does before work."""
     script = workspace / "workflow" / "scripts" / f"{rule}.py"
     if not script.exists():
         return float("nan")
-    command = [sys.executable, "-c", f"{PREAMBLE}\n{script_imports(script)}"]
-    environment = {**os.environ, "PYTHONPATH": str(workspace / "src")}
-    times = []
-    for _ in range(repeats):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        subprocess.run(command, cwd=workspace, check=True, env=environment)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        times.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-    return statistics.median(times)
+    return child_cpu_seconds(f"{PREAMBLE}\n{script_imports(script)}", workspace,
+                             {**os.environ, "PYTHONPATH": str(workspace / "src")})
 
 
 def add_startup(workspace: Path, stages: pd.DataFrame) -> pd.DataFrame:
@@ -110,7 +148,82 @@ def add_startup(workspace: Path, stages: pd.DataFrame) -> pd.DataFrame:
     return stages
 
 
-def report(name: str, wall: float, stages: pd.DataFrame) -> None:
+def job_floor_seconds(workspace: Path) -> dict[str, float]:
+    """The least CPU time a job pays before its work: a script job, and one calling a kernel."""
+    with tempfile.TemporaryDirectory(prefix="mcng-floor-") as tmp:
+        Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
+        environment = {**os.environ, "PYTHONPATH": tmp, "NUMBA_CACHE_DIR": tmp}
+        kernel_job = f"{PREAMBLE}\n{FLOOR_KERNEL_CALL}"
+        child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile and cache
+        return {"script": child_cpu_seconds(PREAMBLE, workspace, environment),
+                "kernel": child_cpu_seconds(kernel_job, workspace, environment)}
+
+
+def frame_floor_seconds(workspace: Path) -> dict[str, float]:
+    """CPU seconds per frame of the default camera's polar unwrap and of its noise draws."""
+    config = load_config([workspace / "config" / "config.yaml"])
+    scenario = load_scenario(workspace / config["scenario"])
+    camera = OmniCamera(scenario, config["camera"])
+    rng = np.random.default_rng(0)
+    image = camera.render(next(iter(scenario.starts.values())), rng).copy()
+    parts = {"unwrap": lambda: camera.unwrap(image),
+             "noise draws": lambda: uniform_uint16(rng, image.size)}
+    batches, frames = FRAME_FLOOR_REPEATS
+    best = dict.fromkeys(parts, float("inf"))
+    for _ in range(batches):  # interleaved, the fastest batch of each: the least it can take
+        for part, run in parts.items():
+            start = time.process_time()
+            for _ in range(frames):
+                run()
+            best[part] = min(best[part], (time.process_time() - start) / frames)
+    return best
+
+
+def frames_simulated(workspace: Path) -> dict[str, int]:
+    """Frames the run rendered, counted from its outputs: walks, online steps, trial rows."""
+    def steps(pattern: str, key: str) -> int:
+        total = 0
+        for path in sorted(workspace.glob(pattern)):
+            with np.load(path) as arrays:
+                total += arrays[key].shape[0]
+        return total
+
+    trial_rows = 0
+    for path in sorted(workspace.glob("data/processed/seed*/trials_*.csv")):
+        with path.open(encoding="utf-8") as rows:
+            trial_rows += sum(1 for _ in rows) - 1  # less the header
+    return {"random walks": steps("data/raw/seed*/random_walk.npz", "actions"),
+            "online steps": steps("data/interim/seed*/sensorimotor_*.npz", "online_command"),
+            "trials": trial_rows}
+
+
+def floor_seconds(workspace: Path, stages: pd.DataFrame) -> float:
+    """Print the run's floor on this machine (see the module's docstring); return it, wall s."""
+    job_floor = job_floor_seconds(workspace)
+    frame_floor = frame_floor_seconds(workspace)
+    frames = frames_simulated(workspace)
+    kernel_jobs = int(stages.loc[stages.index.isin(KERNEL_STAGES), "jobs"].sum())
+    other_jobs = int(stages["jobs"].sum()) - kernel_jobs
+    startup = kernel_jobs * job_floor["kernel"] + other_jobs * job_floor["script"]
+    per_frame = sum(frame_floor.values())
+    n_frames = sum(frames.values())
+    cores = os.cpu_count() or 1
+    total = startup + n_frames * per_frame
+    print(f"floor on this machine, measured now (what no change of our code removes):\n"
+          f"  start-up: {kernel_jobs} jobs calling a compiled kernel x "
+          f"{job_floor['kernel']:.2f} s (Python, Snakemake's preamble, numba's import and "
+          f"first call) + {other_jobs} other jobs x {job_floor['script']:.2f} s = "
+          f"{startup:.0f} CPU s\n"
+          f"  frames: {n_frames:,} ("
+          + ", ".join(f"{part} {count:,}" for part, count in frames.items())
+          + f") x {per_frame * 1e6:.0f} us ("
+          + ", ".join(f"{part} {value * 1e6:.0f}" for part, value in frame_floor.items())
+          + f") = {n_frames * per_frame:.0f} CPU s\n"
+          f"  = {total:.0f} CPU s: at least {total / cores:.0f} s wall on {cores} cores")
+    return total / cores
+
+
+def report(name: str, wall: float, stages: pd.DataFrame, floor: float) -> None:
     print(f"\n== {TITLES[name]}: {wall:.1f} s wall on {os.cpu_count()} cores "
           f"(load average before the run: {os.getloadavg()[0]:.1f})")
     print(stages.to_string(float_format=lambda v: f"{v:8.2f}"))
@@ -120,11 +233,15 @@ def report(name: str, wall: float, stages: pd.DataFrame) -> None:
     print(f"job time {job_time:.1f} s in {int(stages['jobs'].sum())} jobs "
           f"(ratio to wall {job_time / wall:.2f}: the parallelism -j2 achieved); "
           f"CPU time {cpu_time:.1f} s")
-    goal = RUNS[name][1]
-    wall_verdict = "met" if wall <= goal else "MISSED"
+    for label, goal in RUNS[name][1].items():
+        verdict = "met" if wall <= goal else "MISSED"
+        reach = ("below this machine's floor" if goal < floor
+                 else "above this machine's floor")
+        print(f"goal ({label}) <= {goal:.0f} s: {verdict} ({wall:.1f} s); the goal is {reach} "
+              f"({floor:.0f} s)")
     memory_verdict = "met" if peak <= MEMORY_GOAL_MB else "MISSED"
-    print(f"goal {TITLES[name]} <= {goal:.0f} s: {wall_verdict} ({wall:.1f} s); every job <= "
-          f"{MEMORY_GOAL_MB:.0f} MB: {memory_verdict} (largest {peak:.0f} MB)")
+    print(f"goal every job <= {MEMORY_GOAL_MB:.0f} MB: {memory_verdict} "
+          f"(largest {peak:.0f} MB)")
     compute = stages.loc[[rule for rule in COMPUTE_STAGES if rule in stages.index],
                          "startup_cpu_s"]
     startup_verdict = "met" if (compute <= STARTUP_GOAL_S).all() else "MISSED"
@@ -142,7 +259,8 @@ def main() -> None:
         with tempfile.TemporaryDirectory(prefix="mcng-bench-") as tmp:
             workspace = clean_checkout(Path(tmp) / "mcng")
             wall = run_pipeline(workspace, extra)
-            report(name, wall, add_startup(workspace, stage_table(workspace)))
+            stages = add_startup(workspace, stage_table(workspace))
+            report(name, wall, stages, floor_seconds(workspace, stages))
 
 
 if __name__ == "__main__":
