@@ -1,36 +1,45 @@
 """Benchmark: the whole pipeline from a clean checkout, each stage's start-up, work and memory.
 
-    python benchmarks/bench_pipeline.py                # one seed, then the default run
-    python benchmarks/bench_pipeline.py --only full    # just the default run (ten seeds)
+    python benchmarks/bench_pipeline.py                      # one seed, the default run
+    python benchmarks/bench_pipeline.py --only full          # just the default (ten seeds)
+    python benchmarks/bench_pipeline.py --only sensitivity   # the sensitivity run
 
 Each run starts from a fresh ``git clone`` of this repository's HEAD (so uncommitted edits are
 not measured) and runs ``snakemake -j2`` on the default config (ten seeds); the single-seed
-run adds ``config/single-seed.yaml`` (seeds: [0]).  Per stage it prints the number of jobs,
-the total, mean and largest job time and the largest peak memory, from the rules'
-``benchmark:`` files (wall ``s`` and ``cpu_time``); and the stage's *start-up*, measured apart
-in a fresh interpreter in the same workspace (median of three, CPU seconds of the child, so
-that a machine loaded by others inflates it less than wall time): starting Python, the imports
-of Snakemake's script preamble and the script's own imports -- what a job spends before its
-first line of work.  *Work* is the mean job CPU time minus the start-up.
+run adds ``config/single-seed.yaml`` (seeds: [0]), the sensitivity run
+``config/sensitivity.yaml`` (only when asked for: it takes half an hour or more here).
+
+Per stage it prints the number of jobs, the total, mean and largest job time and the largest
+peak memory: the wall time from the rules' ``benchmark:`` files, CPU time and peak memory from
+the line each job ends its log with (``mcng.stagelog``: the operating system's account of the
+whole process; Snakemake's files sample a job once a second at first and so miss up to a
+second of it).  A sensitivity variant's job counts as its rule's.  And the stage's *start-up*,
+measured apart in a fresh interpreter in the same workspace (median of three, CPU seconds of
+the child, so that a machine loaded by others inflates it less than wall time): starting
+Python, the imports of Snakemake's script preamble and the script's own imports -- what a job
+spends before its first line of work.  *Work* is the mean job CPU time minus the start-up.
 
 Then the run's *floor* on this machine, measured in the same run: what its jobs must spend
 whatever our code does.  Every job starts Python and Snakemake's script preamble; a job of a
-stage that runs a compiled kernel also imports numba and makes a first call, which loads
+stage that calls a compiled kernel also imports numba and makes a first call, which loads
 numba's registries even for a kernel read from the cache.  Every frame the run simulated (the
-random walks, the online steps, the trials, counted from the outputs) needs OpenCV's polar
-unwrap of the image and the frame's noise draws, the stream that keeps observations identical
-byte for byte.  The floor leaves out everything else (rendering, ray casting, the nets'
-training, the theory check, Snakemake's own scheduling), so no run of this job graph can be
-faster than it on this machine with this many cores.  Last, the figures against the goals
-(issue 11: the default run <= 3 min; issue 13: ten seeds <= 90 s, a single seed <= 20 s,
-every job <= 1 GB, start-up <= 0.5 s for the compute stages), each beside the floor.  It
-prints; it asserts nothing.
+random walks, the online steps and the trials, counted from the outputs; a variant's replayed
+online steps were not simulated) needs OpenCV's polar unwrap of the image and the frame's
+noise draws, the stream that keeps observations identical byte for byte.  The floor leaves out
+everything else (rendering, ray casting, the nets' training, the theory check, Snakemake's own
+scheduling), so no run of this job graph can be faster on this machine with this many cores.
+
+Last, the figures against the goals, each beside the floor: issue 11, the default run
+<= 3 min; issue 13, ten seeds <= 90 s, a single seed <= 20 s, every job <= 1 GB and start-up
+<= 0.5 s for the compute stages; issue 14, the sensitivity run <= 15 min.  It prints; it
+asserts nothing.
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import itertools
 import os
 import resource
 import statistics
@@ -50,13 +59,20 @@ import pandas as pd
 from mcng.camera import OmniCamera, uniform_uint16
 from mcng.config import load_config
 from mcng.scenario import load_scenario
+from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
+from mcng.stagelog import read_resources
 
 REPO = Path(__file__).resolve().parents[1]
 # name: (extra snakemake arguments, wall-time goals in seconds: {goal: seconds})
 RUNS = {"single": (["--configfile", "config/single-seed.yaml"],
                    {"issue 13, a single seed": 20.0}),
-        "full": ([], {"issue 13, ten seeds": 90.0, "issue 11, the default run": 180.0})}
-TITLES = {"single": "paper-scale single seed", "full": "the default run (ten seeds)"}
+        "full": ([], {"issue 13, ten seeds": 90.0, "issue 11, the default run": 180.0}),
+        "sensitivity": (["--configfile", "config/sensitivity.yaml"],
+                        {"issue 14, the sensitivity run": 900.0})}
+TITLES = {"single": "paper-scale single seed", "full": "the default run (ten seeds)",
+          "sensitivity": "the sensitivity run (the default and its variants)"}
+# Run by default: the sensitivity run takes half an hour or more here (--only sensitivity).
+DEFAULT_RUNS = ("single", "full")
 MEMORY_GOAL_MB = 1000.0
 STARTUP_GOAL_S = 0.5
 # The stages that compute (the others plot, test or write the report).
@@ -98,14 +114,23 @@ def run_pipeline(workspace: Path, extra: list[str]) -> float:
 
 
 def stage_table(workspace: Path) -> pd.DataFrame:
-    """Per rule: jobs, total and largest job time (s), largest peak memory (MB)."""
+    """Per rule: jobs, total and largest job time (s), mean CPU time (s), largest peak memory
+    (MB).  Job times are the ``benchmark:`` files' wall ``s``; CPU time and peak memory the
+    job's own account at the end of its log (mcng.stagelog): Snakemake samples a job's CPU and
+    memory once a second at first, so its files miss up to a second of a few-second job."""
     rows = []
     root = workspace / "logs" / "benchmarks"
     for path in sorted(root.rglob("*.tsv")):
         data = pd.read_csv(path, sep="\t")
-        rule = path.relative_to(root).parts[0].removesuffix(".tsv")
-        rows.append({"rule": rule, "s": data["s"].iloc[-1], "cpu": data["cpu_time"].iloc[-1],
-                     "max_rss": data["max_rss"].iloc[-1]})
+        relative = path.relative_to(root)
+        # A sensitivity variant's job (sensitivity/{variant}/{rule}/...) counts as its rule's.
+        parts = relative.parts
+        rule = (parts[2] if parts[0] == "sensitivity" else parts[0]).removesuffix(".tsv")
+        used = read_resources(workspace / "logs" / relative.with_suffix(".log"))
+        if used is None:
+            sys.exit(f"{relative.with_suffix('.log')}: the job's log has no resources line")
+        rows.append({"rule": rule, "s": data["s"].iloc[-1], "cpu": used.cpu_s,
+                     "max_rss": used.peak_mb})
     jobs = pd.DataFrame(rows)
     return (jobs.groupby("rule", sort=False)
             .agg(jobs=("s", "size"), total_s=("s", "sum"), max_job_s=("s", "max"),
@@ -179,29 +204,49 @@ def frame_floor_seconds(workspace: Path) -> dict[str, float]:
     return best
 
 
-def frames_simulated(workspace: Path) -> dict[str, int]:
-    """Frames the run rendered, counted from its outputs: walks, online steps, trial rows."""
+def replayed_results(workspace: Path, extra: list[str]) -> set[Path]:
+    """The sensitivity variants' sensorimotor results learned along the default's recorded
+    path (mcng.sensitivity.Reuse.REPLAY): their online steps were not simulated."""
+    configs = [workspace / "config" / "config.yaml"]
+    configs += [workspace / value for flag, value in itertools.pairwise(extra)
+                if flag == "--configfile"]
+    config = load_config(configs)
+    default = default_config(config)
+    replayed = set()
+    for name, variant in variants(config).items():
+        for (stage, net), plan in reuse_plan(default, variant.config).items():
+            if stage == "train_sensorimotor" and plan is Reuse.REPLAY:
+                replayed.update(workspace.glob(
+                    f"data/sensitivity/{name}/interim/seed*/sensorimotor_{net}.npz"))
+    return replayed
+
+
+def frames_simulated(workspace: Path, extra: list[str]) -> dict[str, int]:
+    """Frames the run rendered, counted from its outputs (a sensitivity variant's under
+    data/sensitivity/): the random walks, the online steps, the trials' rows."""
+    replayed = replayed_results(workspace, extra)
+
     def steps(pattern: str, key: str) -> int:
         total = 0
-        for path in sorted(workspace.glob(pattern)):
+        for path in sorted(set(workspace.glob(pattern)) - replayed):
             with np.load(path) as arrays:
                 total += arrays[key].shape[0]
         return total
 
     trial_rows = 0
-    for path in sorted(workspace.glob("data/processed/seed*/trials_*.csv")):
+    for path in sorted(workspace.glob("data/**/trials_*.csv")):
         with path.open(encoding="utf-8") as rows:
             trial_rows += sum(1 for _ in rows) - 1  # less the header
-    return {"random walks": steps("data/raw/seed*/random_walk.npz", "actions"),
-            "online steps": steps("data/interim/seed*/sensorimotor_*.npz", "online_command"),
+    return {"random walks": steps("data/**/random_walk.npz", "actions"),
+            "online steps": steps("data/**/sensorimotor_*.npz", "online_command"),
             "trials": trial_rows}
 
 
-def floor_seconds(workspace: Path, stages: pd.DataFrame) -> float:
+def floor_seconds(workspace: Path, extra: list[str], stages: pd.DataFrame) -> float:
     """Print the run's floor on this machine (see the module's docstring); return it, wall s."""
     job_floor = job_floor_seconds(workspace)
     frame_floor = frame_floor_seconds(workspace)
-    frames = frames_simulated(workspace)
+    frames = frames_simulated(workspace, extra)
     kernel_jobs = int(stages.loc[stages.index.isin(KERNEL_STAGES), "jobs"].sum())
     other_jobs = int(stages["jobs"].sum()) - kernel_jobs
     startup = kernel_jobs * job_floor["kernel"] + other_jobs * job_floor["script"]
@@ -254,13 +299,13 @@ def main() -> None:
     parser.add_argument("--only", choices=tuple(RUNS), help="run just one of them")
     args = parser.parse_args()
     for name, (extra, _) in RUNS.items():
-        if args.only and name != args.only:
+        if name != args.only if args.only else name not in DEFAULT_RUNS:
             continue
         with tempfile.TemporaryDirectory(prefix="mcng-bench-") as tmp:
             workspace = clean_checkout(Path(tmp) / "mcng")
             wall = run_pipeline(workspace, extra)
             stages = add_startup(workspace, stage_table(workspace))
-            report(name, wall, stages, floor_seconds(workspace, stages))
+            report(name, wall, stages, floor_seconds(workspace, extra, stages))
 
 
 if __name__ == "__main__":
