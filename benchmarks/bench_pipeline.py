@@ -9,15 +9,13 @@ not measured) and runs ``snakemake -j2`` on the default config (ten seeds); the 
 run adds ``config/single-seed.yaml`` (seeds: [0]), the sensitivity run
 ``config/sensitivity.yaml`` (only when asked for: it takes half an hour or more here).
 
-Per stage it prints the number of jobs, the total, mean and largest job time and the largest
-peak memory: the wall time from the rules' ``benchmark:`` files, CPU time and peak memory from
-the line each job ends its log with (``mcng.stagelog``: the operating system's account of the
-whole process; Snakemake's files sample a job once a second at first and so miss up to a
-second of it).  A sensitivity variant's job counts as its rule's.  And the stage's *start-up*,
-measured apart in a fresh interpreter in the same workspace (median of three, CPU seconds of
-the child, so that a machine loaded by others inflates it less than wall time): starting
-Python, the imports of Snakemake's script preamble and the script's own imports -- what a job
-spends before its first line of work.  *Work* is the mean job CPU time minus the start-up.
+Per stage it prints the number of jobs, the total, mean and largest job time, the mean CPU
+time split into *start-up* (Python, Snakemake's script preamble and the script's imports: what
+a job spends before its first line of work) and *work*, and the largest peak memory.  The wall
+time comes from the rules' ``benchmark:`` files, the rest from the line each job ends its log
+with (``mcng.stagelog``: the operating system's account of the job's process, split where the
+script opens its log); Snakemake's files sample a job once a second at first and so miss up to
+a second of it.  A sensitivity variant's job counts as its rule's.
 
 Then the run's *floor* on this machine, measured in the same run: what its jobs must spend
 whatever our code does.  Every job starts Python and Snakemake's script preamble; a job of a
@@ -38,7 +36,6 @@ asserts nothing.
 from __future__ import annotations
 
 import argparse
-import ast
 import itertools
 import os
 import resource
@@ -78,8 +75,10 @@ STARTUP_GOAL_S = 0.5
 # The stages that compute (the others plot, test or write the report).
 COMPUTE_STAGES = ("collect", "dimension", "train_gas", "train_sensorimotor", "trials",
                   "magnification_check")
-# What Snakemake's preamble of a ``script:`` job imports before the script runs.
-PREAMBLE = "import pickle\nfrom snakemake import script"
+# What Snakemake's preamble of a ``script:`` job imports before the script runs (Snakemake 9's
+# PythonScript.generate_preamble; the unpickled job object needs the same modules).
+PREAMBLE = ("import pickle\nfrom snakemake.logging import logger\n"
+            "from snakemake.iocontainers import Snakemake")
 # The stages every job of which calls a compiled kernel: the camera (collect, and the online
 # steps and trials), the NG (train_gas, magnification_cases).
 KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnification_cases")
@@ -114,10 +113,10 @@ def run_pipeline(workspace: Path, extra: list[str]) -> float:
 
 
 def stage_table(workspace: Path) -> pd.DataFrame:
-    """Per rule: jobs, total and largest job time (s), mean CPU time (s), largest peak memory
-    (MB).  Job times are the ``benchmark:`` files' wall ``s``; CPU time and peak memory the
-    job's own account at the end of its log (mcng.stagelog): Snakemake samples a job's CPU and
-    memory once a second at first, so its files miss up to a second of a few-second job."""
+    """Per rule: jobs, total and largest job time (s), mean CPU time (s) in all, before the
+    stage began and in its work, largest peak memory (MB).  Job times are the ``benchmark:``
+    files' wall ``s``; the rest is the job's own account at the end of its log
+    (mcng.stagelog)."""
     rows = []
     root = workspace / "logs" / "benchmarks"
     for path in sorted(root.rglob("*.tsv")):
@@ -130,19 +129,13 @@ def stage_table(workspace: Path) -> pd.DataFrame:
         if used is None:
             sys.exit(f"{relative.with_suffix('.log')}: the job's log has no resources line")
         rows.append({"rule": rule, "s": data["s"].iloc[-1], "cpu": used.cpu_s,
-                     "max_rss": used.peak_mb})
+                     "startup": used.startup_s, "work": used.work_s, "peak": used.peak_mb})
     jobs = pd.DataFrame(rows)
     return (jobs.groupby("rule", sort=False)
             .agg(jobs=("s", "size"), total_s=("s", "sum"), max_job_s=("s", "max"),
-                 mean_cpu_s=("cpu", "mean"), max_rss_mb=("max_rss", "max"))
+                 mean_cpu_s=("cpu", "mean"), startup_cpu_s=("startup", "mean"),
+                 work_cpu_s=("work", "mean"), max_rss_mb=("peak", "max"))
             .sort_values("total_s", ascending=False))
-
-
-def script_imports(script: Path) -> str:
-    """The top-level import statements of a workflow script, as code."""
-    tree = ast.parse(script.read_text(encoding="utf-8"))
-    return "\n".join(ast.unparse(node) for node in tree.body
-                     if isinstance(node, ast.Import | ast.ImportFrom))
 
 
 def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
@@ -155,22 +148,6 @@ def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         times.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
     return statistics.median(times)
-
-
-def startup_seconds(workspace: Path, rule: str) -> float:
-    """Median CPU time of a fresh interpreter doing what a job of ``rule`` does before work."""
-    script = workspace / "workflow" / "scripts" / f"{rule}.py"
-    if not script.exists():
-        return float("nan")
-    return child_cpu_seconds(f"{PREAMBLE}\n{script_imports(script)}", workspace,
-                             {**os.environ, "PYTHONPATH": str(workspace / "src")})
-
-
-def add_startup(workspace: Path, stages: pd.DataFrame) -> pd.DataFrame:
-    stages = stages.copy()
-    stages["startup_cpu_s"] = [startup_seconds(workspace, rule) for rule in stages.index]
-    stages["work_cpu_s"] = stages["mean_cpu_s"] - stages["startup_cpu_s"]
-    return stages
 
 
 def job_floor_seconds(workspace: Path) -> dict[str, float]:
@@ -304,7 +281,7 @@ def main() -> None:
         with tempfile.TemporaryDirectory(prefix="mcng-bench-") as tmp:
             workspace = clean_checkout(Path(tmp) / "mcng")
             wall = run_pipeline(workspace, extra)
-            stages = add_startup(workspace, stage_table(workspace))
+            stages = stage_table(workspace)
             report(name, wall, stages, floor_seconds(workspace, extra, stages))
 
 

@@ -1,5 +1,7 @@
 """What produced a run: the code's version, the packages, the platform, and what every job
-cost (from the rules' ``benchmark:`` files).  The report's provenance section shows them."""
+cost (its wall time from the rules' ``benchmark:`` files; its CPU time and peak memory from
+the line its log ends with, :mod:`mcng.stagelog`).  The report's provenance section shows
+them."""
 
 from __future__ import annotations
 
@@ -9,6 +11,8 @@ from importlib import metadata
 from pathlib import Path
 
 import pandas as pd
+
+from mcng.stagelog import read_resources
 
 PACKAGES = ("numpy", "scipy", "pymunk", "opencv-python-headless", "pandas", "matplotlib",
             "numba", "gymnasium", "jinja2", "snakemake", "mcng")
@@ -42,12 +46,25 @@ def platform_name() -> str:
 
 
 def benchmark_frame(directory: Path) -> pd.DataFrame:
-    """Run time and peak memory of every job, from the rules' ``benchmark:`` files."""
+    """Wall time, CPU time and peak memory of every job.
+
+    The wall time is the ``benchmark:`` file's (``directory``, i.e. ``logs/benchmarks``); CPU
+    time and peak memory come from the job's log beside it (``logs/<the same path>.log``),
+    which has the process's exact account.  Snakemake samples a job once a second at first, so
+    for a job of a few seconds its file misses up to a second of CPU time and any shorter peak
+    of memory; a log without the account (a run before it existed) leaves the CPU time empty
+    and keeps the file's sampled peak.
+    """
+    directory = Path(directory)
     rows = []
-    for path in sorted(Path(directory).rglob("*.tsv")):
+    for path in sorted(directory.rglob("*.tsv")):
         data = pd.read_csv(path, sep="\t")
-        job = path.relative_to(directory).with_suffix("").as_posix()
-        rows.append({"job": job, "seconds": float(data["s"].iloc[-1]),
-                     "max_rss_mb": float(data["max_rss"].iloc[-1])
-                     if "max_rss" in data else float("nan")})
-    return pd.DataFrame(rows, columns=["job", "seconds", "max_rss_mb"])
+        relative = path.relative_to(directory)
+        log = directory.parent / relative.with_suffix(".log")
+        used = read_resources(log) if log.is_file() else None
+        sampled_peak = float(data["max_rss"].iloc[-1]) if "max_rss" in data else float("nan")
+        rows.append({"job": relative.with_suffix("").as_posix(),
+                     "seconds": float(data["s"].iloc[-1]),
+                     "cpu_seconds": used.cpu_s if used else float("nan"),
+                     "max_rss_mb": used.peak_mb if used else sampled_peak})
+    return pd.DataFrame(rows, columns=["job", "seconds", "cpu_seconds", "max_rss_mb"])

@@ -225,6 +225,10 @@ def _sensitivity_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> di
                        for row in summary.itertuples(index=False)]}
 
 
+def _optional(value: float, spec: str) -> str:
+    return "" if pd.isna(value) else format(value, spec)
+
+
 def _provenance(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {
         "code_version": provenance.code_version(inputs.repository),
@@ -237,9 +241,11 @@ def _provenance(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, A
     if inputs.benchmarks is not None and Path(inputs.benchmarks).is_dir():
         frame = provenance.benchmark_frame(Path(inputs.benchmarks))
         out["jobs"] = [{"job": row.job, "seconds": f"{row.seconds:.2f}",
-                        "max_rss_mb": "" if pd.isna(row.max_rss_mb) else f"{row.max_rss_mb:.2f}"}
+                        "cpu_seconds": _optional(row.cpu_seconds, ".2f"),
+                        "max_rss_mb": _optional(row.max_rss_mb, ".1f")}
                        for row in frame.itertuples(index=False)]
         out["total_seconds"] = f"{frame['seconds'].sum():.1f}"
+        out["total_cpu_seconds"] = f"{frame['cpu_seconds'].sum():.1f}"
         out["largest_mb"] = f"{frame['max_rss_mb'].max():.0f}"
     return out
 

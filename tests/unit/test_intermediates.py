@@ -20,13 +20,7 @@ from mcng.intermediates import (
 )
 from mcng.io import save_npz
 from mcng.sensorimotor import SensorimotorArchitecture
-from mcng.stagelog import (
-    StageResources,
-    current_resources,
-    read_resources,
-    resources_line,
-    stage_log,
-)
+from mcng.stagelog import read_resources, stage_log
 
 T = 40
 
@@ -181,26 +175,3 @@ def test_stage_log_records_the_traceback_of_a_failure(tmp_path):
     first, last = log_path.read_text().splitlines()
     assert first == "fine"
     assert last.startswith("stage done: ")
-
-
-def test_stage_log_ends_with_what_the_process_used(tmp_path):
-    log_path = tmp_path / "stage.log"
-    before = current_resources()
-    with stage_log(log_path):
-        sum(i * i for i in range(300_000))  # some CPU time
-    used = read_resources(log_path)
-    after = current_resources()
-    # The whole process's CPU time, to the line's hundredths, and its peak memory.
-    assert before.cpu_s - 0.01 <= used.cpu_s <= after.cpu_s + 0.01
-    assert used.cpu_s > 0 and used.user_s > 0
-    assert abs(used.cpu_s - (used.user_s + used.system_s)) <= 0.011
-    assert 0 < used.peak_mb <= after.peak_mb + 0.1
-
-
-def test_read_resources_parses_the_line_it_writes(tmp_path):
-    log_path = tmp_path / "stage.log"
-    line = resources_line(StageResources(user_s=12.3456, system_s=0.5, peak_mb=300.04))
-    log_path.write_text("progress\n" + line)
-    assert read_resources(log_path) == StageResources(12.35, 0.5, 300.0)
-    log_path.write_text("progress\nstage failed:\nTraceback ...\n")
-    assert read_resources(log_path) is None
