@@ -29,8 +29,9 @@ scheduling), so no run of this job graph can be faster on this machine with this
 
 Last, the figures against the goals, each beside the floor: issue 11, the default run
 <= 3 min; issue 13, ten seeds <= 90 s, a single seed <= 20 s, every job <= 1 GB and start-up
-<= 0.5 s for the compute stages; issue 14, the sensitivity run <= 15 min.  It prints; it
-asserts nothing.
+<= 0.5 s for the compute stages (beside the least a stage that calls a kernel starts in:
+Python, the preamble and numba's import); issue 14, the sensitivity run <= 15 min.  It
+prints; it asserts nothing.
 """
 
 from __future__ import annotations
@@ -151,13 +152,16 @@ def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
 
 
 def job_floor_seconds(workspace: Path) -> dict[str, float]:
-    """The least CPU time a job pays before its work: a script job, and one calling a kernel."""
+    """The least CPU time a job pays: a script job; a job calling a kernel, before its work
+    (numba imported) and to its first call."""
     with tempfile.TemporaryDirectory(prefix="mcng-floor-") as tmp:
         Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
         environment = {**os.environ, "PYTHONPATH": tmp, "NUMBA_CACHE_DIR": tmp}
         kernel_job = f"{PREAMBLE}\n{FLOOR_KERNEL_CALL}"
         child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile and cache
         return {"script": child_cpu_seconds(PREAMBLE, workspace, environment),
+                "kernel start-up": child_cpu_seconds(f"{PREAMBLE}\nimport numba", workspace,
+                                                     environment),
                 "kernel": child_cpu_seconds(kernel_job, workspace, environment)}
 
 
@@ -219,8 +223,9 @@ def frames_simulated(workspace: Path, extra: list[str]) -> dict[str, int]:
             "trials": trial_rows}
 
 
-def floor_seconds(workspace: Path, extra: list[str], stages: pd.DataFrame) -> float:
-    """Print the run's floor on this machine (see the module's docstring); return it, wall s."""
+def floor_seconds(workspace: Path, extra: list[str], stages: pd.DataFrame) -> tuple[float, float]:
+    """Print the run's floor on this machine (see the module's docstring); return it (wall s)
+    and the floor of a kernel stage's start-up (CPU s: Python, the preamble, numba's import)."""
     job_floor = job_floor_seconds(workspace)
     frame_floor = frame_floor_seconds(workspace)
     frames = frames_simulated(workspace, extra)
@@ -242,10 +247,11 @@ def floor_seconds(workspace: Path, extra: list[str], stages: pd.DataFrame) -> fl
           + ", ".join(f"{part} {value * 1e6:.0f}" for part, value in frame_floor.items())
           + f") = {n_frames * per_frame:.0f} CPU s\n"
           f"  = {total:.0f} CPU s: at least {total / cores:.0f} s wall on {cores} cores")
-    return total / cores
+    return total / cores, job_floor["kernel start-up"]
 
 
-def report(name: str, wall: float, stages: pd.DataFrame, floor: float) -> None:
+def report(name: str, wall: float, stages: pd.DataFrame, floor: float,
+           startup_floor: float) -> None:
     print(f"\n== {TITLES[name]}: {wall:.1f} s wall on {os.cpu_count()} cores "
           f"(load average before the run: {os.getloadavg()[0]:.1f})")
     print(stages.to_string(float_format=lambda v: f"{v:8.2f}"))
@@ -268,7 +274,9 @@ def report(name: str, wall: float, stages: pd.DataFrame, floor: float) -> None:
                          "startup_cpu_s"]
     startup_verdict = "met" if (compute <= STARTUP_GOAL_S).all() else "MISSED"
     print(f"goal start-up <= {STARTUP_GOAL_S} s for the compute stages: {startup_verdict} "
-          f"(largest {compute.max():.2f} s, {compute.idxmax()})")
+          f"(largest {compute.max():.2f} s, {compute.idxmax()}); a stage that calls a kernel "
+          f"starts in no less than {startup_floor:.2f} s here (Python, Snakemake's preamble, "
+          "numba's import)")
 
 
 def main() -> None:
@@ -282,7 +290,7 @@ def main() -> None:
             workspace = clean_checkout(Path(tmp) / "mcng")
             wall = run_pipeline(workspace, extra)
             stages = stage_table(workspace)
-            report(name, wall, stages, floor_seconds(workspace, extra, stages))
+            report(name, wall, stages, *floor_seconds(workspace, extra, stages))
 
 
 if __name__ == "__main__":
