@@ -46,37 +46,39 @@ slurm-keep-successful-logs: true
 # runtime is in minutes (sbatch -t; SLURM kills the job when it is up), mem_mb
 # in MB (sbatch --mem), threads become --cpus-per-task.
 #
-# Where the numbers come from: the rules' benchmark files
-# (logs/benchmarks/<rule>/**.tsv, columns s and max_rss in MB) of a run of the
-# paper-scale default config on a 2-core dev machine:
+# Where the numbers come from: each job's peak memory (the last line of its log,
+# logs/<rule>/**.log: the process's own high-water mark, VmHWM) and wall time
+# (logs/benchmarks/<rule>/**.tsv, column s) in the paper-scale runs of 2026-12-18
+# on a 2-core machine: one seed, and the default's ten seeds for the stages
+# that read every seed (their peak there from the benchmark files, which
+# sample once a second, so a little low):
 #
-#   rule                  s        max_rss MB   ->  mem_mb  runtime
-#   collect               5-6      207              900     10
-#   dimension             1-2      138              700      5
-#   train_gas             1-2.3    186              800      5
-#   train_sensorimotor    2.4-3.8  193              800      5
-#   trials                1.4-2.2  223              900      5
-#     (then one job per net; now one job per seed for all five nets: 10 min)
-#   world_figures         1.5      222              900      5
-#   magnification_check   12       236              900     10
-#     (then one job for all cases; now magnification_cases, one job per control
-#     rule and lambda_f, each with the same five cases: the same figures apply)
+#   rule                  s        peak MB  ->  mem_mb  runtime
+#   collect               15-26    220          900     10
+#   dimension             1.5-2.3  132          700      5
+#   train_gas             2.7-4    169          800      5
+#   train_sensorimotor    6-11     206          900      5
+#   trials                10-15    224          900     10
+#   magnification_cases   26-34    247         1000     10
+#   world_figures         6-12     259         1000      5
+#   animation             5-9      246         1000      5
+#   sensory_statistics    5-11     299         1100      5
+#   the other tables, figures and the report: at most 214 MB (gas_figures)
+#   and 10 s; they get the default, 900 MB (behaviour_table 158 MB with ten
+#   seeds, the report 154).
 #
-# mem_mb = 2.5 x max_rss, rounded up to 100 MB, + 300 MB: max_rss is the
-# stage's script alone, but a SLURM job also holds two Snakemake processes
-# (the plugin's jobstep in the batch script and the job's own Snakemake under
-# srun), about 130 MB each, and where SLURM enforces memory (cgroups) it counts
-# them all. runtime: at least 5 min, even for stages of seconds, for Python
-# start-up on a cold node and a slow shared file system; the two longest
-# stages get 10. Overshooting runtime costs little (at most a later start via
-# backfill); undershooting kills the job.
-#
-# entropy_table, gas_figures, behaviour_table, behaviour_figures and report
-# have no benchmark: directive; they read small tables and draw with
-# matplotlib like world_figures (222 MB), so they get its figures.
+# mem_mb = 2.5 x peak, rounded up to 100 MB, + 300 MB: the peak is the stage's
+# script alone, but a SLURM job also holds two Snakemake processes (the
+# plugin's jobstep in the batch script and the job's own Snakemake under srun),
+# about 130 MB each, and where SLURM enforces memory (cgroups) it counts them
+# all. runtime: at least 5 min, even for stages of seconds, for Python start-up
+# on a cold node and a slow shared file system; the longest stages get 10.
+# Overshooting runtime costs little (at most a later start via backfill);
+# undershooting kills the job.
 #
 # A larger config (more transitions, units or steps; see config/config.yaml)
-# scales the times roughly linearly; rerun it once and read its benchmarks.
+# scales the times roughly linearly; rerun it once and read the logs' last
+# lines and the benchmarks.
 default-resources:
   slurm_partition: debug
   mem_mb: 900
@@ -86,28 +88,30 @@ set-resources:
   collect:             {mem_mb: 900, runtime: 10}
   dimension:           {mem_mb: 700, runtime: 5}
   train_gas:           {mem_mb: 800, runtime: 5}
-  train_sensorimotor:  {mem_mb: 800, runtime: 5}
+  train_sensorimotor:  {mem_mb: 900, runtime: 5}
   trials:              {mem_mb: 900, runtime: 10}
   dimension_figure:    {mem_mb: 900, runtime: 5}
-  world_figures:       {mem_mb: 900, runtime: 5}
-  magnification_cases: {mem_mb: 900, runtime: 10}
+  world_figures:       {mem_mb: 1000, runtime: 5}
+  magnification_cases: {mem_mb: 1000, runtime: 10}
   magnification_check: {mem_mb: 900, runtime: 5}
   entropy_table:       {mem_mb: 900, runtime: 5}
   gas_figures:         {mem_mb: 900, runtime: 5}
   behaviour_table:     {mem_mb: 900, runtime: 5}
   behaviour_figures:   {mem_mb: 900, runtime: 5}
   report:              {mem_mb: 900, runtime: 5}
+  animation:           {mem_mb: 1000, runtime: 5}
+  sensory_statistics:  {mem_mb: 1100, runtime: 5}
   # The sensitivity run (config/sensitivity.yaml): each variant's stage is its default rule's
   # (the same script on the same amount of data), so it gets that rule's figures; the
   # sensitivity table reads small tables, as the report does.
   sensitivity_collect:             {mem_mb: 900, runtime: 10}
   sensitivity_dimension:           {mem_mb: 700, runtime: 5}
   sensitivity_train_gas:           {mem_mb: 800, runtime: 5}
-  sensitivity_train_sensorimotor:  {mem_mb: 800, runtime: 5}
+  sensitivity_train_sensorimotor:  {mem_mb: 900, runtime: 5}
   sensitivity_trials:              {mem_mb: 900, runtime: 10}
   sensitivity_entropy_table:       {mem_mb: 900, runtime: 5}
   sensitivity_behaviour_table:     {mem_mb: 900, runtime: 5}
-  sensitivity_sensory_statistics:  {mem_mb: 900, runtime: 5}
+  sensitivity_sensory_statistics:  {mem_mb: 1100, runtime: 5}
   sensitivity_claims:              {mem_mb: 900, runtime: 5}
   sensitivity_table:               {mem_mb: 900, runtime: 5}
 
@@ -130,6 +134,11 @@ set-threads:
   behaviour_table: 1
   behaviour_figures: 1
   report: 1
+  animation: 1
+  sensory_statistics: 1
+  table_figure: 1
+  sweep_table: 1
+  claims: 1
   sensitivity_collect: 1
   sensitivity_dimension: 1
   sensitivity_train_gas: 1
