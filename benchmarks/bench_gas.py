@@ -128,6 +128,10 @@ def baseline_kernels() -> Iterator[None]:
         setattr(gas, WINNERS, saved[1])
 
 
+# Issue 13's aim for the kernel with control, N = 30, d = 8, on this machine.
+RATE_GOAL = 2_000_000
+
+
 def main() -> None:
     kernel_steps = int(sys.argv[1]) if len(sys.argv) > 1 else 390_700
     reps = int(sys.argv[2]) if len(sys.argv) > 2 else 7
@@ -153,6 +157,9 @@ def main() -> None:
     ratio = table["mcng kernel"]["cpu median"] / table["main's kernel (frozen)"]["cpu median"]
     print(f"  goal >= 1.6x main's kernel in the same run (CPU, median): "
           f"{'met' if ratio >= 1.6 else 'NOT met'} ({ratio:.2f}x)")
+    fastest = table["mcng kernel"]["cpu min"]
+    print(f"  goal >= {RATE_GOAL:,.0f} steps/s (issue 13; CPU, fastest run): "
+          f"{'met' if fastest >= RATE_GOAL else 'NOT met'} ({fastest:,.0f})")
 
     winners_new, winners_old = getattr(gas, WINNERS), gas_baseline._winners
     winners_reps = 5 * reps
