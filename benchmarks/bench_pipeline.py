@@ -45,6 +45,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 # One OpenCV thread, as in the workflow's jobs (workflow/rules/common.smk), for the frame floor;
@@ -223,9 +224,17 @@ def frames_simulated(workspace: Path, extra: list[str]) -> dict[str, int]:
             "trials": trial_rows}
 
 
-def floor_seconds(workspace: Path, extra: list[str], stages: pd.DataFrame) -> tuple[float, float]:
-    """Print the run's floor on this machine (see the module's docstring); return it (wall s)
-    and the floor of a kernel stage's start-up (CPU s: Python, the preamble, numba's import)."""
+@dataclass(frozen=True)
+class Floor:
+    """A run's floor on this machine (see the module's docstring)."""
+
+    wall_s: float  # the least wall time of the run
+    kernel_startup_s: float  # the least CPU time before a kernel stage's work
+    account: str  # how the floor was reached, for the reader
+
+
+def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
+    """The run's floor, measured now."""
     job_floor = job_floor_seconds(workspace)
     frame_floor = frame_floor_seconds(workspace)
     frames = frames_simulated(workspace, extra)
@@ -236,22 +245,20 @@ def floor_seconds(workspace: Path, extra: list[str], stages: pd.DataFrame) -> tu
     n_frames = sum(frames.values())
     cores = os.cpu_count() or 1
     total = startup + n_frames * per_frame
-    print(f"floor on this machine, measured now (what no change of our code removes):\n"
-          f"  start-up: {kernel_jobs} jobs calling a compiled kernel x "
-          f"{job_floor['kernel']:.2f} s (Python, Snakemake's preamble, numba's import and "
-          f"first call) + {other_jobs} other jobs x {job_floor['script']:.2f} s = "
-          f"{startup:.0f} CPU s\n"
-          f"  frames: {n_frames:,} ("
-          + ", ".join(f"{part} {count:,}" for part, count in frames.items())
-          + f") x {per_frame * 1e6:.0f} us ("
-          + ", ".join(f"{part} {value * 1e6:.0f}" for part, value in frame_floor.items())
-          + f") = {n_frames * per_frame:.0f} CPU s\n"
-          f"  = {total:.0f} CPU s: at least {total / cores:.0f} s wall on {cores} cores")
-    return total / cores, job_floor["kernel start-up"]
+    frame_counts = ", ".join(f"{part} {count:,}" for part, count in frames.items())
+    frame_parts = ", ".join(f"{part} {value * 1e6:.0f}" for part, value in frame_floor.items())
+    account = (
+        "floor on this machine, measured now (what no change of our code removes):\n"
+        f"  start-up: {kernel_jobs} jobs calling a compiled kernel x {job_floor['kernel']:.2f} s"
+        " (Python, Snakemake's preamble, numba's import and first call)"
+        f" + {other_jobs} other jobs x {job_floor['script']:.2f} s = {startup:.0f} CPU s\n"
+        f"  frames: {n_frames:,} ({frame_counts}) x {per_frame * 1e6:.0f} us ({frame_parts})"
+        f" = {n_frames * per_frame:.0f} CPU s\n"
+        f"  = {total:.0f} CPU s: at least {total / cores:.0f} s wall on {cores} cores")
+    return Floor(total / cores, job_floor["kernel start-up"], account)
 
 
-def report(name: str, wall: float, stages: pd.DataFrame, floor: float,
-           startup_floor: float) -> None:
+def report(name: str, wall: float, stages: pd.DataFrame, floor: Floor) -> None:
     print(f"\n== {TITLES[name]}: {wall:.1f} s wall on {os.cpu_count()} cores "
           f"(load average before the run: {os.getloadavg()[0]:.1f})")
     print(stages.to_string(float_format=lambda v: f"{v:8.2f}"))
@@ -261,12 +268,13 @@ def report(name: str, wall: float, stages: pd.DataFrame, floor: float,
     print(f"job time {job_time:.1f} s in {int(stages['jobs'].sum())} jobs "
           f"(ratio to wall {job_time / wall:.2f}: the parallelism -j2 achieved); "
           f"CPU time {cpu_time:.1f} s")
+    print(floor.account)
     for label, goal in RUNS[name][1].items():
         verdict = "met" if wall <= goal else "MISSED"
-        reach = ("below this machine's floor" if goal < floor
+        reach = ("below this machine's floor" if goal < floor.wall_s
                  else "above this machine's floor")
         print(f"goal ({label}) <= {goal:.0f} s: {verdict} ({wall:.1f} s); the goal is {reach} "
-              f"({floor:.0f} s)")
+              f"({floor.wall_s:.0f} s)")
     memory_verdict = "met" if peak <= MEMORY_GOAL_MB else "MISSED"
     print(f"goal every job <= {MEMORY_GOAL_MB:.0f} MB: {memory_verdict} "
           f"(largest {peak:.0f} MB)")
@@ -275,8 +283,8 @@ def report(name: str, wall: float, stages: pd.DataFrame, floor: float,
     startup_verdict = "met" if (compute <= STARTUP_GOAL_S).all() else "MISSED"
     print(f"goal start-up <= {STARTUP_GOAL_S} s for the compute stages: {startup_verdict} "
           f"(largest {compute.max():.2f} s, {compute.idxmax()}); a stage that calls a kernel "
-          f"starts in no less than {startup_floor:.2f} s here (Python, Snakemake's preamble, "
-          "numba's import)")
+          f"starts in no less than {floor.kernel_startup_s:.2f} s here (Python, Snakemake's "
+          "preamble, numba's import)")
 
 
 def main() -> None:
@@ -290,7 +298,7 @@ def main() -> None:
             workspace = clean_checkout(Path(tmp) / "mcng")
             wall = run_pipeline(workspace, extra)
             stages = stage_table(workspace)
-            report(name, wall, stages, *floor_seconds(workspace, extra, stages))
+            report(name, wall, stages, floor_of(workspace, extra, stages))
 
 
 if __name__ == "__main__":
