@@ -7,6 +7,7 @@ sys.path.insert(0, os.path.join(workflow.basedir, "src"))
 sys.path.insert(1, os.path.join(workflow.basedir, "workflow"))
 
 from snakemake.exceptions import WorkflowError
+from snakemake_interrupts import keep_interrupts
 from snakemake_timers import coalesce_reevaluations
 
 from mcng.claims import load_claims, load_figure3
@@ -49,6 +50,9 @@ if workflow.is_main_process:
 # Snakemake's scheduler wakes itself once a second per timer, and its timers multiply with the
 # jobs finished (workflow/snakemake_timers.py: over half a core of scheduling in a long run).
 coalesce_reevaluations()
+# Snakemake's main thread can lose a Ctrl-C (its log handler swallows KeyboardInterrupt; asyncio
+# turns one into a task's cancellation): workflow/snakemake_interrupts.py keeps it.
+keep_interrupts()
 
 # Every stage is single-threaded (one core per job, as Snakemake schedules it). Snakemake
 # limits the BLAS and OpenMP thread pools of a job to its threads; OpenCV's own pool it does
