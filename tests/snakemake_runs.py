@@ -6,9 +6,12 @@ A plain module, so that the workflow tests import these helpers by name rather t
 
 from __future__ import annotations
 
+import contextlib
 import re
+import signal
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 from workspace import SMALL, workflow_env
@@ -26,13 +29,33 @@ def snakemake(workspace: Path, *args: str, check: bool = True,
     return result
 
 
+@contextlib.contextmanager
+def _interruptible_children() -> Iterator[None]:
+    """Children started in the block take SIGINT as a Ctrl-C, however the tests were started.
+
+    A shell starts a background command (``cmd &``) with SIGINT ignored, its children inherit
+    that, and Python then installs no handler: a test's SIGINT would be ignored by Snakemake
+    and the run would go on to the end.  ``exec`` keeps an ignored signal ignored but resets a
+    handled one to the default, so a handler here, for the moment of the start, is enough.
+    """
+    if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        yield
+        return
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def snakemake_popen(workspace: Path, *args: str,
                     new_session: bool = False) -> subprocess.Popen[str]:
     """Start Snakemake in ``workspace``; ``new_session`` lets a test signal it and its jobs."""
     command = [sys.executable, "-m", "snakemake", *SMALL, *args]
-    return subprocess.Popen(command, cwd=workspace, env=workflow_env(workspace),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            start_new_session=new_session)
+    with _interruptible_children():
+        return subprocess.Popen(command, cwd=workspace, env=workflow_env(workspace),
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                start_new_session=new_session)
 
 
 def planned_jobs(workspace: Path, *args: str) -> list[tuple[str, str]]:

@@ -38,6 +38,9 @@ class SigintOnWrite(io.StringIO):
 @pytest.fixture
 def module():
     original_handler = signal.getsignal(signal.SIGINT)
+    # As in a Snakemake started from a terminal; the tests may run with SIGINT ignored (a
+    # shell's background command), which keep_interrupts leaves as it is.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     yield load_module()
     signal.signal(signal.SIGINT, original_handler)
     if "emit" in Handler.__dict__:  # the wrap, on the test's subclass only
@@ -120,7 +123,7 @@ def test_asyncio_keeps_the_handler_and_a_ctrl_c_in_a_pass_stops_it(module):
         runner.run(a_pass_that_ends_anyway())
 
 
-def test_keep_interrupts_is_idempotent_and_leaves_a_foreign_handler(module):
+def test_keep_interrupts_is_idempotent_and_leaves_a_foreign_or_ignoring_handler(module):
     assert module.keep_interrupts(Handler) and module.keep_interrupts(Handler)
     wrapped = Handler.emit
     assert module.keep_interrupts(Handler) and Handler.emit is wrapped
@@ -128,6 +131,7 @@ def test_keep_interrupts_is_idempotent_and_leaves_a_foreign_handler(module):
     def theirs(signum, frame):
         pass
 
-    signal.signal(signal.SIGINT, theirs)
-    assert not module.keep_interrupts(Handler)
-    assert signal.getsignal(signal.SIGINT) is theirs
+    for other in (theirs, signal.SIG_IGN):  # a run started to ignore Ctrl-C keeps ignoring it
+        signal.signal(signal.SIGINT, other)
+        assert not module.keep_interrupts(Handler)
+        assert signal.getsignal(signal.SIGINT) is other
