@@ -85,11 +85,11 @@ PREAMBLE = ("import pickle\nfrom snakemake.logging import logger\n"
 # steps and trials), the NG (train_gas, magnification_cases).
 KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnification_cases")
 # The least a job that calls a compiled kernel pays for numba: its import and a first call of
-# a kernel from the cache.
-FLOOR_KERNEL = """import numba
+# a kernel from the cache, started as our kernels are (mcng.jit: without scipy.linalg).
+FLOOR_KERNEL = """from mcng.jit import njit
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def one(x):
     return x + 1
 """
@@ -157,12 +157,13 @@ def job_floor_seconds(workspace: Path) -> dict[str, float]:
     (numba imported) and to its first call."""
     with tempfile.TemporaryDirectory(prefix="mcng-floor-") as tmp:
         Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
-        environment = {**os.environ, "PYTHONPATH": tmp, "NUMBA_CACHE_DIR": tmp}
+        environment = {**os.environ, "PYTHONPATH": os.pathsep.join([tmp, str(workspace / "src")]),
+                       "NUMBA_CACHE_DIR": tmp}
         kernel_job = f"{PREAMBLE}\n{FLOOR_KERNEL_CALL}"
         child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile and cache
         return {"script": child_cpu_seconds(PREAMBLE, workspace, environment),
-                "kernel start-up": child_cpu_seconds(f"{PREAMBLE}\nimport numba", workspace,
-                                                     environment),
+                "kernel start-up": child_cpu_seconds(f"{PREAMBLE}\nfrom mcng.jit import njit",
+                                                     workspace, environment),
                 "kernel": child_cpu_seconds(kernel_job, workspace, environment)}
 
 

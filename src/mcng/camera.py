@@ -41,10 +41,10 @@ from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
 import cv2
-import numba
 import numpy as np
 
 from mcng.config_sections import ConfigSection, config_from_dict
+from mcng.jit import njit
 from mcng.normal_quantile import ndtri
 from mcng.raycast import RayCaster, _cast_fan
 from mcng.scenario import Scenario
@@ -193,7 +193,7 @@ def uniform_uint16(rng: np.random.Generator, size: int) -> np.ndarray:
     return rng.integers(0, 2 ** _NOISE_TABLE_BITS, size=size, dtype=np.uint16)
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_height, palette,
             gain, noise_idx, noise_table, out):  # pragma: no cover - compiled
     """Render the pixels listed into ``out`` (flat RGB); the others stay as they are.
@@ -250,7 +250,7 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_h
         out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights, circles,
                      circle_heights, max_distance, angles, dist, heights, pixel_rays,
                      pixel_tans, pixel_offsets, ray_rgb, cam_height, palette, gain, noise_idx,
@@ -262,7 +262,7 @@ def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights
             gain, noise_idx, noise_table, out)
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _column_means(blue_yellow, out):  # pragma: no cover - compiled
     """``blue_yellow.mean(axis=0, dtype=float64)`` into ``out``, bit for bit.
 
@@ -279,7 +279,7 @@ def _column_means(blue_yellow, out):  # pragma: no cover - compiled
         out[j] = out[j] / n_rows
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _sensory_values(weighted_by):  # pragma: no cover - compiled
     """``clip(weighted_by / BY_YELLOW, 0, 1)`` as float32; grey's −0.0 becomes 0.0."""
     out = np.empty(weighted_by.size, dtype=np.float32)

@@ -87,9 +87,9 @@ import math
 from typing import Any, ClassVar, Literal, get_args
 
 import numpy as np
-from numba import njit
 
 from mcng.entropy import winner_entropy
+from mcng.jit import njit
 from mcng.param_constraints import Constraint, Interval, OneOf, RandomState, check_params
 from mcng.progress import ProgressLike
 

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
+
+from mcng.jit import njit
 
 # Central region |y - 1/2| <= 1/2 - exp(-2): x / sqrt(2 pi) = w + w^3 P0(w^2) / Q0(w^2).
 _P0 = np.array([-5.99633501014107895267e1, 9.80010754185999661536e1,
@@ -47,7 +48,7 @@ _EXP_M2 = 0.13533528323661269189  # exp(-2)
 _S2PI = 2.50662827463100050242  # sqrt(2 pi)
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _polevl(x, coef):  # pragma: no cover - compiled
     ans = coef[0]
     for i in range(1, coef.size):
@@ -55,7 +56,7 @@ def _polevl(x, coef):  # pragma: no cover - compiled
     return ans
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _p1evl(x, coef):  # pragma: no cover - compiled; leading coefficient 1
     ans = x + coef[0]
     for i in range(1, coef.size):
@@ -63,7 +64,7 @@ def _p1evl(x, coef):  # pragma: no cover - compiled; leading coefficient 1
     return ans
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _ndtri(p, p0, q0, p1, q1, p2, q2, out):  # pragma: no cover - compiled
     for k in range(p.size):
         y0 = p[k]

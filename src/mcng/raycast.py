@@ -13,10 +13,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 import pymunk
 
+from mcng.jit import njit
 from mcng.robot import ROBOT_GROUP
 from mcng.scenario import Scenario
 
@@ -52,7 +52,7 @@ class RayGeometry:
         )
 
 
-@numba.njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_distance,
           dist_out, height_out):  # pragma: no cover - compiled
     for i in range(angles.size):
@@ -98,7 +98,7 @@ def _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_di
             height_out[i] = best_h
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _cast_fan(ox, oy, heading, relative_azimuths, segments, seg_heights, circles,
               circle_heights, max_distance, angles, dist_out, height_out
               ):  # pragma: no cover - compiled

@@ -61,11 +61,11 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
-import numba
 import numpy as np
 
 from mcng.commands import N_COMMANDS
 from mcng.gas import NeuralGas, winners
+from mcng.jit import njit
 from mcng.progress import ProgressLike
 
 if TYPE_CHECKING:
@@ -77,7 +77,7 @@ ONLINE_PREFIX = "online_"
 _TIE_TOLERANCE = 1e-12
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _learn_step(competence, evaluation, termination, transition_counts, visits, i, a, j, r,
                 terminal, eta_min):  # pragma: no cover - compiled
     """The learning rules of the module docstring for one transition, in place."""
@@ -93,7 +93,7 @@ def _learn_step(competence, evaluation, termination, transition_counts, visits, 
     termination[i, a, j] += eta_r * (terminal - termination[i, a, j])
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _learn_transitions(competence, evaluation, termination, transition_counts, visits,
                        situations, commands, next_situations, rewards, terminals,
                        eta_min):  # pragma: no cover - compiled

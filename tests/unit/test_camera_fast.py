@@ -101,14 +101,16 @@ def test_normal_quantile_equals_scipy_bit_for_bit():
 
 
 def test_env_jobs_import_no_statistics_or_plotting():
-    """The simulator's jobs start without scipy.special/stats, pandas or matplotlib (numba
-    itself imports the bare ``scipy`` package, a fraction of the cost)."""
+    """The simulator's jobs start without scipy.special/stats/linalg, pandas or matplotlib
+    (numba's first kernel would import all of scipy.linalg but for mcng.jit; the bare
+    ``scipy`` package is a fraction of the cost)."""
     import subprocess
     import sys
 
     code = ("import sys\nfrom mcng.env import KheperaEnv\nfrom mcng.sensorimotor import "
             "train_online\nfrom mcng.gas import NeuralGas\nKheperaEnv().reset(seed=0)\n"
-            "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'pandas', 'matplotlib')\n"
+            "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'scipy.linalg',\n"
+            "                        'pandas', 'matplotlib')\n"
             "              if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
