@@ -20,9 +20,9 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from mcng.verdicts import VERDICTS
+from mcng.yaml_files import load_yaml
 
 _TOLERANCE = 1e-9
 
@@ -220,7 +220,7 @@ def table_problems(directory: str | Path, schema_path: str | Path,
                    required: bool = True) -> list[str]:
     """Every structural or invariant problem of the tables in ``directory``."""
     with open(schema_path, encoding="utf-8") as handle:
-        schema = yaml.safe_load(handle)
+        schema = load_yaml(handle)
     tables = load_tables(directory, schema)
     problems = [f"{name}: table missing" for name, spec in schema["tables"].items()
                 if required and name not in tables and not spec.get("optional", False)]
@@ -245,7 +245,7 @@ def main(argv: list[str] | None = None) -> int:
     if problems:
         return 1
     with open(args.schema, encoding="utf-8") as handle:
-        schema = yaml.safe_load(handle)
+        schema = load_yaml(handle)
     results = result_checks(load_tables(args.tables, schema))
     for line in results:
         print(line)

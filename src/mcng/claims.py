@@ -10,10 +10,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from mcng.seedstats import DIRECTIONS
 from mcng.verdicts import STATUSES
+from mcng.yaml_files import load_yaml
 
 # The trials' sides: the nominal runs with their jittered starts, and the safe starts.
 SIDE_ORDER = ("left", "right", "safe")
@@ -35,7 +34,7 @@ def load_claims(path: str | Path, sides: Sequence[str] = SIDE_ORDER) -> list[dic
     """The ``claims`` list of a behaviour-claims YAML file, each checked by
     :func:`check_claim` (trials exist for ``sides``)."""
     with open(path, encoding="utf-8") as handle:
-        claims = list(yaml.safe_load(handle)["claims"])
+        claims = list(load_yaml(handle)["claims"])
     for claim in claims:
         check_claim(claim, sides)
     ids = [c["id"] for c in claims]
@@ -47,7 +46,7 @@ def load_claims(path: str | Path, sides: Sequence[str] = SIDE_ORDER) -> list[dic
 def load_figure3(path: str | Path) -> dict[str, dict[str, str]]:
     """The ``figure3`` mapping of the claims file: net -> side -> 'collision' or 'pass'."""
     with open(path, encoding="utf-8") as handle:
-        figure3 = yaml.safe_load(handle).get("figure3", {})
+        figure3 = load_yaml(handle).get("figure3", {})
     for net, sides in figure3.items():
         for side, outcome in sides.items():
             if outcome not in ("collision", "pass"):

@@ -23,6 +23,8 @@ from typing import Any
 import jsonschema
 import yaml
 
+from mcng.yaml_files import load_yaml
+
 # The NeuralGas keyword arguments a net inherits from the shared `gas` section.
 GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final", "eps_max",
                 "entropy_checkpoints")
@@ -54,7 +56,7 @@ def load_config(paths: Iterable[str | os.PathLike[str]]) -> dict[str, Any]:
     config: dict[str, Any] = {}
     for path in paths:
         with open(path, encoding="utf-8") as handle:
-            loaded = yaml.safe_load(handle) or {}
+            loaded = load_yaml(handle) or {}
         if not isinstance(loaded, Mapping):
             raise ConfigError(f"{path}: the configuration must be a mapping of keys to values")
         config = merge(config, loaded)
@@ -242,7 +244,7 @@ def validate_config(
 def load_schema(schema_path: str | os.PathLike[str]) -> dict[str, Any]:
     """The config's JSON schema (``workflow/schemas/config.schema.yaml``)."""
     with open(schema_path, encoding="utf-8") as handle:
-        return yaml.safe_load(handle)
+        return load_yaml(handle)
 
 
 def raise_problems(problems: list[str]) -> None:

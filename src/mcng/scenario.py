@@ -29,6 +29,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from mcng.yaml_files import load_yaml
+
 SHAPES = ("box", "cylinder")
 # The starts the trials and the paper's claims use: every scenario file must define them.
 REQUIRED_STARTS = ("left", "right")
@@ -259,7 +261,7 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario YAML file; raise :class:`ScenarioError` naming the problem."""
     path = Path(path)
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = load_yaml(path.read_text())
     except (OSError, yaml.YAMLError) as exc:
         raise ScenarioError(f"{path}: cannot read scenario: {exc}") from exc
     try:
