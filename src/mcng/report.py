@@ -73,6 +73,22 @@ class Claim:
         return VERDICT_CSS.get(self.verdict, "undecided")
 
 
+@dataclass(frozen=True)
+class ClaimDetail:
+    """One row of ``claims.csv`` as the detail view shows it: the file's strings, and of its
+    other columns the non-empty ones, each with a label."""
+
+    id: str
+    heading: tuple[str, ...]  # where the claim comes from: source, section, status
+    claim: str
+    verdict: str
+    fields: tuple[tuple[str, str], ...]
+
+    @property
+    def css(self) -> str:
+        return VERDICT_CSS.get(self.verdict, "undecided")
+
+
 def render_report(inputs: ReportInputs, sections: Sequence[Section] = SECTIONS) -> str:
     """The whole report page as an HTML string."""
     environment = _environment()
@@ -158,14 +174,18 @@ def _read(inputs: ReportInputs, name: str) -> pd.DataFrame:
 # -- the views: the values each template of templates/report/views/ shows ----------------------
 
 
+def _units(count: Any, unit: Any) -> str:
+    """``10 seeds`` from a claim's unit and count (empty without a count)."""
+    return f"{int(float(count))} {unit}s" if str(count) != "" else ""
+
+
 def claims_from_table(claims: pd.DataFrame) -> list[Claim]:
     """The rows of ``claims.csv`` (every stage's verdicts, :mod:`mcng.verdicts`) as shown in
     the summary; the verdicts are the stages', the report decides nothing."""
     out = []
     for row in claims.astype(object).where(claims.notna(), "").to_dict("records"):
         status = f" [{row['status']}]" if row.get("status") == "implied" else ""
-        unit = (f"{int(row['unit_count'])} {row['unit']}s" if row.get("unit_count") != ""
-                else "")
+        unit = _units(row.get("unit_count", ""), row.get("unit", ""))
         evidence = "; ".join(part for part in (str(row.get("observed", "")), unit,
                                               str(row.get("test", ""))) if part)
         out.append(Claim(claim=f"{row.get('claim') or row['id']}{status}",
@@ -175,6 +195,37 @@ def claims_from_table(claims: pd.DataFrame) -> list[Claim]:
 
 def _claims_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
     return {"claims": claims_from_table(_read(inputs, "claims"))}
+
+
+def claim_details(rows: Sequence[Mapping[str, str]]) -> list[ClaimDetail]:
+    """The rows of ``claims.csv``, read as strings, as the detail view shows them."""
+    out = []
+    for row in rows:
+        def cell(name: str, row: Mapping[str, str] = row) -> str:
+            return row.get(name) or ""
+
+        effect = cell("effect")
+        if effect and (cell("effect_low") or cell("effect_high")):
+            effect += f" [{cell('effect_low')}, {cell('effect_high')}]"
+        fields = (("the paper", cell("paper")), ("test", cell("test")),
+                  ("unit", _units(cell("unit_count"), cell("unit"))),
+                  ("compared", " against ".join(name for name in (cell("group"),
+                                                                  cell("reference")) if name)),
+                  ("observed", cell("observed")), ("effect [interval]", effect),
+                  ("p-value", cell("p_value")))
+        out.append(ClaimDetail(
+            id=row["id"], heading=tuple(part for part in (cell("source"), cell("section"),
+                                                          cell("status")) if part),
+            claim=cell("claim") or row["id"], verdict=row["verdict"],
+            fields=tuple((label, value) for label, value in fields if value)))
+    return out
+
+
+def _claims_detail(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    path = inputs.root / Table("claims").path
+    with open(path, encoding="utf-8", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    return {"claims": claim_details(rows), "table": csv_table(path)}
 
 
 def table1_rows(entropy: pd.DataFrame) -> list[list[str]]:
@@ -252,6 +303,7 @@ def _provenance(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, A
 
 VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = {
     "claims_summary": _claims_summary,
+    "claims_detail": _claims_detail,
     "table1": _table1,
     "dimensions": _dimensions,
     "sensory_summary": _sensory_summary,

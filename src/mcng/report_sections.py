@@ -223,7 +223,7 @@ SECTIONS: tuple[Section, ...] = (
                "net and start side.",
                draw="mcng.figures.behaviour:figure_behaviour_stats", tables=("behaviour",)),
         Heading("Every claim in detail"),
-        Table("claims"),
+        View("claims_detail", tables=("claims",)),
     )),
     Section("Sweep: the number of neurons", (
         View("sweep_summary", tables=("sweep", "claims")),

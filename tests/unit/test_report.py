@@ -84,6 +84,32 @@ def test_the_summary_renders_the_stages_verdicts_without_deciding(config, tmp_pa
     assert '<span class="verdict undecided">a word no stage writes</span>' in html
 
 
+def test_the_detail_shows_every_claim_with_its_non_empty_columns_as_written(config, tmp_path):
+    claims = ("source,id,section,status,claim,paper,test,unit,unit_count,group,reference,"
+              "observed,effect,effect_low,effect_high,p_value,verdict\n"
+              "behaviour,ng_left,5.2,implied,NG passes from the left,pass,sign-flip,seed,10,"
+              "ng,,0.9 of seeds,0.250000,0.1,0.4,0.0625,not supported\n"
+              "magnification,alpha_1d,3,stated,,,,replicate,3,,,0.354,,,,,supported\n")
+    html = page(config, tmp_path, View("claims_detail", ("claims",)),
+                tables={"claims": claims})
+    first, second = (part.split("</article>")[0]
+                     for part in html.split('<article class="claim-detail"')[1:3])
+    assert ('<span class="verdict not-supported">not supported</span> <code>ng_left</code>'
+            " · behaviour · 5.2 · implied") in first
+    assert '<p class="claim-text">NG passes from the left</p>' in first
+    # The file's strings, not re-formatted: 0.250000 stays, the interval beside it.
+    assert "<dt>effect [interval]</dt><dd>0.250000 [0.1, 0.4]</dd>" in first
+    assert "<dt>unit</dt><dd>10 seeds</dd>" in first and "<dt>compared</dt><dd>ng</dd>" in first
+    assert "<dt>p-value</dt><dd>0.0625</dd>" in first
+    # No claim text: the id stands in; empty columns are left out.
+    assert '<p class="claim-text">alpha_1d</p>' in second
+    assert "<dt>test</dt>" not in second and "effect" not in second
+    assert "<dt>unit</dt><dd>3 replicates</dd>" in second
+    # ... and the whole file, folded below.
+    assert '<details><summary>Every column of <code>reports/tables/claims.csv</code>' in html
+    assert '<table data-source="claims.csv">' in html
+
+
 def test_a_paragraph_and_a_caption_are_formatted_from_the_config(config, tmp_path):
     changed = {**config, "seeds": [7, 8, 9],
                "nets": {name: {**net, "n_units": 20} for name, net in config["nets"].items()},
