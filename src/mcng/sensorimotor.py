@@ -242,12 +242,17 @@ class SensorimotorArchitecture:
     def _least_tried(self, counts: np.ndarray) -> int:
         # The generator is drawn only on a tie of the counts: the exploration path depends on
         # the visit counts and the seed alone, never on the evaluation (see replay_online).
-        return self._choose(np.flatnonzero(counts == counts.min()))
+        # Python lists, not NumPy's reductions: for three commands they cost a fifth as much,
+        # and this runs at every online step.
+        counts = counts.tolist()
+        fewest = min(counts)
+        return self._choose([a for a, n in enumerate(counts) if n == fewest])
 
     def select_reactive(self, i: int, depth: int = 1) -> int:
         """The command with the best anticipated evaluation ``Q_depth(i, .)`` (seeded tie-break)."""
-        values = self.action_values(i, depth)
-        return self._choose(np.flatnonzero(values >= values.max() - _TIE_TOLERANCE))
+        values = self.action_values(i, depth).tolist()
+        good_enough = max(values) - _TIE_TOLERANCE
+        return self._choose([a for a, value in enumerate(values) if value >= good_enough])
 
     def select(self, i: int, policy: str, depth: int = 1) -> int:
         """Dispatch to :meth:`select_exploration` or :meth:`select_reactive` by name."""
@@ -257,10 +262,13 @@ class SensorimotorArchitecture:
             return self.select_reactive(i, depth)
         raise ValueError(f"unknown policy {policy!r}; expected one of {POLICIES}")
 
-    def _choose(self, candidates: np.ndarray) -> int:
-        if candidates.size == 1:
-            return int(candidates[0])
-        return int(self.rng.choice(candidates))
+    def _choose(self, candidates: list[int]) -> int:
+        if len(candidates) == 1:
+            return candidates[0]
+        # The draw of ``rng.choice(candidates)`` (an int64 below their number: the same
+        # values and the same state after), without its argument handling, which costs
+        # several times the draw itself.
+        return candidates[int(self.rng.integers(len(candidates)))]
 
     # ------------------------------------------------------------------ persistence
 

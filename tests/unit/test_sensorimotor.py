@@ -9,7 +9,7 @@ from architectures import trap_architecture
 
 from mcng import sensorimotor
 from mcng.collect import collect_random_walk
-from mcng.commands import LEFT, RIGHT, STRAIGHT
+from mcng.commands import LEFT, N_COMMANDS, RIGHT, STRAIGHT
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
 from mcng.reward import RewardConfig
@@ -165,6 +165,33 @@ def test_same_seed_same_choices_and_different_seed_different_ties():
     assert choices(7) == choices(7)
     assert choices(7) != choices(8)
 
+
+def test_selection_is_numpys_argmin_and_argmax_with_rng_choice_on_ties():
+    # The selection rules written with NumPy's reductions and Generator.choice, as they were
+    # before the list form: every choice and the generator's state after each are the same,
+    # for random counts and values with ties of every size (values within the tolerance too).
+    def least_tried(counts, rng):
+        candidates = np.flatnonzero(counts == counts.min())
+        return int(candidates[0]) if candidates.size == 1 else int(rng.choice(candidates))
+
+    def best_valued(values, rng):
+        candidates = np.flatnonzero(values >= values.max() - 1e-12)
+        return int(candidates[0]) if candidates.size == 1 else int(rng.choice(candidates))
+
+    data = np.random.default_rng(0)
+    arch = SensorimotorArchitecture(40, random_state=11)
+    reference = np.random.default_rng(11)
+    arch.visits_[:] = data.integers(0, 3, size=arch.visits_.shape)
+    q = data.choice([-1.0, 0.5, 0.5 + 5e-13, 0.5 + 1e-11, 1.0], size=(40, N_COMMANDS))
+    arch._q_by_depth[1] = q
+    ties = 0
+    for _ in range(50):
+        for i in range(40):
+            assert arch.select_exploration(i) == least_tried(arch.visits_[i], reference)
+            assert arch.select_reactive(i) == best_valued(q[i], reference)
+            assert arch.rng.bit_generator.state == reference.bit_generator.state
+            ties += (arch.visits_[i] == arch.visits_[i].min()).sum() > 1
+    assert ties > 500  # the generator was drawn, on ties of two and of three
 
 def test_round_trip_through_arrays():
     arch = trap_architecture()
