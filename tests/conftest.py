@@ -5,6 +5,10 @@ pipeline's run, which the workflow tests and the SLURM test (its local side) sha
 most once per session.  The workspaces come from tests/workspace.py: copies of the tracked files
 that import the library from their own src/, so the tests never touch the developer's own data/
 or reports/ and what runs is the code under test.
+
+The SLURM test's run mostly waits, so it runs beside the workflow tests: it starts with the
+first test that uses the small run, and the SLURM test, moved to the end, collects it.  On this
+2-core machine that took about 3 minutes off the session (2026-12-18).
 """
 
 from __future__ import annotations
@@ -18,8 +22,20 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from background import BackgroundCommand
+from slurm_run import skip_reason, start_slurm_run
 from snakemake_runs import snakemake
 from workspace import make_workspace
+
+# Whether this session runs the SLURM test (selected, and SLURM can be brought up here).
+SLURM_SELECTED = pytest.StashKey[bool]()
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """The SLURM test last, so that the tests before it run while its run waits."""
+    slurm = [item for item in items if item.get_closest_marker("slurm") is not None]
+    items[:] = [item for item in items if item.get_closest_marker("slurm") is None] + slurm
+    config.stash[SLURM_SELECTED] = bool(slurm) and skip_reason() is None
 
 
 @pytest.fixture(scope="session")
@@ -28,6 +44,21 @@ def small_run(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     workspace = make_workspace(tmp_path_factory.mktemp("small_run"))
     snakemake(workspace, "-j2")
     yield workspace
+
+
+@pytest.fixture(scope="session")
+def slurm_run(small_run: Path) -> Iterator[BackgroundCommand]:
+    """The SLURM test's run on the small run, started now and left to run in the background."""
+    run = start_slurm_run(small_run)
+    yield run
+    run.stop()
+
+
+@pytest.fixture(autouse=True)
+def _slurm_run_beside_the_small_run_tests(request: pytest.FixtureRequest) -> None:
+    # The first test that uses the small run starts the SLURM run (once: a session fixture).
+    if request.config.stash.get(SLURM_SELECTED, False) and "small_run" in request.fixturenames:
+        request.getfixturevalue("slurm_run")
 
 
 @pytest.fixture
