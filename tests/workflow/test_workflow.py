@@ -7,6 +7,7 @@ on private copies of it.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import os
 import signal
 import subprocess
@@ -402,3 +403,23 @@ def test_a_sweep_run_puts_its_table_figure_and_answer_in_the_report(copy_of_smal
     assert parser.tables["sweep.csv"] == sweep
     assert "Sweep: the number of neurons" in page and "<strong>Answer.</strong>" in page
     assert (workspace / "reports/figures/sweep.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("dont_write_bytecode", ["1", None])
+def test_the_run_compiles_the_library_once_where_python_keeps_no_bytecode(
+        tmp_path, monkeypatch, dont_write_bytecode):
+    # With PYTHONDONTWRITEBYTECODE no job would keep the bytecode of what it imports, so the
+    # workflow's main process compiles the library once; without it Python keeps it anyway.
+    if dont_write_bytecode is None:
+        monkeypatch.delenv("PYTHONDONTWRITEBYTECODE", raising=False)
+    else:
+        monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", dont_write_bytecode)
+    workspace = make_workspace(tmp_path / "fresh")
+    library = sorted((workspace / "src" / "mcng").rglob("*.py"))
+    snakemake(workspace, "-n")
+    compiled = [module for module in library
+                if Path(importlib.util.cache_from_source(str(module))).is_file()]
+    if dont_write_bytecode:
+        assert compiled == library
+    else:  # only what Snakemake's main process imported, as Python does
+        assert 0 < len(compiled) < len(library)

@@ -1,4 +1,5 @@
 # Configuration checks and helpers shared by every stage.
+import compileall
 import os
 import sys
 
@@ -46,6 +47,14 @@ if workflow.is_main_process:
               f"({', '.join(RUN_OWNER.dead_owners)}, no longer running).", file=sys.stderr)
     elif RUN_OWNER.undecided:
         print(f"Snakemake's locks are {RUN_OWNER.undecided}: left in place.", file=sys.stderr)
+
+if workflow.is_main_process and sys.flags.dont_write_bytecode:
+    # With PYTHONDONTWRITEBYTECODE (set in many container images, and where this was measured)
+    # no job keeps the bytecode of the library it imports, so every job compiles those modules
+    # again: about 0.13 CPU s of a simulator job's start, 0.22 s for the whole library.  Compile
+    # them once here instead (3 ms when they are current); a job reads what is there whatever
+    # the setting.  py_compile writes each file atomically, so a concurrent run is safe.
+    compileall.compile_dir(os.path.join(workflow.basedir, "src", "mcng"), quiet=1)
 
 # Snakemake's scheduler wakes itself once a second per timer, and its timers multiply with the
 # jobs finished (workflow/snakemake_timers.py: over half a core of scheduling in a long run).
