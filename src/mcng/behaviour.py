@@ -249,8 +249,8 @@ def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: flo
                 continue
             above = int((rates > threshold).sum())
             parts.append(f"{net} {side}: mean rate {result.effect:.2f} "
-                         f"[{result.low:.2f}, {result.high:.2f}], above {threshold:g} in "
-                         f"{above} of {result.n} seeds")
+                         f"{_interval_text(result.low, result.high, result.n)}, above "
+                         f"{threshold:g} in {above} of {result.n} seeds")
     verdicts = [r.verdict for r in results]
     verdict = (NOT_SUPPORTED if NOT_SUPPORTED in verdicts
                else SUPPORTED if all(v == SUPPORTED for v in verdicts) else UNDECIDABLE)
@@ -269,6 +269,13 @@ def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: flo
         if any(not np.isnan(r.p_value) for r in results) else np.nan,
         "verdict": verdict,
     }
+
+
+def _interval_text(low: float, high: float, n_seeds: int) -> str:
+    # The bootstrap over seeds needs two of them; "[nan, nan]" would tell the reader nothing.
+    if n_seeds < 2:
+        return "(no interval from one seed)"
+    return f"[{low:.2f}, {high:.2f}]"
 
 
 def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,

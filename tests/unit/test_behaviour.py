@@ -213,6 +213,16 @@ def test_rate_claims_on_absent_nets_are_undecidable():
     assert verdict["rate_greater"] == UNDECIDABLE and "no trials" in out["observed"].iloc[0]
 
 
+def test_a_rate_claim_on_one_seed_says_it_has_no_interval_instead_of_nan():
+    claim = rate_claim(["ng"], ["right"])
+    _, one = verdicts(seed_trials("ng", "right", [0.9], 10), [claim])
+    assert "mean rate 0.90 (no interval from one seed), above 0.5 in 1 of 1 seeds" \
+        in one["observed"].iloc[0]
+    assert "nan" not in one["observed"].iloc[0]
+    _, two = verdicts(seed_trials("ng", "right", [0.8, 1.0], 10), [claim])
+    assert "mean rate 0.90 [0.80, 1.00], above 0.5 in 2 of 2 seeds" in two["observed"].iloc[0]
+
+
 @pytest.mark.parametrize(("edit", "message"), [
     ({"direction": "lower"}, r"claim 'rate_greater': direction must be one of"),
     ({"kind": "ratio"}, r"claim 'rate_greater': kind must be one of"),
