@@ -16,7 +16,9 @@ so ``reset(seed=s)`` followed by the same actions gives the same observations, b
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -32,6 +34,21 @@ from mcng.robot import Robot, RobotConfig
 from mcng.scenario import Scenario, default_scenario_path, load_scenario
 
 _MAX_POSE_DRAWS = 10_000
+
+
+@dataclass(frozen=True)
+class EnvState:
+    """What a :class:`KheperaEnv`'s next step depends on besides its command: the robot's pose,
+    the state of the generator of the pixel noise and lighting, and the start (its goal line)."""
+
+    pose: tuple[float, float, float]
+    generator_state: Mapping[str, Any]
+    start: str | None
+
+
+def step_info(pose: np.ndarray, collision: bool, goal_reached: bool) -> dict[str, Any]:
+    """The ``info`` of a reset or a step."""
+    return {"pose": pose, "collision": bool(collision), "goal_reached": bool(goal_reached)}
 
 
 def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
@@ -140,10 +157,32 @@ class KheperaEnv(gym.Env):
         action = int(action)
         collision = self.robot.step(action)
         info = self._info(collision)
-        terminated = info["goal_reached"] or (collision and self.terminate_on_collision)
-        reward = self.reward_config(action, collision)
+        reward, terminated = self.outcome(action, collision, info["goal_reached"])
         observation = self.camera.observe(info["pose"], self.np_random)
-        return observation, reward, bool(terminated), False, info
+        return observation, reward, terminated, False, info
+
+    def outcome(self, action: int, collision: bool, goal_reached: bool) -> tuple[float, bool]:
+        """The reward and ``terminated`` of a step of ``action`` that ended as given."""
+        terminated = goal_reached or (collision and self.terminate_on_collision)
+        return self.reward_config(action, collision), bool(terminated)
+
+    def state(self) -> EnvState:
+        """Everything the next step depends on besides its command (see :meth:`restore`)."""
+        return EnvState(tuple(self.robot.pose.tolist()), self.np_random.bit_generator.state,
+                        self.start)
+
+    def restore(self, state: EnvState) -> None:
+        """Put the environment back in ``state`` (from :meth:`state`): the steps from there
+        give what they gave from there before, bit for bit."""
+        self.robot.set_pose(state.pose)
+        self.np_random.bit_generator.state = state.generator_state
+        self.start = state.start
+
+    def world_fingerprint(self) -> str:
+        """A digest of everything a frame depends on besides the pose, the generator's state
+        and the command: the scenario, the robot and the camera (not the reward)."""
+        world = repr((self.scenario, self.robot_config, self.camera_config))
+        return hashlib.sha256(world.encode()).hexdigest()
 
     def render(self) -> np.ndarray | None:
         """The current omnidirectional RGB image (``rgb_array`` mode), noise-free."""
@@ -164,7 +203,7 @@ class KheperaEnv(gym.Env):
     def _info(self, collision: bool) -> dict[str, Any]:
         pose = self.robot.pose
         goal = self.start is not None and self.scenario.goal_reached(self.start, pose[0])
-        return {"pose": pose, "collision": bool(collision), "goal_reached": bool(goal)}
+        return step_info(pose, collision, goal)
 
     def _place(self, pose: Any) -> None:
         problem = self.robot.placement_problem(pose)

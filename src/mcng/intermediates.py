@@ -36,7 +36,8 @@ KNOWN_DIMS = {"F": 8, "A": 3}
 
 @dataclass(frozen=True)
 class Array:
-    """An array of a layout: its dtype (numpy's name, e.g. ``float32``) and shape."""
+    """An array of a layout: its dtype (numpy's name, e.g. ``float32``, or ``str`` for
+    unicode strings of any length) and shape."""
 
     dtype: str
     shape: tuple[int | str, ...]
@@ -82,6 +83,16 @@ SENSORIMOTOR = Layout("sensorimotor architecture", "train_sensorimotor", {
     "visits": Array("int64", ("N", "A")),
     "discount": _SCALAR_F, "untried_value": _SCALAR_F, "eta_min": _SCALAR_F,
     **{f"online_{key}": array for key, array in _ONLINE.items()},
+})
+# mcng.shared_frames.FrameTree: M frames met in the trials of a seed, from R starts.
+TRIAL_FRAMES = Layout("trial frames", "trials", {
+    "fingerprint": Array("str", ()), "inherited": _SCALAR_I,
+    "parent": Array("int64", ("M",)), "command": Array("int64", ("M",)),
+    "trial": Array("int64", ("M",)), "observation": Array("float32", ("M", "F")),
+    "collision": Array("bool", ("M",)), "goal_reached": Array("bool", ("M",)),
+    "pose": Array("float64", ("M", 3)), "generator": Array("uint64", ("M", 6)),
+    "root_node": Array("int64", ("R",)), "root_seed": Array("int64", ("R",)),
+    "root_start": Array("str", ("R",)), "root_pose": Array("float64", ("R", 3)),
 })
 # JSON: scalars are "float64"/"int64", lists of numbers have shape ("R",) and so on.
 DIMENSION = Layout("correlation dimension", "dimension", {
@@ -184,6 +195,8 @@ def layout_problem(arrays: Mapping[str, np.ndarray], layout: Layout,
 
 
 def _dtype_matches(array: np.ndarray, dtype: str, json_numbers: bool) -> bool:
+    if dtype == "str":
+        return array.dtype.kind == "U"
     if array.dtype == np.dtype(dtype):
         return True
     return json_numbers and np.dtype(dtype) == np.float64 and array.dtype.kind == "i"
