@@ -22,8 +22,9 @@ whatever our code does.  Every job starts Python and Snakemake's script preamble
 stage that calls a compiled kernel also imports numba and makes a first call, which loads
 numba's registries even for a kernel read from the cache.  Every frame the run simulated (the
 random walks, the online steps and the trials, counted from the outputs; a variant's replayed
-online steps were not simulated) needs OpenCV's polar unwrap of the image and the frame's
-noise draws, the stream that keeps observations identical byte for byte.  The floor leaves out
+online steps were not simulated, nor the trial frames shared between trials) needs OpenCV's
+polar unwrap of the image and the frame's noise draws, the stream that keeps observations
+identical byte for byte.  The floor leaves out
 everything else (rendering, ray casting, the nets' training, the theory check, Snakemake's own
 scheduling), so no run of this job graph can be faster on this machine with this many cores.
 
@@ -206,7 +207,8 @@ def replayed_results(workspace: Path, extra: list[str]) -> set[Path]:
 
 def frames_simulated(workspace: Path, extra: list[str]) -> dict[str, int]:
     """Frames the run rendered, counted from its outputs (a sensitivity variant's under
-    data/sensitivity/): the random walks, the online steps, the trials' rows."""
+    data/sensitivity/): the random walks, the online steps, and the trials' frames each trials
+    job met first (its trial_frames.npz less the frames it took from the default's)."""
     replayed = replayed_results(workspace, extra)
 
     def steps(pattern: str, key: str) -> int:
@@ -216,13 +218,13 @@ def frames_simulated(workspace: Path, extra: list[str]) -> dict[str, int]:
                 total += arrays[key].shape[0]
         return total
 
-    trial_rows = 0
-    for path in sorted(workspace.glob("data/**/trials_*.csv")):
-        with path.open(encoding="utf-8") as rows:
-            trial_rows += sum(1 for _ in rows) - 1  # less the header
+    trial_frames = 0
+    for path in sorted(workspace.glob("data/**/trial_frames.npz")):
+        with np.load(path) as arrays:
+            trial_frames += arrays["parent"].shape[0] - int(arrays["inherited"])
     return {"random walks": steps("data/**/random_walk.npz", "actions"),
             "online steps": steps("data/**/sensorimotor_*.npz", "online_command"),
-            "trials": trial_rows}
+            "trials": trial_frames}
 
 
 @dataclass(frozen=True)

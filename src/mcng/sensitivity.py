@@ -13,7 +13,8 @@ the default (not the product of the axes).  This module
   it reads is the default's too; a stage whose config differs only in what its recorded path
   does not read (:func:`mcng.stages.path_reads`: a reward variant's sensorimotor learning under
   the exploration policy) replays the default's path under the variant's config instead of
-  simulating it (:class:`Reuse`);
+  simulating it (:class:`Reuse`); and whether its trials can take the default's trial frames
+  (:func:`shares_trial_frames`);
 * puts the default's and every variant's verdicts side by side (:func:`sensitivity_table`) and
   says per claim whether it is robust or which choices flip it (:func:`sensitivity_summary`).
 
@@ -31,7 +32,7 @@ from functools import cache
 from typing import TYPE_CHECKING, Any
 
 from mcng.config import config_problems, load_schema, merge, raise_problems, sweep_nets
-from mcng.stages import STAGE_PARAMS, UPSTREAM, Part, path_reads, stage_reads
+from mcng.stages import STAGE_PARAMS, UPSTREAM, Part, frame_reads, path_reads, stage_reads
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -209,6 +210,13 @@ def reuse_plan(default: Mapping[str, Any],
         "magnification_cases": list(variant["magnification"]["controls"])}
     return {(stage, part): plan(stage, part)
             for stage in STAGE_PARAMS for part in parts.get(stage, [None])}
+
+
+def shares_trial_frames(default: Mapping[str, Any], variant: Mapping[str, Any]) -> bool:
+    """Whether a variant's trials can take the default's trial frames (:mod:`mcng.shared_frames`):
+    both simulate the same world (:func:`mcng.stages.frame_reads`).  A start or a command the
+    default's trials never met is simulated as it would be anyway."""
+    return frame_reads(default) == frame_reads(variant)
 
 
 # ---------------------------------------------------------------------- tables

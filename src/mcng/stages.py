@@ -37,6 +37,15 @@ def world_params(config: Config) -> dict[str, Any]:
     return {key: config[key] for key in ("robot", "camera", "reward")}
 
 
+def frame_reads(config: Config) -> dict[str, Any]:
+    """What a frame of the simulator depends on besides the pose, the noise generator's state
+    and the command: the world's file, the robot and the camera (not the reward: a step is
+    evaluated after it is made).  Trials under two configs that read the same go through the
+    same frames wherever they choose the same commands from the same start
+    (:mod:`mcng.shared_frames`)."""
+    return {key: config[key] for key in ("scenario", "robot", "camera")}
+
+
 def _seeds_and_nets(config: Config) -> dict[str, Any]:
     return {"seeds": [int(seed) for seed in config["seeds"]], "nets": list(sweep_nets(config))}
 

@@ -141,6 +141,20 @@ def test_the_dimension_reruns_the_controlled_nets_only(config):
     assert ("train_gas", "ng") not in rerun_ and ("train_gas", "mcng1") in rerun_
 
 
+@pytest.mark.parametrize(("overlay", "shares"), [
+    ({"sensorimotor": {"depth": 1}}, True),
+    ({"reward": {"turn": 0.8}}, True),
+    ({"sensorimotor": {"policy": "reactive"}}, True),
+    ({"trials": {"jitter": {"per_side": 5}}}, True),  # other starts: other roots, no clash
+    ({"scenario": "data/scenarios/cramped.yaml"}, False),
+    ({"camera": {"noise_std": 2.0}}, False),
+    ({"robot": {"turn_deg": 10.0}}, False),
+])
+def test_a_variants_trials_share_the_defaults_frames_in_the_same_world_only(config, overlay,
+                                                                             shares):
+    assert sens.shares_trial_frames(config, merge(config, overlay)) is shares
+
+
 def test_a_variant_equal_to_the_default_reuses_everything(config):
     assert rerun(plan(config, {"sensorimotor": {"depth": 5}})) == set()
 

@@ -10,6 +10,7 @@ default's online steps rather than simulating them) and trials.
 from __future__ import annotations
 
 import csv
+import re
 from pathlib import Path
 
 import pytest
@@ -111,6 +112,18 @@ def test_a_sensitivity_run_gives_every_claims_verdict_per_variant_and_a_report_s
                    ).read_text(encoding="utf-8")
             assert f"online: replayed 600 transitions from {default}" in log, log
             assert (workspace / "data/sensitivity/turn0.8" / default.split("/", 1)[1]).is_file()
+    # Both variants' trials simulate the default's world, so they took the default's trial
+    # frames and simulated only where their commands left them.
+    for variant in ("depth3", "turn0.8"):
+        for seed in SEEDS:
+            log = (workspace / f"logs/sensitivity/{variant}/trials/seed{seed}.log"
+                   ).read_text(encoding="utf-8")
+            found = re.search(r"frames: (\d+) resets and steps, (\d+) of them simulated, the "
+                              r"others shared; (\d+) frames from (\S+)", log)
+            assert found, log
+            answered, simulated, inherited = map(int, found.groups()[:3])
+            assert found[4] == f"data/processed/seed{seed}/trial_frames.npz"
+            assert inherited > 0 and simulated < answered
     summary = read_csv(tables / "sensitivity_summary.csv")
     assert [row["id"] for row in summary] == claims
     page = (workspace / "reports/report.html").read_text(encoding="utf-8")

@@ -137,6 +137,8 @@ DIMENSION = "data/interim/seed{seed}/dimension.json"
 GAS = "data/interim/seed{seed}/gas_{net}.npz"
 SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
 TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
+# Every frame the seed's trials met (mcng.shared_frames), for trials of the same world to share.
+TRIAL_FRAMES = "data/processed/seed{seed}/trial_frames.npz"
 # The magnification check's cases under one control rule and one end of the schedule: one job
 # each, so that the rules and schedules run in parallel.
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"

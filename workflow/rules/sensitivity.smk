@@ -5,14 +5,18 @@
 # variant changes, nor any result that does), so only the stages that differ run. A stage the
 # plan replays (a reward variant's sensorimotor learning under the exploration policy) runs, but
 # reads the default's result as its input replay= and learns the default's recorded path again
-# instead of simulating it. Without a sensitivity section nothing here is planned.
+# instead of simulating it. A variant's trials in the default's world read the default's trial
+# frames (shared_frames=) and simulate only what the default's trials never met. Without a
+# sensitivity section nothing here is planned.
 import re
 
-from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
+from mcng.sensitivity import Reuse, default_config, reuse_plan, shares_trial_frames, variants
 
 VARIANTS = variants(config)
 REUSE = {name: reuse_plan(default_config(config), variant.config)
          for name, variant in VARIANTS.items()}
+SHARES_FRAMES = {name: shares_trial_frames(default_config(config), variant.config)
+                 for name, variant in VARIANTS.items()}
 # Which stage writes each source's verdicts; the theory check's are always the default's
 # (a variant may not change what it reads).
 VERDICT_STAGES = {"entropy": "entropy_table", "behaviour": "behaviour_table",
@@ -43,8 +47,10 @@ def variant_paths(rule):
 
 
 def variant_named_paths(rule):
-    """A rule's named outputs in a variant, by the names its script reads."""
-    return {name: in_variant(path) for name, path in rule.output.items()}
+    """A rule's named outputs in a variant, by the names its script reads (a name may stand for
+    several files, as the trials' one per net)."""
+    return {name: in_variant(paths) if isinstance(paths, str) else list(map(in_variant, paths))
+            for name, paths in rule.output.items()}
 
 
 def variant_file(variant, path, stage, part=None, **wildcards):
@@ -59,6 +65,13 @@ def replayed_sensorimotor(wildcards):
     """The default's sensorimotor result, where the variant replays its online path."""
     if REUSE[wildcards.variant][("train_sensorimotor", wildcards.net)] is Reuse.REPLAY:
         return SENSORIMOTOR.format(seed=wildcards.seed, net=wildcards.net)
+    return []
+
+
+def shared_trial_frames(wildcards):
+    """The default's trial frames of the seed, where the variant's trials simulate its world."""
+    if SHARES_FRAMES[wildcards.variant]:
+        return TRIAL_FRAMES.format(seed=wildcards.seed)
     return []
 
 
@@ -164,6 +177,7 @@ use rule trials as sensitivity_trials with:
             variant_file(wildcards.variant, SENSORIMOTOR, "train_sensorimotor", net,
                          seed=wildcards.seed, net=net) for net in variant_nets(wildcards)],
         scenario=scenario_of,
+        shared_frames=shared_trial_frames,
         code=code("trials"),
     output:
         *variant_paths(rules.trials), **variant_named_paths(rules.trials),

@@ -1,7 +1,9 @@
 # Behaviour: trials from the left and the right start, and from jittered starts.
 # One job per seed runs every net's trials: the nets of a seed share their start poses and
 # noise seeds (a paired design), and a job's start-up would otherwise cost more than a net's
-# trials.
+# trials. The job also keeps every frame its trials met (frames=): trials that choose the same
+# commands from the same start share them (mcng.shared_frames), within the job and, in the
+# sensitivity run, a variant's trials in the default's world with the default's (shared_frames=).
 
 
 rule trials:
@@ -9,9 +11,11 @@ rule trials:
         gases=expand(GAS, net=NETS, allow_missing=True),
         sensorimotor=expand(SENSORIMOTOR, net=NETS, allow_missing=True),
         scenario=config["scenario"],
+        shared_frames=[],
         code=code("trials"),
     output:
-        expand(TRIALS, net=NETS, allow_missing=True),
+        trials=expand(TRIALS, net=NETS, allow_missing=True),
+        frames=TRIAL_FRAMES,
     params:
         **stage_params(config, "trials"),
     log:

@@ -1,15 +1,18 @@
 """Stage trials: every net's trials of one seed from the left and right starts, from jittered
-starts and from the scenario's safe starts."""
+starts and from the scenario's safe starts, through frames shared between trials that choose
+the same commands from the same start (mcng.shared_frames): the frames this job meets, and in
+a sensitivity variant also the default's (input shared_frames)."""
 
 import numpy as np
 
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
-from mcng.intermediates import GAS, SENSORIMOTOR, load_intermediate
-from mcng.io import write_csv
+from mcng.intermediates import GAS, SENSORIMOTOR, TRIAL_FRAMES, load_intermediate
+from mcng.io import save_npz, write_csv
 from mcng.progress import Progress
 from mcng.seeding import stream_int, stream_rng
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas
+from mcng.shared_frames import FrameTree, SharedFrames
 from mcng.stagelog import stage_log
 from mcng.trials import run_trial_set, trial_starts
 
@@ -19,6 +22,11 @@ jitter = settings["jitter"]
 with stage_log(snakemake.log[0]) as log:
     env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                      **snakemake.params.world)
+    tree = None
+    if snakemake.input.shared_frames:
+        tree = FrameTree.from_arrays(load_intermediate(snakemake.input.shared_frames,
+                                                       TRIAL_FRAMES))
+    shared = SharedFrames(env, tree)
     # The starts depend on the seed only, so every net is tried from the same poses.
     rng = stream_rng(seed, "trial starts")
     starts = {side: trial_starts(env.scenario, side, jitter["per_side"], jitter["position_std"],
@@ -32,14 +40,14 @@ with stage_log(snakemake.log[0]) as log:
     n_trials = sum(len(poses) for poses in starts.values())
     for net, gas_path, sensorimotor_path, trials_path in zip(
             snakemake.params.nets, snakemake.input.gases, snakemake.input.sensorimotor,
-            snakemake.output, strict=True):
+            snakemake.output.trials, strict=True):
         prototypes = load_intermediate(gas_path, GAS)["prototypes"]
         gas = NeuralGas.from_prototypes(prototypes)
         # N = the gas's units: an architecture from another net's gas is refused too.
         architecture = SensorimotorArchitecture.from_arrays(
             load_intermediate(sensorimotor_path, SENSORIMOTOR, N=len(prototypes)),
             random_state=stream_int(seed, "choices", net))
-        trials = run_trial_set(env, architecture, classifier_from_gas(gas), starts,
+        trials = run_trial_set(shared, architecture, classifier_from_gas(gas), starts,
                                max_steps, depth=snakemake.params.depth,
                                seed=stream_int(seed, "trials"),
                                progress=Progress(n_trials, f"{net} seed {seed} trials",
@@ -48,3 +56,7 @@ with stage_log(snakemake.log[0]) as log:
         ends = trials.groupby(["side", "start"])[["collision", "goal_reached"]].any()
         log.write(f"{net}: {n_trials} trials, {int(ends['collision'].sum())} collided, "
                   f"{int(ends['goal_reached'].sum())} reached the goal\n")
+    save_npz(snakemake.output.frames, shared.tree.to_arrays())
+    source = snakemake.input.shared_frames or "no other trials"
+    log.write(f"frames: {shared.answered} resets and steps, {shared.simulated} of them "
+              f"simulated, the others shared; {shared.tree.inherited} frames from {source}\n")
