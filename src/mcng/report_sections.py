@@ -229,7 +229,8 @@ SECTIONS: tuple[Section, ...] = (
         View("sweep_summary", tables=("sweep", "claims")),
         Table("sweep"),
         Figure("sweep.png",
-               "Winner entropy relative to ln N and collision rate (Wilson 95 %) against the "
+               "Winner entropy relative to ln N (mean ± sd over seeds) and collision rate (the "
+               "mean of the per-seed rates, bootstrap 95 % interval over seeds) against the "
                "number of neurons.",
                draw="mcng.figures.sweep:figure_sweep", tables=("sweep",)),
     ), shown=_has_sweep),

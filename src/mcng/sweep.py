@@ -2,8 +2,9 @@
 
 The paper blames mcNG2's collisions on "too few neurons" (section 5.2).  The sweep trains
 every net with several numbers of neurons N and reports, per base net and N, the winner
-entropy over seeds and the collision rate over the trials from the two nominal sides with its
-Wilson interval.  The answer to the paper's question, :func:`sweep_verdict`, treats the seed
+entropy over seeds and the collision rate of the trials from the two nominal sides: the mean of
+the per-seed rates with a bootstrap interval over seeds, the unit of replication, as the
+behaviour table's.  The answer to the paper's question, :func:`sweep_verdict`, treats the seed
 as the unit: per seed, the slope of the collision rate against log2 N (the change per doubling
 of the neurons), tested over seeds like every behavioural claim (:mod:`mcng.seedstats`).  "No"
 needs the interval of the mean slope to exclude a decrease of ``margin`` per doubling.
@@ -16,7 +17,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from mcng.seedstats import seed_test, wilson_interval
+from mcng.seedstats import bootstrap_mean_interval, seed_test
 from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 # The smallest decrease of the collision rate per doubling of N that would matter: 0.05, i.e.
@@ -29,11 +30,14 @@ SWEEP_COLUMNS = ["net", "n_units", "sweep_net", "n_seeds", "entropy_mean", "entr
 
 
 def sweep_table(entropy_by_seed: pd.DataFrame, trial_metrics: pd.DataFrame,
-                base_nets: Mapping[str, str]) -> pd.DataFrame:
+                base_nets: Mapping[str, str], confidence: float = 0.95,
+                n_bootstrap: int = 2000, seed: int = 0) -> pd.DataFrame:
     """One row per base net and number of neurons.
 
     ``base_nets`` maps every trained net (``mcng2_n80``) to the net it is a size variant of
-    (``mcng2``); ``entropy_by_seed`` and ``trial_metrics`` are the pipeline's tables.
+    (``mcng2``); ``entropy_by_seed`` and ``trial_metrics`` are the pipeline's tables.  The
+    collision rate is the mean of the per-seed rates, its interval a bootstrap over seeds
+    drawn from ``default_rng(seed)``; ``collisions`` and ``n_trials`` are pooled counts.
     """
     rows = []
     for sweep_net, net in base_nets.items():
@@ -44,7 +48,9 @@ def sweep_table(entropy_by_seed: pd.DataFrame, trial_metrics: pd.DataFrame,
             raise ValueError(f"no entropy or trials for net {sweep_net!r}")
         n_units = int(entropy["n_units"].iloc[0])
         collisions = int(trials["collided"].astype(bool).sum())
-        low, high = wilson_interval(collisions, len(trials))
+        rates = trials.groupby("seed")["collided"].mean().to_numpy(float)
+        low, high = bootstrap_mean_interval(rates, confidence, n_bootstrap,
+                                            np.random.default_rng(seed))
         h_max = float(np.log(n_units))
         rows.append({
             "net": net, "n_units": n_units, "sweep_net": sweep_net,
@@ -52,7 +58,7 @@ def sweep_table(entropy_by_seed: pd.DataFrame, trial_metrics: pd.DataFrame,
             "entropy_sd": entropy["entropy"].std(ddof=1) if len(entropy) > 1 else np.nan,
             "h_max": h_max, "entropy_fraction": entropy["entropy"].mean() / h_max,
             "n_trials": len(trials), "collisions": collisions,
-            "collision_rate": collisions / len(trials), "collision_low": low,
+            "collision_rate": float(rates.mean()), "collision_low": low,
             "collision_high": high,
             "goal_rate": float(trials["reached_goal"].astype(bool).mean()),
         })
@@ -126,8 +132,8 @@ def sweep_verdict(table: pd.DataFrame, trial_metrics: pd.DataFrame, net: str = "
               f"{result.effect:+.3f} per doubling of N [{result.low:+.3f}, {result.high:+.3f}] "
               f"over {result.n} seeds (sign-flip p = {result.p_value:.2g}); pooled over trials "
               f"Cochran–Armitage z = {z:.2f}, N = {int(largest['n_units'])} against N = "
-              f"{paper_n_units}: {largest['collision_rate']:.2f} vs "
-              f"{paper['collision_rate']:.2f}, one-sided Fisher p = {p_pair:.2g}")
+              f"{paper_n_units}: {largest['collisions'] / largest['n_trials']:.2f} vs "
+              f"{paper['collisions'] / paper['n_trials']:.2f}, one-sided Fisher p = {p_pair:.2g}")
     if result.verdict == SUPPORTED:
         answer = f"Yes: {net} collides less the more neurons it has — {detail}."
     elif result.verdict == NOT_SUPPORTED:

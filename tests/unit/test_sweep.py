@@ -5,6 +5,7 @@ import pandas as pd
 import pytest
 
 from mcng.config import ConfigError, base_net, net_settings, sweep_nets, swept_nets
+from mcng.seedstats import bootstrap_mean_interval, wilson_interval
 from mcng.sweep import sweep_table, sweep_verdict
 
 CONFIG = {
@@ -58,12 +59,26 @@ def tables(collisions_by_size, n_seeds=2, per_seed=20):
 
 
 def test_sweep_table_rows_per_size():
-    table = sweep_table(*tables({30: 15, 10: 19, 80: 2}))
+    table = sweep_table(*tables({30: 15, 10: 19, 80: [1, 3]}))
     assert list(table["n_units"]) == [10, 30, 80]
     row = table[table["n_units"] == 80].iloc[0]
     assert row["collision_rate"] == pytest.approx(0.1) and row["n_trials"] == 40
+    assert row["collisions"] == 4
     assert row["collision_low"] < 0.1 < row["collision_high"]
     assert row["entropy_mean"] == pytest.approx(np.log(80) - 0.15)
+
+
+def test_sweep_rate_intervals_are_over_seeds_not_pooled_trials():
+    # Two seeds, one never colliding and one always: 40 trials pooled look precise (Wilson
+    # about 0.35-0.65), but two seeds say next to nothing about the rate.
+    entropy, metrics, base = tables({30: [0, 20], 80: [5, 15]})
+    row = sweep_table(entropy, metrics, base).set_index("n_units").loc[30]
+    assert row["collision_rate"] == 0.5
+    assert (row["collision_low"], row["collision_high"]) == (0.0, 1.0)
+    assert (row["collision_low"], row["collision_high"]) == bootstrap_mean_interval(
+        np.array([0.0, 1.0]), 0.95, 2000, np.random.default_rng(0))
+    pooled_low, pooled_high = wilson_interval(20, 40)
+    assert row["collision_low"] < pooled_low and row["collision_high"] > pooled_high
 
 
 def answer(collisions, n_seeds=6):

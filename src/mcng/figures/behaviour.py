@@ -4,8 +4,8 @@
 rows of three): the arena from above with the robot's body as a circle at every step of the
 trial from the left and from the right start, and below it the evaluation signal of every step
 for both starts, collisions marked.
-:func:`figure_behaviour_stats` draws the collision and goal rates per net and side with their
-Wilson 95 % intervals.
+:func:`figure_behaviour_stats` draws the collision and goal rates per net and side (the means of
+the per-seed rates) with their bootstrap 95 % intervals over seeds.
 """
 
 from __future__ import annotations

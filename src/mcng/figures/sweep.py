@@ -12,7 +12,8 @@ from mcng.net_names import net_label
 
 def figure_sweep(table: pd.DataFrame) -> Figure:
     """Two panels over N: winner entropy relative to ln N (mean ± sd over seeds), and the
-    collision rate with its Wilson 95 % interval, one line per net."""
+    collision rate (the mean of the per-seed rates) with its bootstrap 95 % interval over seeds,
+    one line per net."""
     figure = Figure(figsize=(9.0, 3.6), layout="constrained")
     left, right = figure.subplots(1, 2)
     for index, (net, rows) in enumerate(table.groupby("net", sort=False)):
@@ -33,7 +34,7 @@ def figure_sweep(table: pd.DataFrame) -> Figure:
         ax.set_xlabel("number of neurons N")
         ax.grid(alpha=0.3)
     left.set_ylabel("winner entropy H / ln N")
-    right.set_ylabel("collision rate (Wilson 95 %)")
+    right.set_ylabel("collision rate (seeds' mean, 95 %)")
     right.set_ylim(-0.02, 1.02)
     right.legend(fontsize=8)
     return figure
