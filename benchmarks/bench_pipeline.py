@@ -18,20 +18,22 @@ script opens its log); Snakemake's files sample a job once a second at first and
 a second of it.  A sensitivity variant's job counts as its rule's.
 
 Then the run's *floor* on this machine, measured in the same run: what its jobs must spend
-whatever our code does.  Every job starts Python and Snakemake's script preamble; a job of a
-stage that calls a compiled kernel also imports numba and makes a first call, which loads
-numba's registries even for a kernel read from the cache.  Every frame the run simulated (the
-random walks, the online steps and the trials, counted from the outputs; a variant's replayed
-online steps were not simulated, nor the trial frames shared between trials) needs OpenCV's
-polar unwrap of the image and the frame's noise draws, the stream that keeps observations
-identical byte for byte.  The floor leaves out
-everything else (rendering, ray casting, the nets' training, the theory check, Snakemake's own
-scheduling), so no run of this job graph can be faster on this machine with this many cores.
+whatever our code does. Every job starts Python and Snakemake's script preamble; a job of a
+stage that calls a compiled kernel also loads the kernels' ahead-of-time library that the run
+built (mcng.aot) and makes a first call (where the run could build none: imports numba and
+makes a first call, which loads numba's registries even for a kernel read from the cache). The
+run's one build of that library is left out, as a run after it pays none. Every frame the run
+simulated (the random walks, the online steps and the trials, counted from the outputs; a
+variant's replayed online steps were not simulated, nor the trial frames shared between trials)
+needs OpenCV's polar unwrap of the image and the frame's noise draws, the stream that keeps
+observations identical byte for byte. The floor leaves out everything else (rendering, ray
+casting, the nets' training, the theory check, Snakemake's own scheduling), so no run of this
+job graph can be faster on this machine with this many cores.
 
 Last, the figures against the goals, each beside the floor: issue 11, the default run
 <= 3 min; issue 13, ten seeds <= 90 s, a single seed <= 20 s, every job <= 1 GB and start-up
-<= 0.5 s for the compute stages (beside the least a stage that calls a kernel starts in:
-Python, the preamble and numba's import); issue 14, the sensitivity run <= 15 min.  It
+<= 0.5 s for the compute stages (beside the least a stage that calls a kernel starts in);
+issue 14, the sensitivity run <= 15 min.  It
 prints; it asserts nothing.
 """
 
@@ -85,8 +87,18 @@ PREAMBLE = ("import pickle\nfrom snakemake.logging import logger\n"
 # The stages every job of which calls a compiled kernel: the camera (collect, and the online
 # steps and trials), the NG (train_gas, magnification_cases).
 KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnification_cases")
-# The least a job that calls a compiled kernel pays for numba: its import and a first call of
-# a kernel from the cache, started as our kernels are (mcng.jit: without scipy.linalg).
+# The least a job that calls a compiled kernel pays: loading the kernels' ahead-of-time library
+# the run built (mcng.aot) and a first call of one of its functions; or, where the library could
+# not be built, numba's import and a first call of a kernel from numba's cache.
+FLOOR_LIBRARY_LOAD = """import importlib.util, json, sys
+import numpy as np
+spec = importlib.util.spec_from_file_location({name!r}, {path!r})
+library = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(library)
+"""
+FLOOR_LIBRARY_CALL = """kernels = json.load(open({metadata!r}))["kernels"]
+getattr(library, kernels["mcng.gas.winners"][0]["export"])(np.zeros((1, 8)), np.ones((2, 8)))
+"""
 FLOOR_KERNEL = """from mcng.jit import njit
 
 
@@ -153,19 +165,41 @@ def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
     return statistics.median(times)
 
 
-def job_floor_seconds(workspace: Path) -> dict[str, float]:
+def built_library(workspace: Path) -> tuple[str, Path, Path] | None:
+    """The kernels' ahead-of-time library the run in ``workspace`` built (module name, file,
+    metadata), or None if there is none."""
+    code = ("from mcng.aot import current_paths\np = current_paths()\n"
+            "print(p.module_name, p.module, p.metadata, sep='\\n')")
+    found = subprocess.run([sys.executable, "-c", code], cwd=workspace, capture_output=True,
+                           text=True, check=True,
+                           env={**os.environ, "PYTHONPATH": str(workspace / "src")})
+    name, module, metadata = found.stdout.splitlines()
+    return (name, Path(module), Path(metadata)) if Path(metadata).exists() else None
+
+
+def job_floor_seconds(workspace: Path) -> dict[str, float | str]:
     """The least CPU time a job pays: a script job; a job calling a kernel, before its work
-    (numba imported) and to its first call."""
+    (the library loaded, or numba imported) and to its first call; and which of the two."""
+    library = built_library(workspace)
     with tempfile.TemporaryDirectory(prefix="mcng-floor-") as tmp:
-        Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
         environment = {**os.environ, "PYTHONPATH": os.pathsep.join([tmp, str(workspace / "src")]),
                        "NUMBA_CACHE_DIR": tmp}
-        kernel_job = f"{PREAMBLE}\n{FLOOR_KERNEL_CALL}"
-        child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile and cache
+        if library is not None:
+            name, module, metadata = library
+            start_up = f"{PREAMBLE}\n{FLOOR_LIBRARY_LOAD.format(name=name, path=str(module))}"
+            kernel_job = f"{start_up}\n{FLOOR_LIBRARY_CALL.format(metadata=str(metadata))}"
+            kind = "Python, Snakemake's preamble, loading the kernels' library and a first call"
+        else:
+            Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
+            start_up = f"{PREAMBLE}\nfrom mcng.jit import njit"
+            kernel_job = f"{PREAMBLE}\n{FLOOR_KERNEL_CALL}"
+            child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile, cache
+            kind = ("Python, Snakemake's preamble, numba's import and first call: the run built "
+                    "no ahead-of-time library")
         return {"script": child_cpu_seconds(PREAMBLE, workspace, environment),
-                "kernel start-up": child_cpu_seconds(f"{PREAMBLE}\nfrom mcng.jit import njit",
-                                                     workspace, environment),
-                "kernel": child_cpu_seconds(kernel_job, workspace, environment)}
+                "kernel start-up": child_cpu_seconds(start_up, workspace, environment),
+                "kernel": child_cpu_seconds(kernel_job, workspace, environment),
+                "kind": kind}
 
 
 def frame_floor_seconds(workspace: Path) -> dict[str, float]:
@@ -253,7 +287,7 @@ def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
     account = (
         "floor on this machine, measured now (what no change of our code removes):\n"
         f"  start-up: {kernel_jobs} jobs calling a compiled kernel x {job_floor['kernel']:.2f} s"
-        " (Python, Snakemake's preamble, numba's import and first call)"
+        f" ({job_floor['kind']})"
         f" + {other_jobs} other jobs x {job_floor['script']:.2f} s = {startup:.0f} CPU s\n"
         f"  frames: {n_frames:,} ({frame_counts}) x {per_frame * 1e6:.0f} us ({frame_parts})"
         f" = {n_frames * per_frame:.0f} CPU s\n"
@@ -286,8 +320,8 @@ def report(name: str, wall: float, stages: pd.DataFrame, floor: Floor) -> None:
     startup_verdict = "met" if (compute <= STARTUP_GOAL_S).all() else "MISSED"
     print(f"goal start-up <= {STARTUP_GOAL_S} s for the compute stages: {startup_verdict} "
           f"(largest {compute.max():.2f} s, {compute.idxmax()}); a stage that calls a kernel "
-          f"starts in no less than {floor.kernel_startup_s:.2f} s here (Python, Snakemake's "
-          "preamble, numba's import)")
+          f"starts in no less than {floor.kernel_startup_s:.2f} s here (the floor's start-up "
+          "of such a job, before its first call)")
 
 
 def main() -> None:

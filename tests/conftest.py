@@ -13,6 +13,7 @@ first test that uses the small run, and the SLURM test, moved to the end, collec
 
 from __future__ import annotations
 
+import os
 import shutil
 import sys
 from collections.abc import Iterator
@@ -25,7 +26,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from background import BackgroundCommand
 from slurm_run import skip_reason, start_slurm_run
 from snakemake_runs import snakemake
-from workspace import make_workspace
+from workspace import REPO, make_workspace
+
+# numba's cache and the kernels' ahead-of-time library (mcng.aot) in one place for the session's
+# own tests and the workspaces' runs (tests/workspace.py), so the library is built once.
+os.environ.setdefault("NUMBA_CACHE_DIR", str(REPO / ".numba_cache"))
 
 # Whether this session runs the SLURM test (selected, and SLURM can be brought up here).
 SLURM_SELECTED = pytest.StashKey[bool]()

@@ -250,7 +250,10 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_h
         out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
 
 
-@njit(cache=True)
+@njit(cache=True, exports=(
+    "void(f8, f8, f8, f8[::1], f8[:, ::1], f8[::1], f8[:, ::1], f8[::1], f8, f8[::1], f8[::1],"
+    " f8[::1], i4[::1], f8[::1], i8[::1], f8[:, ::1], f8, f8[:, ::1], f8, u2[::1], f8[::1],"
+    " u1[::1])",))
 def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights, circles,
                      circle_heights, max_distance, angles, dist, heights, pixel_rays,
                      pixel_tans, pixel_offsets, ray_rgb, cam_height, palette, gain, noise_idx,
@@ -262,7 +265,7 @@ def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights
             gain, noise_idx, noise_table, out)
 
 
-@njit(cache=True)
+@njit(cache=True, exports=("void(f4[:, ::1], f8[::1])",))
 def _column_means(blue_yellow, out):  # pragma: no cover - compiled
     """``blue_yellow.mean(axis=0, dtype=float64)`` into ``out``, bit for bit.
 
@@ -279,7 +282,7 @@ def _column_means(blue_yellow, out):  # pragma: no cover - compiled
         out[j] = out[j] / n_rows
 
 
-@njit(cache=True)
+@njit(cache=True, exports=("f4[::1](f8[::1])",))
 def _sensory_values(weighted_by):  # pragma: no cover - compiled
     """``clip(weighted_by / BY_YELLOW, 0, 1)`` as float32; grey's −0.0 becomes 0.0."""
     out = np.empty(weighted_by.size, dtype=np.float32)

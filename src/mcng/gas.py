@@ -114,7 +114,9 @@ CONTROLS: tuple[str, ...] = get_args(Control)
 _MODE = {"none": 0, "smoothed": 1, "literal": 2}
 
 
-@njit(cache=True)
+@njit(cache=True, exports=(
+    "Tuple((i8, f8))(f8[:, ::1], i8[::1], f8[:, ::1], i8, i8, f8, f8, f8, f8, f8, i8, f8, f8, f8,"
+    " f8, f8, i8[::1], i8[::1], f8[::1], f8[::1], f8[::1])",))
 def _train_kernel(
     X: np.ndarray,
     sample_idx: np.ndarray,
@@ -426,7 +428,7 @@ def _literal_rate(
     return math.exp(log_rate), 0
 
 
-@njit(cache=True)
+@njit(cache=True, exports=("i8[::1](f8[:, ::1], f8[:, ::1])",))
 def winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
     """Index of the nearest prototype for every row of ``X`` (lowest index on ties).
 

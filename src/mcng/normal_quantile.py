@@ -64,7 +64,8 @@ def _p1evl(x, coef):  # pragma: no cover - compiled; leading coefficient 1
     return ans
 
 
-@njit(cache=True)
+@njit(cache=True, exports=("void(f8[::1], f8[::1], f8[::1], f8[::1], f8[::1], f8[::1], f8[::1],"
+                             " f8[::1])",))
 def _ndtri(p, p0, q0, p1, q1, p2, q2, out):  # pragma: no cover - compiled
     for k in range(p.size):
         y0 = p[k]

@@ -77,7 +77,9 @@ ONLINE_PREFIX = "online_"
 _TIE_TOLERANCE = 1e-12
 
 
-@njit(cache=True)
+@njit(cache=True, exports=(
+    "void(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[:, :, ::1], i8[:, ::1], i8, i8, i8, f8,"
+    " f8, f8)",))
 def _learn_step(competence, evaluation, termination, transition_counts, visits, i, a, j, r,
                 terminal, eta_min):  # pragma: no cover - compiled
     """The learning rules of the module docstring for one transition, in place."""
@@ -93,7 +95,9 @@ def _learn_step(competence, evaluation, termination, transition_counts, visits, 
     termination[i, a, j] += eta_r * (terminal - termination[i, a, j])
 
 
-@njit(cache=True)
+@njit(cache=True, exports=(
+    "void(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[:, :, ::1], i8[:, ::1], i8[::1], i8[::1],"
+    " i8[::1], f8[::1], f8[::1], f8)",))
 def _learn_transitions(competence, evaluation, termination, transition_counts, visits,
                        situations, commands, next_situations, rewards, terminals,
                        eta_min):  # pragma: no cover - compiled

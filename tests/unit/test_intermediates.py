@@ -172,6 +172,8 @@ def test_stage_log_records_the_traceback_of_a_failure(tmp_path):
     assert read_resources(log_path) is None  # a failed stage reports no resources
     with stage_log(log_path) as log:
         log.write("fine\n")
-    first, last = log_path.read_text().splitlines()
-    assert first == "fine"
-    assert last.startswith("stage done: ")
+    lines = log_path.read_text().splitlines()
+    # Between them, where this process's kernel calls went, if it made any (this one may have).
+    assert lines[0] == "fine"
+    assert all(line.startswith("kernels: ") for line in lines[1:-1])
+    assert lines[-1].startswith("stage done: ")

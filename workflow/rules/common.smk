@@ -56,6 +56,18 @@ if workflow.is_main_process and sys.flags.dont_write_bytecode:
     # the setting.  py_compile writes each file atomically, so a concurrent run is safe.
     compileall.compile_dir(os.path.join(workflow.basedir, "src", "mcng"), quiet=1)
 
+
+
+onstart:
+    # Before the first job (and not on a dry run): compile the kernels ahead of time, once per
+    # change of their source (mcng.aot; 15-25 s).  A job then loads them in a millisecond
+    # instead of importing numba and loading its registries (about 1.1 CPU s a job here).
+    if workflow.is_main_process:
+        from mcng.aot import ensure_library
+
+        ensure_library(sys.stderr)
+
+
 # Snakemake's scheduler wakes itself once a second per timer, and its timers multiply with the
 # jobs finished (workflow/snakemake_timers.py: over half a core of scheduling in a long run).
 coalesce_reevaluations()

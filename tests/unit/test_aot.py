@@ -1,0 +1,312 @@
+"""mcng.aot and mcng.jit: the ahead-of-time library gives the JIT's bits, and only for exact types.
+
+The library is built once per change of the kernels' source (about 20 s here), where the
+workflow tests' workspaces find it too (tests/conftest.py points NUMBA_CACHE_DIR there).
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mcng import aot, jit
+
+SRC = Path(aot.__file__).resolve().parent
+
+# A job's work in small: frames with noise (cast, render, unwrap, fields), the three gases, their
+# winners, and the sensorimotor learning rules; saved, with whether numba was imported and the
+# stage log's account of the kernels.
+WORKLOAD = """
+import sys
+import numpy as np
+from mcng.env import KheperaEnv
+from mcng.gas import NeuralGas
+from mcng.sensorimotor import SensorimotorArchitecture
+from mcng.aot import usage_line
+
+env = KheperaEnv(terminate_on_collision=False)
+env.reset(seed=3)
+commands = np.random.default_rng(4).integers(0, 3, 300)
+frames = np.array([env.step(int(c))[0] for c in commands], dtype=np.float64)
+out = {"frames": frames}
+for control in ("none", "smoothed", "literal"):
+    extra = {} if control == "none" else {"d_eff": 3.0}
+    gas = NeuralGas(12, steps=20000, control=control, random_state=5, **extra).fit(frames)
+    out[control] = gas.prototypes_
+    out[control + "_winners"] = gas.predict(frames)
+labels = out["literal_winners"]
+architecture = SensorimotorArchitecture(12)
+architecture.learn_batch(labels[:-1], commands[:-1], labels[1:], np.ones(labels.size - 1))
+architecture.learn(1, 2, 3, -1.0, True)
+out["competence"] = architecture.competence_
+out["evaluation"] = architecture.evaluation_
+np.savez(sys.argv[1], **out)
+print("numba" in sys.modules)
+print(usage_line(), end="")
+"""
+
+
+@pytest.fixture(scope="module")
+def library() -> Path:
+    """The library for the current source, built if it is not there."""
+    path = aot.ensure_library(sys.stderr)
+    if path is None:
+        pytest.fail("the ahead-of-time library could not be built (see the captured stderr)")
+    return path
+
+
+def run_workload(tmp_path: Path, switch: str) -> tuple[dict[str, np.ndarray], list[str]]:
+    script = tmp_path / "workload.py"
+    script.write_text(WORKLOAD, encoding="utf-8")
+    result = tmp_path / f"out_{switch}.npz"
+    env = {**os.environ, jit.AOT_SWITCH: switch}
+    printed = subprocess.run([sys.executable, str(script), str(result)], capture_output=True,
+                             text=True, check=True, env=env).stdout.splitlines()
+    with np.load(result) as arrays:
+        return {key: arrays[key] for key in arrays.files}, printed
+
+
+def test_the_library_gives_the_jits_bits_and_spares_numba(library: Path, tmp_path: Path):
+    from_library, said_library = run_workload(tmp_path, "1")
+    from_jit, said_jit = run_workload(tmp_path, "0")
+    assert from_library.keys() == from_jit.keys()
+    for key, value in from_jit.items():
+        assert value.dtype == from_library[key].dtype, key
+        assert value.tobytes() == from_library[key].tobytes(), key
+    # With the library the job never imports numba; every kernel it called came from there.
+    assert said_library[0] == "False"
+    assert said_library[1].startswith("kernels: 8 from the ahead-of-time library")
+    assert library.name in said_library[1] and "JIT" not in said_library[1]
+    assert said_jit[0] == "True"
+    assert said_jit[1].startswith("kernels: 8 through numba's JIT (the ahead-of-time library is "
+                                  "switched off: MCNG_AOT=0)")
+
+
+def test_the_metadata_lists_every_exported_kernel(library: Path):
+    metadata = json.loads(library.with_name(library.name.split(".")[0] + ".json").read_text())
+    assert metadata["key"] == aot.library_key()
+    exported = {kernel.name: list(kernel.exports) for kernel in aot.exported_kernels()}
+    assert {name: [e["signature"] for e in entries]
+            for name, entries in metadata["kernels"].items()} == exported
+
+
+def test_a_changed_source_finds_no_library(library: Path, tmp_path: Path,
+                                           monkeypatch: pytest.MonkeyPatch):
+    """An edited kernel module changes the key: the old library is not loaded (the JIT runs
+    the new code until the library is built again)."""
+    key = aot.library_key()
+    edited = tmp_path / "gas.py"
+    edited.write_text((SRC / "gas.py").read_text() + "\n# edited\n")
+    files = [edited if p.name == "gas.py" else p for p in aot._source_files()]
+    monkeypatch.setattr(aot, "_source_files", lambda: files)
+    aot._loaded.cache_clear()
+    try:
+        assert aot.library_key() != key
+        loaded = aot._loaded()
+        assert loaded.module is None
+        assert "no ahead-of-time library for this source and machine" in loaded.status
+    finally:
+        monkeypatch.undo()
+        aot._loaded.cache_clear()
+    assert aot._loaded().module is not None
+
+
+def test_the_key_names_the_cpu_and_the_compiler(monkeypatch: pytest.MonkeyPatch):
+    key = aot.library_key()
+    monkeypatch.setattr(aot, "_cpu", lambda: ("another machine", "host"))
+    assert aot.library_key() != key
+    monkeypatch.undo()
+    monkeypatch.setattr(aot, "_compiler_versions", lambda: ["numba 0.0", "llvmlite 0.0"])
+    assert aot.library_key() != key
+
+
+# --- routing a call: exact types to the library, anything else to the JIT -------------------
+
+
+def twice_py(x, out):  # pragma: no cover - compiled
+    out[:] = 2.0 * x
+
+
+def make_routed(checks_of: list[tuple]) -> tuple[jit.Kernel, list[str]]:
+    """A kernel whose library form records its calls and then runs the Python function."""
+    kernel = jit.Kernel(twice_py, {}, ())
+    jit.KERNELS.remove(kernel)
+    calls: list[str] = []
+
+    def library_form(*args):
+        calls.append("library")
+        return twice_py(*args)
+
+    kernel._call = jit._route(kernel, [(library_form, jit.argument_checks(checks_of))])
+    return kernel, calls
+
+
+@pytest.mark.parametrize(("x", "out", "where"), [
+    (np.arange(4.0), np.zeros(4), "library"),
+    (np.arange(4), np.zeros(4), "jit"),  # int64 has float64's item size: unboxing would not see
+    (np.arange(8.0)[::2], np.zeros(4), "jit"),  # not contiguous
+    (np.arange(4.0).reshape(1, 4), np.zeros((1, 4)), "jit"),  # another ndim
+    (np.arange(4.0, dtype=np.float32), np.zeros(4), "jit"),
+], ids=["exact", "int64", "strided", "2-d", "float32"])
+def test_only_exact_types_reach_the_library(x, out, where):
+    kernel, calls = make_routed([("array", "float64", 1), ("array", "float64", 1)])
+    kernel(x, out)
+    assert calls == (["library"] if where == "library" else [])
+    assert kernel.used == {where}
+    np.testing.assert_array_equal(out.ravel(), 2.0 * x.ravel())
+
+
+def test_a_read_only_array_goes_to_the_jit():
+    kernel, calls = make_routed([("array", "float64", 1), ("array", "float64", 1)])
+    x = np.arange(3.0)
+    x.flags.writeable = False
+    kernel(x, np.zeros(3))
+    assert calls == [] and kernel.used == {"jit"}
+
+
+@pytest.mark.parametrize(("value", "kind", "exact"), [
+    (1.5, "float64", True), (np.float64(1.5), "float64", True), (1, "float64", False),
+    (np.float32(1.5), "float64", False), (3, "int64", True), (np.int64(3), "int64", True),
+    (True, "int64", False), (3.0, "int64", False), (True, "bool", True),
+    (np.bool_(False), "bool", True), (1, "bool", False),
+])
+def test_scalars_must_be_of_the_exported_type(value, kind, exact):
+    assert jit._exact_types((value,), jit.argument_checks([("scalar", kind)])) is exact
+
+
+def test_the_wrong_number_of_arguments_is_not_exact():
+    checks = jit.argument_checks([("scalar", "float64")])
+    assert not jit._exact_types((), checks)
+    assert not jit._exact_types((1.0, 2.0), checks)
+
+
+def test_a_kernel_calling_a_kernel_compiles_on_the_jit():
+    """Without the library, a kernel's call of another kernel is typed through its dispatcher."""
+    @jit.njit
+    def inner(x):
+        return x + 1.0
+
+    @jit.njit
+    def outer(x):
+        return inner(x) * 2.0
+
+    try:
+        assert outer(1.5) == 5.0
+        assert outer.used == {"jit"}
+    finally:
+        jit.KERNELS.remove(inner)
+        jit.KERNELS.remove(outer)
+
+
+# --- what can be exported, and building ------------------------------------------------------
+
+
+@pytest.mark.parametrize("signature", ["void(f8[:])", "void(f8[::1], f4)", "void(i4)",
+                                       "void(Array(float64, 1, 'C', readonly=True))"])
+def test_unexportable_types_are_refused_by_name(signature):
+    with pytest.raises(ValueError, match=r"k\.name: export .* argument"):
+        aot.argument_types(signature, "k.name")
+
+
+def test_exportable_types():
+    assert aot.argument_types("f4[::1](f8, i8, b1, u2[:, ::1])", "k") == [
+        ("scalar", "float64"), ("scalar", "int64"), ("scalar", "bool"), ("array", "uint16", 2)]
+
+
+def test_every_module_with_kernels_is_compiled_and_reads_only_its_own_modules():
+    """The key hashes the files of KERNEL_MODULES; so every module that defines a kernel is one
+    of them, and their kernels take no constant from another module of ours (that module's
+    edit would not change the key)."""
+    defining = set()
+    for path in sorted(SRC.glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        imports = {alias.asname or alias.name: node.module for node in ast.walk(tree)
+                   if isinstance(node, ast.ImportFrom) and node.module
+                   and node.module.startswith("mcng") for alias in node.names}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.FunctionDef) and any(
+                    "njit" in ast.unparse(d) for d in node.decorator_list):
+                defining.add(f"mcng.{path.stem}")
+                names = {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+                foreign = {name: imports[name] for name in names if name in imports
+                           and imports[name] not in (*aot.KERNEL_MODULES, "mcng.jit")}
+                assert not foreign, f"{path.name}: kernel {node.name} reads {foreign}"
+    assert defining == set(aot.KERNEL_MODULES)
+
+
+def test_an_export_with_other_options_is_refused(monkeypatch: pytest.MonkeyPatch):
+    kernel = jit.Kernel(twice_py, {"fastmath": True}, ("void(f8[::1], f8[::1])",))
+    try:
+        # Defined here: make this module look like a kernel module.
+        monkeypatch.setattr(aot, "KERNEL_MODULES", (*aot.KERNEL_MODULES, __name__))
+        with pytest.raises(ValueError, match="option fastmath=True cannot be exported"):
+            aot.exported_kernels()
+    finally:
+        jit.KERNELS.remove(kernel)
+
+
+def fake_build(paths: aot.LibraryPaths, built: list[float], seconds: float = 0.3) -> None:
+    built.append(time.perf_counter())
+    time.sleep(seconds)
+    paths.module.write_bytes(b"")
+    paths.metadata.write_text(json.dumps({"key": paths.key, "kernels": {}}))
+
+
+def test_concurrent_runs_build_once(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    built: list[float] = []
+    monkeypatch.setattr(aot, "_build", lambda paths: fake_build(paths, built))
+    results: list[Path | None] = []
+    threads = [threading.Thread(target=lambda: results.append(aot.ensure_library()))
+               for _ in range(3)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert len(built) == 1
+    assert results == [tmp_path / "mcng_aot" / aot.current_paths().module.name] * 3
+
+
+def test_a_build_that_fails_leaves_the_jit_in_charge(tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch,
+                                                     capsys: pytest.CaptureFixture[str]):
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+
+    def no_compiler(paths):
+        raise RuntimeError("distutils.errors.CompileError: command 'gcc' failed")
+
+    monkeypatch.setattr(aot, "_build", no_compiler)
+    assert aot.ensure_library(sys.stdout) is None
+    said = capsys.readouterr().out
+    assert ("could not be built (RuntimeError: distutils.errors.CompileError: command 'gcc' "
+            "failed); they run on numba's JIT instead") in said
+    assert not aot.current_paths().metadata.exists()
+
+
+def test_the_child_refuses_another_key_and_the_parent_reports_its_error(tmp_path: Path):
+    with pytest.raises(RuntimeError, match="asked to build the library 0123456789abcdef, but "
+                                           "this source, numba and machine call for"):
+        aot._build(aot.LibraryPaths("0123456789abcdef", tmp_path))
+
+
+def test_a_new_build_removes_the_old_libraries(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    directory = tmp_path / "mcng_aot"
+    directory.mkdir()
+    old = [directory / "mcng_kernels_0123456789abcdef.json",
+           directory / "mcng_kernels_0123456789abcdef.cpython-311-x86_64-linux-gnu.so"]
+    for path in old:
+        path.write_text("")
+    monkeypatch.setattr(aot, "_build", lambda paths: fake_build(paths, [], 0.0))
+    path = aot.ensure_library()
+    assert path is not None and path.exists()
+    assert not any(p.exists() for p in old)
