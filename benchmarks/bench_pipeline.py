@@ -166,9 +166,9 @@ def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
 
 
 def built_library(workspace: Path) -> tuple[str, Path, Path] | None:
-    """The kernels' ahead-of-time library the run in ``workspace`` built (module name, file,
+    """The nets' ahead-of-time library the run in ``workspace`` built (module name, file,
     metadata), or None if there is none."""
-    code = ("from mcng.aot import current_paths\np = current_paths()\n"
+    code = ("from mcng.aot import current_paths\np = current_paths(\"nets\")\n"
             "print(p.module_name, p.module, p.metadata, sep='\\n')")
     found = subprocess.run([sys.executable, "-c", code], cwd=workspace, capture_output=True,
                            text=True, check=True,

@@ -1,24 +1,25 @@
-"""The ahead-of-time library of our kernels: numba's ``pycc``, once per change of their source.
+"""The kernels' ahead-of-time libraries: numba's ``pycc``, once per change of their source.
 
-:func:`ensure_library` compiles every kernel that names ``exports`` (see :mod:`mcng.jit`) into
-one extension module, ``mcng_kernels_<key>``, with numba's ``pycc``.  The workflow calls it
-once before a run's first job (``onstart`` in ``workflow/rules/common.smk``), so the jobs load
-the library in a millisecond instead of importing numba and loading its registries; the
-command ``python -m mcng.aot`` does the same by hand.  Building takes 15-25 CPU s here
-(2026-12-18) and needs a C compiler; without one the kernels simply stay on numba's JIT.
+:func:`ensure_libraries` compiles every kernel that names ``exports`` (see :mod:`mcng.jit`)
+into an extension module per library of :data:`LIBRARIES` (the camera's kernels and the
+nets'), ``mcng_kernels_<library>_<key>``, with numba's ``pycc``, the libraries side by side in
+child processes.  The workflow calls it once before a run's first job (``onstart`` in
+``workflow/rules/common.smk``), so the jobs load the libraries in a millisecond instead of
+importing numba and loading its registries; ``python -m mcng.aot`` does the same by hand.
+Building takes 10-25 s here (2026-12-18) and needs a C compiler; without one the kernels simply
+stay on numba's JIT.
 
-The *key* names what the library was compiled from: the source files of the kernel modules
-(:data:`KERNEL_MODULES`; a test checks that their kernels read nothing from elsewhere), the
-numba version, the Python ABI and the CPU.  Like numba's own cache, the library is compiled for
-the CPU it is built on (``target_cpu = "host"``, the JIT's choice too), so the key includes the
-CPU's model and feature flags; a machine that differs (a cluster node of another kind) finds no
-library for its key and uses the JIT.  A library whose key does not match is never loaded, so
-an edited kernel never runs stale code: until the library is built again, its calls go to the
-JIT.
+A library's *key* names what it was compiled from: the source files of its modules (a test
+checks that their kernels read nothing from elsewhere), numba's and llvmlite's versions, the
+Python ABI and the CPU.  Like numba's own cache, a library is compiled for the CPU it is built
+on (``target_cpu = "host"``, the JIT's choice too), so the key includes the CPU's model and
+feature flags; a machine that differs (a cluster node of another kind) finds no library for
+its key and uses the JIT.  A library whose key does not match is never loaded, so an edited
+kernel never runs stale code: until its library is built again, its calls go to the JIT.
 
-The library and its metadata (``.json``: per kernel, the exported names and argument types)
-live beside numba's cache: in ``$NUMBA_CACHE_DIR/mcng_aot`` if that is set, else in
-``src/mcng/__pycache__/aot``.  The metadata is written last, atomically, and marks the library
+The libraries and their metadata (``.json``: per kernel, the exported names and argument
+types) live beside numba's cache: in ``$NUMBA_CACHE_DIR/mcng_aot`` if that is set, else in
+``src/mcng/__pycache__/aot``.  A library's metadata is written last, atomically, and marks it
 complete; a lock keeps two concurrent builds apart.
 """
 
@@ -43,9 +44,14 @@ from typing import Any, TextIO
 
 from mcng.jit import AOT_SWITCH, KERNELS, Kernel, aot_allowed, argument_checks
 
-# The modules that define kernels: what the library is compiled from.
-KERNEL_MODULES = ("mcng.normal_quantile", "mcng.raycast", "mcng.camera", "mcng.gas",
-                  "mcng.sensorimotor")
+# The modules that define kernels, in the libraries compiled from them: the camera's and the
+# nets' (two libraries, built side by side, and an edit rebuilds only its own).  A kernel may
+# call kernels of its own library only.
+LIBRARIES: dict[str, tuple[str, ...]] = {
+    "camera": ("mcng.normal_quantile", "mcng.raycast", "mcng.camera"),
+    "nets": ("mcng.gas", "mcng.sensorimotor"),
+}
+KERNEL_MODULES = tuple(module for modules in LIBRARIES.values() for module in modules)
 LIBRARY_STEM = "mcng_kernels"
 _PACKAGE_DIR = Path(__file__).resolve().parent
 # Options an exported kernel may have: pycc compiles with numba's defaults (no fastmath).
@@ -82,14 +88,20 @@ def _cpu() -> tuple[str, str | None]:
     return f"{os.uname().machine} generic", None
 
 
-def _source_files() -> list[Path]:
-    return [_PACKAGE_DIR / f"{name.rpartition('.')[2]}.py" for name in KERNEL_MODULES]
+def _source_files(library: str) -> list[Path]:
+    return [_PACKAGE_DIR / f"{name.rpartition('.')[2]}.py" for name in LIBRARIES[library]]
 
 
-def library_key() -> str:
-    """The key of the library the current source, numba, Python and CPU call for."""
-    digest = hashlib.sha256()
-    for path in _source_files():
+def library_of(kernel: Kernel) -> str | None:
+    """The library ``kernel`` belongs to (by its module), or None."""
+    module = kernel.py_func.__module__
+    return next((name for name, modules in LIBRARIES.items() if module in modules), None)
+
+
+def library_key(library: str) -> str:
+    """The key of ``library`` that the current source, numba, Python and CPU call for."""
+    digest = hashlib.sha256(library.encode() + b"\0")
+    for path in _source_files(library):
         digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     for part in (*_compiler_versions(), importlib.machinery.EXTENSION_SUFFIXES[0], _cpu()[0]):
         digest.update(part.encode() + b"\0")
@@ -110,14 +122,15 @@ def _compiler_versions() -> list[str]:
 
 @dataclass(frozen=True)
 class LibraryPaths:
-    """The library's extension module and its metadata, for one key."""
+    """A library's extension module and its metadata, for one key."""
 
+    library: str
     key: str
     directory: Path
 
     @property
     def module_name(self) -> str:
-        return f"{LIBRARY_STEM}_{self.key}"
+        return f"{LIBRARY_STEM}_{self.library}_{self.key}"
 
     @property
     def module(self) -> Path:
@@ -128,9 +141,9 @@ class LibraryPaths:
         return self.directory / f"{self.module_name}.json"
 
 
-def current_paths() -> LibraryPaths:
-    """Where the library for the current key is (or would be)."""
-    return LibraryPaths(library_key(), library_dir())
+def current_paths(library: str) -> LibraryPaths:
+    """Where ``library`` for the current key is (or would be)."""
+    return LibraryPaths(library, library_key(library), library_dir())
 
 
 @dataclass
@@ -141,55 +154,61 @@ class _Loaded:
 
 
 @functools.cache
-def _loaded() -> _Loaded:
-    """This process's library, loaded once; ``module`` None (and why) if there is none."""
+def _loaded(library: str) -> _Loaded:
+    """This process's ``library``, loaded once; ``module`` None (and why) if there is none."""
     try:
-        paths = current_paths()
+        paths = current_paths(library)
     except (OSError, ImportError) as error:
         return _Loaded(None, {}, f"no library key ({error})")
     try:
         metadata = json.loads(paths.metadata.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        return _Loaded(None, {}, f"no ahead-of-time library for this source and machine "
-                                 f"({paths.metadata.name} not in {paths.directory})")
+        return _Loaded(None, {}, f"no ahead-of-time library {library!r} for this source and "
+                                 f"machine ({paths.metadata.name} not in {paths.directory})")
     spec = importlib.util.spec_from_file_location(paths.module_name, paths.module)
     if spec is None or spec.loader is None or metadata.get("key") != paths.key:
         return _Loaded(None, {}, f"{paths.metadata} does not describe {paths.module.name}")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    return _Loaded(module, metadata["kernels"], f"ahead-of-time library {paths.module}")
+    return _Loaded(module, metadata["kernels"], str(paths.module))
 
 
 def compiled_forms(kernel: Kernel) -> list[tuple[Callable[..., Any], tuple[Any, ...]]]:
     """The library's functions for ``kernel``, each with its argument types; [] if none."""
-    loaded = _loaded()
-    if loaded.module is None:
+    library = library_of(kernel)
+    loaded = _loaded(library) if library is not None else None
+    if loaded is None or loaded.module is None:
         return []
     return [(getattr(loaded.module, entry["export"]), argument_checks(entry["types"]))
             for entry in loaded.kernels.get(kernel.name, [])]
 
 
-def jit_reason() -> str:
-    """Why a kernel without a library call goes to the JIT: switched off, or no library."""
+def jit_reason(kernels: list[Kernel]) -> str:
+    """Why ``kernels`` went to the JIT: switched off, no library, or other argument types."""
     if os.environ.get(AOT_SWITCH, "1") == "0":
-        return f"the ahead-of-time library is switched off: {AOT_SWITCH}=0"
+        return f"the ahead-of-time libraries are switched off: {AOT_SWITCH}=0"
     if not aot_allowed():
         return "NUMBA_DISABLE_JIT is set: the kernels run as Python"
-    return _loaded().status
+    libraries = sorted({library_of(k) or "" for k in kernels})
+    missing = [_loaded(name).status for name in libraries
+               if name and _loaded(name).module is None]
+    return "; ".join(missing) if missing else "arguments of types the libraries do not export"
 
 
 def usage_line() -> str:
     """Where this process's kernel calls went, for a stage's log; "" if it called none."""
-    library = sorted(k.name for k in KERNELS if "library" in k.used)
-    jit = sorted(k.name for k in KERNELS if "jit" in k.used)
+    library = [k for k in KERNELS if "library" in k.used]
+    jit = [k for k in KERNELS if "jit" in k.used]
     if not library and not jit:
         return ""
     parts = []
     if library:
-        parts.append(f"{len(library)} from the {_loaded().status}")
+        files = sorted({_loaded(library_of(k) or "").status for k in library})
+        parts.append(f"{len(library)} from the ahead-of-time "
+                     f"{'library' if len(files) == 1 else 'libraries'} {', '.join(files)}")
     if jit:
-        reason = "" if library else f" ({jit_reason()})"
-        parts.append(f"{len(jit)} through numba's JIT{reason}: {', '.join(jit)}")
+        parts.append(f"{len(jit)} through numba's JIT ({jit_reason(jit)}): "
+                     f"{', '.join(sorted(k.name for k in jit))}")
     return f"kernels: {'; '.join(parts)}\n"
 
 
@@ -220,11 +239,12 @@ def argument_types(signature: str, kernel: str) -> list[tuple[Any, ...]]:
     return out
 
 
-def exported_kernels() -> list[Kernel]:
-    """Every kernel of :data:`KERNEL_MODULES` that names signatures to export."""
-    for name in KERNEL_MODULES:
+def exported_kernels(library: str) -> list[Kernel]:
+    """Every kernel of ``library``'s modules that names signatures to export."""
+    modules = LIBRARIES[library]
+    for name in modules:
         importlib.import_module(name)
-    kernels = [k for k in KERNELS if k.exports and k.py_func.__module__ in KERNEL_MODULES]
+    kernels = [k for k in KERNELS if k.exports and k.py_func.__module__ in modules]
     for kernel in kernels:
         for option, value in kernel.options.items():
             if value not in _EXPORTABLE_OPTIONS.get(option, ()):
@@ -265,7 +285,7 @@ def build_library(paths: LibraryPaths) -> dict[str, Any]:
         target = _cpu()[1]
         if target is not None:
             compiler.target_cpu = target
-        for kernel in exported_kernels():
+        for kernel in exported_kernels(paths.library):
             for signature in kernel.exports:
                 export = f"k{sum(len(e) for e in entries.values())}"
                 types = argument_types(signature, kernel.name)
@@ -283,53 +303,87 @@ def build_library(paths: LibraryPaths) -> dict[str, Any]:
 
 
 def _remove_other_libraries(paths: LibraryPaths) -> None:
-    for old in paths.directory.glob(f"{LIBRARY_STEM}_*"):
+    for old in paths.directory.glob(f"{LIBRARY_STEM}_{paths.library}_*"):
         if old.name not in (paths.module.name, paths.metadata.name):
             with contextlib.suppress(OSError):
                 old.unlink()
 
 
-def _build(paths: LibraryPaths) -> None:
+def _start_build(paths: LibraryPaths) -> subprocess.Popen[str]:
     """:func:`build_library` in a child process, which keeps numba and LLVM (and any crash of
     theirs) out of the caller, e.g. Snakemake's main process."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         [str(_PACKAGE_DIR.parent), *filter(None, [os.environ.get("PYTHONPATH")])])}
-    child = subprocess.run([sys.executable, "-m", "mcng.aot", "--build", paths.key],
-                           capture_output=True, text=True, env=env)
+    return subprocess.Popen([sys.executable, "-m", "mcng.aot", "--build", paths.library,
+                             paths.key], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env=env)
+
+
+def _finish_build(child: subprocess.Popen[str]) -> None:
+    """Wait for a build's child; its last line of error output if it failed."""
+    out, err = child.communicate()
     if child.returncode != 0:
-        lines = (child.stderr or child.stdout).strip().splitlines()
+        lines = (err or out).strip().splitlines()
         raise RuntimeError(lines[-1] if lines else f"exit status {child.returncode}")
 
 
-def ensure_library(stream: TextIO | None = None) -> Path | None:
-    """Build the library for the current key unless it is there; its path, or None.
+def _build(missing: list[LibraryPaths]) -> dict[str, Exception | None]:
+    """Build the ``missing`` libraries side by side; per library, the error if its build failed."""
+    children = {}
+    errors: dict[str, Exception | None] = {}
+    for paths in missing:
+        try:
+            children[paths.library] = _start_build(paths)
+        except OSError as error:
+            errors[paths.library] = error
+    for library, child in children.items():
+        try:
+            _finish_build(child)
+            errors[library] = None
+        except RuntimeError as error:
+            errors[library] = error
+    return errors
+
+
+def ensure_libraries(stream: TextIO | None = None) -> dict[str, Path | None]:
+    """Build each library for its current key unless it is there; per library its path, or None.
 
     Reports to ``stream`` what it does.  A build that fails (no C compiler, say) is reported,
-    not raised: the kernels then run on numba's JIT, as they would without a library.
+    not raised: that library's kernels then run on numba's JIT, as they would without it.
     """
     def say(text: str) -> None:
         if stream is not None:
             print(text, file=stream, flush=True)
 
-    paths = current_paths()
-    if paths.metadata.exists():
-        return paths.module
+    current = {name: current_paths(name) for name in LIBRARIES}
+    built = {name: paths.module for name, paths in current.items() if paths.metadata.exists()}
+    if len(built) == len(current):
+        return dict(built)
+    directory = library_dir()
+    errors: dict[str, Exception | None] = {}
     try:
-        paths.directory.mkdir(parents=True, exist_ok=True)
-        with _build_lock(paths.directory):
-            if paths.metadata.exists():  # built meanwhile by another run
-                return paths.module
-            say(f"Compiling the kernels ahead of time (numba's pycc; once per change of their "
-                f"source) into {paths.module} ...")
-            start = time.perf_counter()
-            _build(paths)
-            _remove_other_libraries(paths)
-    except Exception as error:  # any failure leaves the JIT in charge
-        say(f"The kernels' ahead-of-time library could not be built ({type(error).__name__}: "
-            f"{error}); they run on numba's JIT instead.")
-        return None
-    say(f"... done in {time.perf_counter() - start:.0f} s.")
-    return paths.module
+        directory.mkdir(parents=True, exist_ok=True)
+        with _build_lock(directory):
+            # Whatever another run built meanwhile is there now.
+            missing = [paths for paths in current.values() if not paths.metadata.exists()]
+            if missing:
+                say(f"Compiling the kernels ahead of time (numba's pycc; once per change of "
+                    f"their source) into {directory}: "
+                    f"{', '.join(paths.module.name for paths in missing)} ...")
+                start = time.perf_counter()
+                errors = _build(missing)
+                for paths in missing:
+                    if errors[paths.library] is None:
+                        _remove_other_libraries(paths)
+                say(f"... done in {time.perf_counter() - start:.0f} s.")
+    except OSError as error:  # no directory, no lock: every missing library fails alike
+        errors = {name: error for name in current if name not in built}
+    for name, error in errors.items():
+        if error is not None:
+            say(f"The kernels' ahead-of-time library {name!r} could not be built "
+                f"({type(error).__name__}: {error}); its kernels run on numba's JIT instead.")
+    return {name: paths.module if paths.metadata.exists() else None
+            for name, paths in current.items()}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -338,23 +392,28 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     action = parser.add_mutually_exclusive_group()
     action.add_argument("--status", action="store_true",
-                        help="only say whether the library for the current source is built")
-    action.add_argument("--build", metavar="KEY",
-                        help="build the library for KEY here, without the lock (what "
-                             "ensure_library's child process does)")
+                        help="only say whether the libraries for the current source are built")
+    action.add_argument("--build", nargs=2, metavar=("LIBRARY", "KEY"),
+                        help="build LIBRARY for KEY here, without the lock (what "
+                             "ensure_libraries' child processes do)")
     args = parser.parse_args(argv)
-    paths = current_paths()
     if args.build is not None:
-        if args.build != paths.key:
-            sys.exit(f"asked to build the library {args.build}, but this source, numba and "
-                     f"machine call for {paths.key}")
+        library, key = args.build
+        if library not in LIBRARIES:
+            sys.exit(f"no library {library!r}; the libraries are {', '.join(LIBRARIES)}")
+        paths = current_paths(library)
+        if key != paths.key:
+            sys.exit(f"asked to build the library {library!r} for key {key}, but this source, "
+                     f"numba and machine call for {paths.key}")
         build_library(paths)
         return 0
     if args.status:
-        built = paths.metadata.exists()
-        print(f"{paths.module}: {'built' if built else 'not built'} (key {paths.key})")
-        return 0 if built else 1
-    return 0 if ensure_library(sys.stdout) is not None else 1
+        statuses = {name: current_paths(name) for name in LIBRARIES}
+        for paths in statuses.values():
+            built = "built" if paths.metadata.exists() else "not built"
+            print(f"{paths.module}: {built} (key {paths.key})")
+        return 0 if all(p.metadata.exists() for p in statuses.values()) else 1
+    return 0 if all(ensure_libraries(sys.stdout).values()) else 1
 
 
 if __name__ == "__main__":

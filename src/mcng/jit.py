@@ -4,9 +4,9 @@ Importing numba and making the first call of a process (which loads numba's NumP
 even for a kernel read from numba's on-disk cache) cost a job 1.1-1.3 CPU s here
 (2026-12-18), two thirds of the start-up of every job that calls a kernel.  So
 :func:`njit` does not hand the function to numba when the module is imported.  It returns a
-:class:`Kernel`, which at its first call looks for its compiled form in the *ahead-of-time
+:class:`Kernel`, which at its first call looks for its compiled form in its *ahead-of-time
 library* (:mod:`mcng.aot`: the same functions, compiled once per change of their source by
-numba's ``pycc`` into an ordinary extension module).  If the library is current and has the
+numba's ``pycc`` into ordinary extension modules).  If the library is current and has the
 kernel compiled for the types of the call, the call goes there, and numba is never imported.
 Otherwise -- no library, a stale one, other argument types, ``MCNG_AOT=0`` or
 ``NUMBA_DISABLE_JIT=1`` -- it goes to numba's JIT dispatcher, made then, as before.  Both

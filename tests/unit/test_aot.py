@@ -1,7 +1,7 @@
-"""mcng.aot and mcng.jit: the ahead-of-time library gives the JIT's bits, and only for exact types.
+"""mcng.aot and mcng.jit: the ahead-of-time libraries give the JIT's bits, for exact types only.
 
-The library is built once per change of the kernels' source (about 20 s here), where the
-workflow tests' workspaces find it too (tests/conftest.py points NUMBA_CACHE_DIR there).
+The libraries are built once per change of the kernels' source (10-25 s here), where the
+workflow tests' workspaces find them too (tests/conftest.py points NUMBA_CACHE_DIR there).
 """
 
 from __future__ import annotations
@@ -56,12 +56,12 @@ print(usage_line(), end="")
 
 
 @pytest.fixture(scope="module")
-def library() -> Path:
-    """The library for the current source, built if it is not there."""
-    path = aot.ensure_library(sys.stderr)
-    if path is None:
-        pytest.fail("the ahead-of-time library could not be built (see the captured stderr)")
-    return path
+def libraries() -> dict[str, Path]:
+    """The libraries for the current source, built if they are not there."""
+    paths = aot.ensure_libraries(sys.stderr)
+    if not all(paths.values()):
+        pytest.fail("an ahead-of-time library could not be built (see the captured stderr)")
+    return paths
 
 
 def run_workload(tmp_path: Path, switch: str) -> tuple[dict[str, np.ndarray], list[str]]:
@@ -75,58 +75,66 @@ def run_workload(tmp_path: Path, switch: str) -> tuple[dict[str, np.ndarray], li
         return {key: arrays[key] for key in arrays.files}, printed
 
 
-def test_the_library_gives_the_jits_bits_and_spares_numba(library: Path, tmp_path: Path):
+def test_the_libraries_give_the_jits_bits_and_spare_numba(libraries: dict[str, Path],
+                                                           tmp_path: Path):
     from_library, said_library = run_workload(tmp_path, "1")
     from_jit, said_jit = run_workload(tmp_path, "0")
     assert from_library.keys() == from_jit.keys()
     for key, value in from_jit.items():
         assert value.dtype == from_library[key].dtype, key
         assert value.tobytes() == from_library[key].tobytes(), key
-    # With the library the job never imports numba; every kernel it called came from there.
+    # With the libraries the job never imports numba; every kernel it called came from them.
     assert said_library[0] == "False"
-    assert said_library[1].startswith("kernels: 8 from the ahead-of-time library")
-    assert library.name in said_library[1] and "JIT" not in said_library[1]
+    assert said_library[1].startswith("kernels: 8 from the ahead-of-time libraries")
+    assert all(str(path) in said_library[1] for path in libraries.values())
+    assert "JIT" not in said_library[1]
     assert said_jit[0] == "True"
-    assert said_jit[1].startswith("kernels: 8 through numba's JIT (the ahead-of-time library is "
-                                  "switched off: MCNG_AOT=0)")
+    assert said_jit[1].startswith("kernels: 8 through numba's JIT (the ahead-of-time libraries "
+                                  "are switched off: MCNG_AOT=0)")
 
 
-def test_the_metadata_lists_every_exported_kernel(library: Path):
-    metadata = json.loads(library.with_name(library.name.split(".")[0] + ".json").read_text())
-    assert metadata["key"] == aot.library_key()
-    exported = {kernel.name: list(kernel.exports) for kernel in aot.exported_kernels()}
-    assert {name: [e["signature"] for e in entries]
-            for name, entries in metadata["kernels"].items()} == exported
+@pytest.mark.parametrize("library", list(aot.LIBRARIES))
+def test_the_metadata_lists_every_exported_kernel(libraries: dict[str, Path], library: str):
+    paths = aot.current_paths(library)
+    assert libraries[library] == paths.module
+    metadata = json.loads(paths.metadata.read_text())
+    assert metadata["key"] == aot.library_key(library)
+    exported = {kernel.name: list(kernel.exports) for kernel in aot.exported_kernels(library)}
+    assert exported and {name: [e["signature"] for e in entries]
+                         for name, entries in metadata["kernels"].items()} == exported
 
 
-def test_a_changed_source_finds_no_library(library: Path, tmp_path: Path,
+def test_a_changed_source_finds_no_library(libraries: dict[str, Path], tmp_path: Path,
                                            monkeypatch: pytest.MonkeyPatch):
-    """An edited kernel module changes the key: the old library is not loaded (the JIT runs
-    the new code until the library is built again)."""
-    key = aot.library_key()
+    """An edited kernel module changes its library's key, not the other's: the old library is
+    not loaded (the JIT runs the new code until the library is built again)."""
+    keys = {name: aot.library_key(name) for name in aot.LIBRARIES}
     edited = tmp_path / "gas.py"
     edited.write_text((SRC / "gas.py").read_text() + "\n# edited\n")
-    files = [edited if p.name == "gas.py" else p for p in aot._source_files()]
-    monkeypatch.setattr(aot, "_source_files", lambda: files)
+    source_files = aot._source_files
+    monkeypatch.setattr(aot, "_source_files", lambda library: [
+        edited if p.name == "gas.py" else p for p in source_files(library)])
     aot._loaded.cache_clear()
     try:
-        assert aot.library_key() != key
-        loaded = aot._loaded()
+        assert aot.library_key("nets") != keys["nets"]
+        assert aot.library_key("camera") == keys["camera"]
+        loaded = aot._loaded("nets")
         assert loaded.module is None
-        assert "no ahead-of-time library for this source and machine" in loaded.status
+        assert "no ahead-of-time library 'nets' for this source and machine" in loaded.status
     finally:
         monkeypatch.undo()
         aot._loaded.cache_clear()
-    assert aot._loaded().module is not None
+    assert aot._loaded("nets").module is not None
 
 
-def test_the_key_names_the_cpu_and_the_compiler(monkeypatch: pytest.MonkeyPatch):
-    key = aot.library_key()
+def test_the_key_names_the_library_the_cpu_and_the_compiler(monkeypatch: pytest.MonkeyPatch):
+    key = aot.library_key("nets")
+    assert aot.library_key("camera") != key
     monkeypatch.setattr(aot, "_cpu", lambda: ("another machine", "host"))
-    assert aot.library_key() != key
+    assert aot.library_key("nets") != key
     monkeypatch.undo()
     monkeypatch.setattr(aot, "_compiler_versions", lambda: ["numba 0.0", "llvmlite 0.0"])
-    assert aot.library_key() != key
+    assert aot.library_key("nets") != key
 
 
 # --- routing a call: exact types to the library, anything else to the JIT -------------------
@@ -222,10 +230,11 @@ def test_exportable_types():
         ("scalar", "float64"), ("scalar", "int64"), ("scalar", "bool"), ("array", "uint16", 2)]
 
 
-def test_every_module_with_kernels_is_compiled_and_reads_only_its_own_modules():
-    """The key hashes the files of KERNEL_MODULES; so every module that defines a kernel is one
-    of them, and their kernels take no constant from another module of ours (that module's
-    edit would not change the key)."""
+def test_every_module_with_kernels_is_compiled_and_reads_only_its_own_library():
+    """A library's key hashes the files of its modules; so every module that defines a kernel
+    is in a library, and its kernels take nothing from a module of ours outside that library
+    (that module's edit would not change the key, nor would its kernels be compiled in)."""
+    library_of = {module: name for name, modules in aot.LIBRARIES.items() for module in modules}
     defining = set()
     for path in sorted(SRC.glob("*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -235,10 +244,12 @@ def test_every_module_with_kernels_is_compiled_and_reads_only_its_own_modules():
         for node in ast.walk(tree):
             if isinstance(node, ast.FunctionDef) and any(
                     "njit" in ast.unparse(d) for d in node.decorator_list):
-                defining.add(f"mcng.{path.stem}")
+                module = f"mcng.{path.stem}"
+                defining.add(module)
+                own = aot.LIBRARIES.get(library_of.get(module, ""), ())
                 names = {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
                 foreign = {name: imports[name] for name in names if name in imports
-                           and imports[name] not in (*aot.KERNEL_MODULES, "mcng.jit")}
+                           and imports[name] not in (*own, "mcng.jit")}
                 assert not foreign, f"{path.name}: kernel {node.name} reads {foreign}"
     assert defining == set(aot.KERNEL_MODULES)
 
@@ -246,34 +257,39 @@ def test_every_module_with_kernels_is_compiled_and_reads_only_its_own_modules():
 def test_an_export_with_other_options_is_refused(monkeypatch: pytest.MonkeyPatch):
     kernel = jit.Kernel(twice_py, {"fastmath": True}, ("void(f8[::1], f8[::1])",))
     try:
-        # Defined here: make this module look like a kernel module.
-        monkeypatch.setattr(aot, "KERNEL_MODULES", (*aot.KERNEL_MODULES, __name__))
+        # Defined here: make this module a library's.
+        monkeypatch.setitem(aot.LIBRARIES, "test", (__name__,))
         with pytest.raises(ValueError, match="option fastmath=True cannot be exported"):
-            aot.exported_kernels()
+            aot.exported_kernels("test")
     finally:
         jit.KERNELS.remove(kernel)
 
 
-def fake_build(paths: aot.LibraryPaths, built: list[float], seconds: float = 0.3) -> None:
-    built.append(time.perf_counter())
+def fake_build(missing: list[aot.LibraryPaths], builds: list[list[str]],
+               seconds: float = 0.3) -> dict[str, Exception | None]:
+    builds.append([paths.library for paths in missing])
     time.sleep(seconds)
-    paths.module.write_bytes(b"")
-    paths.metadata.write_text(json.dumps({"key": paths.key, "kernels": {}}))
+    for paths in missing:
+        paths.module.write_bytes(b"")
+        paths.metadata.write_text(json.dumps({"key": paths.key, "kernels": {}}))
+    return {paths.library: None for paths in missing}
 
 
 def test_concurrent_runs_build_once(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
-    built: list[float] = []
-    monkeypatch.setattr(aot, "_build", lambda paths: fake_build(paths, built))
-    results: list[Path | None] = []
-    threads = [threading.Thread(target=lambda: results.append(aot.ensure_library()))
+    builds: list[list[str]] = []
+    monkeypatch.setattr(aot, "_build", lambda missing: fake_build(missing, builds))
+    results: list[dict[str, Path | None]] = []
+    threads = [threading.Thread(target=lambda: results.append(aot.ensure_libraries()))
                for _ in range(3)]
     for thread in threads:
         thread.start()
     for thread in threads:
         thread.join()
-    assert len(built) == 1
-    assert results == [tmp_path / "mcng_aot" / aot.current_paths().module.name] * 3
+    assert builds == [list(aot.LIBRARIES)]  # one build, of both libraries at once
+    expected = {name: tmp_path / "mcng_aot" / aot.current_paths(name).module.name
+                for name in aot.LIBRARIES}
+    assert results == [expected] * 3
 
 
 def test_a_build_that_fails_leaves_the_jit_in_charge(tmp_path: Path,
@@ -281,32 +297,40 @@ def test_a_build_that_fails_leaves_the_jit_in_charge(tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
 
-    def no_compiler(paths):
-        raise RuntimeError("distutils.errors.CompileError: command 'gcc' failed")
+    def camera_fails(missing):
+        errors = fake_build([p for p in missing if p.library == "nets"], [], 0.0)
+        return {**errors, "camera": RuntimeError(
+            "distutils.errors.CompileError: command 'gcc' failed")}
 
-    monkeypatch.setattr(aot, "_build", no_compiler)
-    assert aot.ensure_library(sys.stdout) is None
+    monkeypatch.setattr(aot, "_build", camera_fails)
+    paths = aot.ensure_libraries(sys.stdout)
+    assert paths["camera"] is None and paths["nets"] is not None
     said = capsys.readouterr().out
-    assert ("could not be built (RuntimeError: distutils.errors.CompileError: command 'gcc' "
-            "failed); they run on numba's JIT instead") in said
-    assert not aot.current_paths().metadata.exists()
+    assert ("library 'camera' could not be built (RuntimeError: distutils.errors.CompileError: "
+            "command 'gcc' failed); its kernels run on numba's JIT instead") in said
+    assert not aot.current_paths("camera").metadata.exists()
 
 
 def test_the_child_refuses_another_key_and_the_parent_reports_its_error(tmp_path: Path):
-    with pytest.raises(RuntimeError, match="asked to build the library 0123456789abcdef, but "
-                                           "this source, numba and machine call for"):
-        aot._build(aot.LibraryPaths("0123456789abcdef", tmp_path))
+    child = aot._start_build(aot.LibraryPaths("nets", "0123456789abcdef", tmp_path))
+    with pytest.raises(RuntimeError, match="asked to build the library 'nets' for key "
+                                           "0123456789abcdef, but this source"):
+        aot._finish_build(child)
 
 
-def test_a_new_build_removes_the_old_libraries(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
+def test_a_new_build_removes_the_old_libraries_of_its_own(tmp_path: Path,
+                                                          monkeypatch: pytest.MonkeyPatch):
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     directory = tmp_path / "mcng_aot"
     directory.mkdir()
-    old = [directory / "mcng_kernels_0123456789abcdef.json",
-           directory / "mcng_kernels_0123456789abcdef.cpython-311-x86_64-linux-gnu.so"]
+    nets = aot.current_paths("nets")
+    nets.module.write_bytes(b"")
+    nets.metadata.write_text("{}")  # current: not rebuilt, its old files left alone
+    old = [directory / f"mcng_kernels_{name}_0123456789abcdef{suffix}"
+           for name in aot.LIBRARIES for suffix in (".json", ".cpython-311-x86_64-linux-gnu.so")]
     for path in old:
         path.write_text("")
-    monkeypatch.setattr(aot, "_build", lambda paths: fake_build(paths, [], 0.0))
-    path = aot.ensure_library()
-    assert path is not None and path.exists()
-    assert not any(p.exists() for p in old)
+    monkeypatch.setattr(aot, "_build", lambda missing: fake_build(missing, [], 0.0))
+    paths = aot.ensure_libraries()
+    assert all(path is not None and path.exists() for path in paths.values())
+    assert [path.exists() for path in old] == [False, False, True, True]

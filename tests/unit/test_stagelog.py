@@ -70,7 +70,7 @@ def test_a_stage_that_called_kernels_says_where_they_ran(tmp_path, monkeypatch):
         with stage_log(log_path):
             pass
         kernels_line = log_path.read_text().splitlines()[-2]
-        assert kernels_line == ("kernels: 1 through numba's JIT (the ahead-of-time library is "
+        assert kernels_line == ("kernels: 1 through numba's JIT (the ahead-of-time libraries are "
                                 f"switched off: MCNG_AOT=0): {kernel.name}")
     finally:
         jit.KERNELS.remove(kernel)

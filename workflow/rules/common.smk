@@ -60,12 +60,12 @@ if workflow.is_main_process and sys.flags.dont_write_bytecode:
 
 onstart:
     # Before the first job (and not on a dry run): compile the kernels ahead of time, once per
-    # change of their source (mcng.aot; 15-25 s).  A job then loads them in a millisecond
+    # change of their source (mcng.aot; 10-25 s).  A job then loads them in a millisecond
     # instead of importing numba and loading its registries (about 1.1 CPU s a job here).
     if workflow.is_main_process:
-        from mcng.aot import ensure_library
+        from mcng.aot import ensure_libraries
 
-        ensure_library(sys.stderr)
+        ensure_libraries(sys.stderr)
 
 
 # Snakemake's scheduler wakes itself once a second per timer, and its timers multiply with the
