@@ -303,8 +303,20 @@ def build_library(paths: LibraryPaths) -> dict[str, Any]:
 
 
 def _remove_other_libraries(paths: LibraryPaths) -> None:
-    for old in paths.directory.glob(f"{LIBRARY_STEM}_{paths.library}_*"):
-        if old.name not in (paths.module.name, paths.metadata.name):
+    """Remove the library's builds for other keys of this CPU (an older source or numba).
+
+    A build for another CPU stays: on a cluster's shared file system the login node's library
+    and a compute node's of another kind live side by side.
+    """
+    cpu = _cpu()[0]
+    stem = f"{LIBRARY_STEM}_{paths.library}_"
+    for metadata in paths.directory.glob(f"{stem}*.json"):
+        if metadata == paths.metadata:
+            continue
+        with contextlib.suppress(OSError, ValueError):
+            if json.loads(metadata.read_text(encoding="utf-8")).get("cpu") != cpu:
+                continue
+        for old in paths.directory.glob(f"{metadata.stem}.*"):
             with contextlib.suppress(OSError):
                 old.unlink()
 

@@ -318,19 +318,28 @@ def test_the_child_refuses_another_key_and_the_parent_reports_its_error(tmp_path
         aot._finish_build(child)
 
 
-def test_a_new_build_removes_the_old_libraries_of_its_own(tmp_path: Path,
-                                                          monkeypatch: pytest.MonkeyPatch):
+def test_a_new_build_removes_its_own_old_builds_for_this_cpu(tmp_path: Path,
+                                                              monkeypatch: pytest.MonkeyPatch):
+    """Old builds of the rebuilt library for this CPU go; the other library's, and builds for
+    another CPU (a cluster node of another kind, on a shared file system), stay."""
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     directory = tmp_path / "mcng_aot"
     directory.mkdir()
     nets = aot.current_paths("nets")
     nets.module.write_bytes(b"")
-    nets.metadata.write_text("{}")  # current: not rebuilt, its old files left alone
-    old = [directory / f"mcng_kernels_{name}_0123456789abcdef{suffix}"
-           for name in aot.LIBRARIES for suffix in (".json", ".cpython-311-x86_64-linux-gnu.so")]
-    for path in old:
-        path.write_text("")
+    nets.metadata.write_text("{}")  # current: not rebuilt, its old builds left alone
+    suffix = ".cpython-311-x86_64-linux-gnu.so"
+    old = {}
+    for name, key, cpu in (("camera", "0123456789abcdef", aot._cpu()[0]),
+                           ("camera", "fedcba9876543210", "another machine"),
+                           ("nets", "0123456789abcdef", aot._cpu()[0])):
+        stem = directory / f"mcng_kernels_{name}_{key}"
+        stem.with_name(stem.name + suffix).write_text("")
+        stem.with_name(stem.name + ".json").write_text(json.dumps({"cpu": cpu}))
+        old[(name, cpu == "another machine")] = stem
     monkeypatch.setattr(aot, "_build", lambda missing: fake_build(missing, [], 0.0))
     paths = aot.ensure_libraries()
     assert all(path is not None and path.exists() for path in paths.values())
-    assert [path.exists() for path in old] == [False, False, True, True]
+    remaining = {where: stem.with_name(stem.name + ".json").exists()
+                 and stem.with_name(stem.name + suffix).exists() for where, stem in old.items()}
+    assert remaining == {("camera", False): False, ("camera", True): True, ("nets", False): True}
