@@ -17,11 +17,12 @@ from pathlib import Path
 from workspace import SMALL, workflow_env
 
 
-def snakemake(workspace: Path, *args: str, check: bool = True,
-              timeout: float = 600) -> subprocess.CompletedProcess[str]:
-    """Run Snakemake in ``workspace`` with the small config and return the finished process."""
+def snakemake(workspace: Path, *args: str, check: bool = True, timeout: float = 600,
+              env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    """Run Snakemake in ``workspace`` with the small config and return the finished process;
+    ``env`` adds to (or overrides) the workspace's environment."""
     command = [sys.executable, "-m", "snakemake", *SMALL, *args]
-    result = subprocess.run(command, cwd=workspace, env=workflow_env(workspace),
+    result = subprocess.run(command, cwd=workspace, env={**workflow_env(workspace), **(env or {})},
                             capture_output=True, text=True, timeout=timeout)
     if check and result.returncode != 0:
         raise AssertionError(f"{' '.join(command)} failed ({result.returncode}):\n"

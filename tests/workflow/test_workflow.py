@@ -163,6 +163,31 @@ def test_a_finished_run_has_nothing_to_do(copy_of_small_run):
     assert planned_jobs(copy_of_small_run) == []
 
 
+KERNEL_STAGE_LOGS = ["collect/seed0.log", "train_gas/seed0/mcng1.log",
+                     "train_sensorimotor/seed0/mcng1.log", "trials/seed0.log"]
+
+
+def test_the_kernel_stages_ran_from_the_ahead_of_time_libraries(small_run):
+    """The run built the kernels' libraries before its first job (onstart), and every stage that
+    calls a kernel ran it from there: none imported numba."""
+    for name in KERNEL_STAGE_LOGS:
+        lines = (small_run / "logs" / name).read_text().splitlines()
+        kernels = [line for line in lines if line.startswith("kernels: ")]
+        assert len(kernels) == 1, name
+        assert "from the ahead-of-time librar" in kernels[0], (name, kernels[0])
+        assert "JIT" not in kernels[0], (name, kernels[0])
+
+
+def test_a_dry_run_builds_no_kernel_library(tmp_path):
+    """Building takes seconds: a dry run (which plans, and runs no job) does not."""
+    workspace = make_workspace(tmp_path / "workspace")
+    cache = tmp_path / "numba_cache"
+    env = {"NUMBA_CACHE_DIR": str(cache)}
+    result = snakemake(workspace, "-n", "-j2", env=env)
+    assert "Compiling the kernels" not in result.stdout + result.stderr
+    assert not (cache / "mcng_aot").exists()
+
+
 def edit_overlay(workspace: Path, edit: dict) -> str:
     path = workspace / "config" / "edit.yaml"
     path.write_text(yaml.safe_dump(edit))
