@@ -157,6 +157,9 @@ class SensorimotorArchitecture:
         # Q_d per depth d, valid until the next learning step (trials select without learning,
         # so each trial set computes each Q once instead of once per step).
         self._q_by_depth: dict[int, np.ndarray] = {}
+        # 1 + gamma + ... + gamma^(d-1) per d: fixed with gamma, and computing it cost more
+        # than an iteration of the anticipation, which the reactive policy runs at every step.
+        self._horizon_weights: dict[int, float] = {}
 
     # ------------------------------------------------------------------ learning
 
@@ -219,13 +222,16 @@ class SensorimotorArchitecture:
     def _compute_q(self, depth: int) -> np.ndarray:
         if depth < 1:
             raise ValueError("depth must be at least 1")
-        tried = self.visits_ > 0
+        # Flat indices: once the random walk has been learned almost every command is tried,
+        # and an empty index list skips the assignment (a masked one costs as much as a sum).
+        untried = np.flatnonzero(self.visits_ == 0)
         continuation = self.discount * self.competence_ * (1.0 - self.termination_)
         immediate = np.einsum("iaj,iaj->ia", self.competence_, self.evaluation_)
         value = np.zeros(self.n_assemblies)
         for d in range(1, depth + 1):
             q = immediate + continuation @ value
-            q[~tried] = self.untried_value * self._horizon_weight(d)
+            if untried.size:
+                q.reshape(-1)[untried] = self.untried_value * self._horizon_weight(d)
             value = q.max(axis=1)
         return q
 
@@ -235,7 +241,10 @@ class SensorimotorArchitecture:
 
     def _horizon_weight(self, d: int) -> float:
         # 1 + gamma + ... + gamma^(d-1), without dividing by zero at gamma = 1.
-        return float(np.sum(self.discount ** np.arange(d)))
+        weight = self._horizon_weights.get(d)
+        if weight is None:
+            weight = self._horizon_weights[d] = float(np.sum(self.discount ** np.arange(d)))
+        return weight
 
     # ------------------------------------------------------------------ selection
 

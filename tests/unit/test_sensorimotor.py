@@ -118,6 +118,42 @@ def test_untried_commands_are_valued_at_untried_value_per_step():
     assert arch.action_values(0, 3)[STRAIGHT] == pytest.approx(1.0 + 0.5 * 0.2 * 1.5)
 
 
+
+def _textbook_q(arch: SensorimotorArchitecture, depth: int) -> np.ndarray:
+    """The module docstring's recursion, written out as plainly as it reads."""
+    tried = arch.visits_ > 0
+    continuation = arch.discount * arch.competence_ * (1.0 - arch.termination_)
+    immediate = np.einsum("iaj,iaj->ia", arch.competence_, arch.evaluation_)
+    value = np.zeros(arch.n_assemblies)
+    for d in range(1, depth + 1):
+        q = immediate + continuation @ value
+        q[~tried] = arch.untried_value * float(np.sum(arch.discount ** np.arange(d)))
+        value = q.max(axis=1)
+    return q
+
+
+@pytest.mark.parametrize("untried_share", [0.0, 0.3])
+def test_anticipation_is_the_recursion_bit_for_bit(untried_share):
+    """The reactive policy recomputes Q at every online step, so Q is computed without the
+    per-depth and masked work (cached horizon weights, flat indices of untried commands);
+    the values must stay those of the plain recursion, to the bit."""
+    rng = np.random.default_rng(3)
+    n_states, n = 30, 4000
+    arch = SensorimotorArchitecture(n_states, discount=0.9, untried_value=0.1, random_state=0)
+    situations, commands = rng.integers(n_states, size=n), rng.integers(3, size=n)
+    never_tried = rng.random((n_states, 3)) < untried_share
+    keep = ~never_tried[situations, commands]
+    arch.learn_batch(situations[keep], commands[keep], rng.integers(n_states, size=n)[keep],
+                     rng.choice([1.0, 0.5, -1.0], size=n)[keep], rng.random(n)[keep] < 0.1)
+    assert (arch.visits_ == 0).any() == (untried_share > 0)
+    for step in range(40):
+        for depth in (1, 2, 5, 8):
+            np.testing.assert_array_equal(arch.q_values(depth), _textbook_q(arch, depth))
+        i = step % n_states
+        arch.learn(i, arch.select_reactive(i, 5), int(rng.integers(n_states)), 0.5,
+                   bool(step % 7 == 0))
+
+
 # ---------------------------------------------------------------------- selection
 
 
