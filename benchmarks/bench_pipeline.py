@@ -10,15 +10,16 @@ run adds ``config/single-seed.yaml`` (seeds: [0]), the sensitivity run
 ``config/sensitivity.yaml`` (only when asked for: it takes half an hour or more here).
 
 Per stage it prints the number of jobs, the total, mean and largest job time, the mean CPU
-time split into *start-up* (Python, Snakemake's script preamble and the script's imports: what
-a job spends before its first line of work) and *work*, and the largest peak memory.  The wall
+time split into *start-up* (Python, the stage's runner and the script's imports: what a job
+spends before its first line of work) and *work*, and the largest peak memory.  The wall
 time comes from the rules' ``benchmark:`` files, the rest from the line each job ends its log
 with (``mcng.stagelog``: the operating system's account of the job's process, split where the
 script opens its log); Snakemake's files sample a job once a second at first and so miss up to
 a second of it.  A sensitivity variant's job counts as its rule's.
 
 Then the run's *floor* on this machine, measured in the same run: what its jobs must spend
-whatever our code does. Every job starts Python and Snakemake's script preamble; a job of a
+whatever our code does. Every job starts Python and the stage's runner (workflow/stage_job.py,
+which gives the script its job instead of Snakemake's ``script:`` preamble); a job of a
 stage that calls a compiled kernel also loads the kernels' ahead-of-time library that the run
 built (mcng.aot) and makes a first call (where the run could build none: imports numba and
 makes a first call, which loads numba's registries even for a kernel read from the cache). The
@@ -80,10 +81,8 @@ STARTUP_GOAL_S = 0.5
 # The stages that compute (the others plot, test or write the report).
 COMPUTE_STAGES = ("collect", "dimension", "train_gas", "train_sensorimotor", "trials",
                   "magnification_check")
-# What Snakemake's preamble of a ``script:`` job imports before the script runs (Snakemake 9's
-# PythonScript.generate_preamble; the unpickled job object needs the same modules).
-PREAMBLE = ("import pickle\nfrom snakemake.logging import logger\n"
-            "from snakemake.iocontainers import Snakemake")
+# What a job runs before its script: the stage's runner (workflow/stage_job.py) and its imports.
+RUNNER_START = "import sys\nsys.path.insert(0, {workflow!r})\nimport stage_job"
 # The stages every job of which calls a compiled kernel: the camera (collect, and the online
 # steps and trials), the NG (train_gas, magnification_cases).
 KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnification_cases")
@@ -181,22 +180,23 @@ def job_floor_seconds(workspace: Path) -> dict[str, float | str]:
     """The least CPU time a job pays: a script job; a job calling a kernel, before its work
     (the library loaded, or numba imported) and to its first call; and which of the two."""
     library = built_library(workspace)
+    runner = RUNNER_START.format(workflow=str(workspace / "workflow"))
     with tempfile.TemporaryDirectory(prefix="mcng-floor-") as tmp:
         environment = {**os.environ, "PYTHONPATH": os.pathsep.join([tmp, str(workspace / "src")]),
                        "NUMBA_CACHE_DIR": tmp}
         if library is not None:
             name, module, metadata = library
-            start_up = f"{PREAMBLE}\n{FLOOR_LIBRARY_LOAD.format(name=name, path=str(module))}"
+            start_up = f"{runner}\n{FLOOR_LIBRARY_LOAD.format(name=name, path=str(module))}"
             kernel_job = f"{start_up}\n{FLOOR_LIBRARY_CALL.format(metadata=str(metadata))}"
-            kind = "Python, Snakemake's preamble, loading the kernels' library and a first call"
+            kind = "Python, the stage's runner, loading the kernels' library and a first call"
         else:
             Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
-            start_up = f"{PREAMBLE}\nfrom mcng.jit import njit"
-            kernel_job = f"{PREAMBLE}\n{FLOOR_KERNEL_CALL}"
+            start_up = f"{runner}\nfrom mcng.jit import njit"
+            kernel_job = f"{runner}\n{FLOOR_KERNEL_CALL}"
             child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile, cache
-            kind = ("Python, Snakemake's preamble, numba's import and first call: the run built "
+            kind = ("Python, the stage's runner, numba's import and first call: the run built "
                     "no ahead-of-time library")
-        return {"script": child_cpu_seconds(PREAMBLE, workspace, environment),
+        return {"script": child_cpu_seconds(runner, workspace, environment),
                 "kernel start-up": child_cpu_seconds(start_up, workspace, environment),
                 "kernel": child_cpu_seconds(kernel_job, workspace, environment),
                 "kind": kind}

@@ -7,7 +7,7 @@ Every workflow script therefore opens its log with :func:`stage_log`, right afte
 A stage that succeeds ends its log with where its kernel calls went (the ahead-of-time library
 or numba's JIT, :func:`mcng.aot.usage_line`) and what its process used
 (:func:`resources_line`): its CPU time, split at the moment the log was opened into the
-*start-up* before it (Python, Snakemake's script preamble, the imports) and the stage's *work*, and
+*start-up* before it (Python, the stage's runner, the imports) and the stage's *work*, and
 its peak memory. These are the operating system's account of the process. Snakemake's
 ``benchmark:`` files sample a job once a second at first, so they miss up to a second of CPU
 time and any shorter peak of memory in every job, and most of this workflow's jobs take a few
@@ -72,7 +72,7 @@ def peak_memory_mb() -> float:
 def resources_line(used: StageResources) -> str:
     """The last line of a successful stage's log."""
     return (f"{_DONE} {used.cpu_s:.2f} CPU s, of which {used.startup_s:.2f} before the stage "
-            f"began (Python, Snakemake's script preamble, the imports) and {used.work_s:.2f} "
+            f"began (Python, the stage's runner, the imports) and {used.work_s:.2f} "
             f"its work; peak memory {used.peak_mb:.1f} MB\n")
 
 

@@ -8,7 +8,7 @@ rule collect:
     output:
         RANDOM_WALK,
     params:
-        **stage_params(config, "collect"),
+        **with_job(stage_params(config, "collect")),
     log:
         "logs/collect/seed{seed}.log",
     benchmark:
@@ -16,8 +16,8 @@ rule collect:
     resources:
         mem_mb=1000,
         runtime=30,
-    script:
-        "../scripts/collect.py"
+    shell:
+        stage_command("collect")
 
 
 rule world_figures:
@@ -28,8 +28,10 @@ rule world_figures:
         scenario="reports/figures/scenario.png",
         camera="reports/figures/camera_pipeline.png",
     params:
-        world=world_params(config),
-        seed=FIGURE_SEED,
+        **with_job(
+            world=world_params(config),
+            seed=FIGURE_SEED,
+        ),
     log:
         "logs/world_figures.log",
     benchmark:
@@ -37,5 +39,5 @@ rule world_figures:
     resources:
         mem_mb=1000,
         runtime=10,
-    script:
-        "../scripts/world_figures.py"
+    shell:
+        stage_command("world_figures")

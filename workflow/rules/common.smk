@@ -9,6 +9,7 @@ sys.path.insert(1, os.path.join(workflow.basedir, "workflow"))
 
 from snakemake.exceptions import WorkflowError
 from snakemake_interrupts import keep_interrupts
+from stage_job import job_param
 from snakemake_timers import coalesce_reevaluations
 
 from mcng.claims import load_claims, load_figure3
@@ -113,6 +114,40 @@ REPORT_TEMPLATES = sorted(
     os.path.relpath(os.path.join(folder, name))
     for folder, _, names in os.walk(os.path.join(workflow.basedir, "src/mcng/templates/report"))
     for name in names)
+
+
+# Every stage's script runs through workflow/stage_job.py (shell:), not Snakemake's script:
+# directive, whose preamble imports Snakemake in every job (0.2 CPU s a job here). The command
+# names no absolute path (Snakemake reruns a shell rule whose command text changed): the
+# interpreter and the runner come from the environment, set here in every Snakemake process,
+# also a cluster job's.
+os.environ["MCNG_STAGE_PYTHON"] = sys.executable
+os.environ["MCNG_STAGE_JOB"] = os.path.join(workflow.basedir, "workflow", "stage_job.py")
+
+
+def stage_command(stage):
+    """The shell: of a stage: workflow/scripts/{stage}.py run by workflow/stage_job.py with
+    the job's description (with_job) and its log."""
+    return f'"$MCNG_STAGE_PYTHON" "$MCNG_STAGE_JOB" {stage} {{params.job:q}} {{log:q}}'
+
+
+def with_job(params=None, /, **named):
+    """A rule's params (values, or functions of the job's wildcards), and ``job``: the file
+    with what workflow/stage_job.py gives the stage's script, written as the job is planned.
+
+    ``job`` is derived from the job's files, so Snakemake leaves it out of its check for changed
+    params; the params themselves stay, and that check sees them as before.
+    """
+    params = {**(params or {}), **named}
+    describe_job = job_param(params)
+
+    def job(wildcards, input, output):
+        try:
+            return describe_job(wildcards, input, output)
+        except ValueError as error:  # a param JSON cannot carry: refused as the job is planned
+            raise WorkflowError(str(error)) from None
+
+    return {**params, "job": job}
 
 
 def stage_param_functions(stage, part_of, config_of=lambda wildcards: config):

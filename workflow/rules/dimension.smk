@@ -8,7 +8,7 @@ rule dimension:
     output:
         result=DIMENSION,
     params:
-        **stage_params(config, "dimension"),
+        **with_job(stage_params(config, "dimension")),
     log:
         "logs/dimension/seed{seed}.log",
     benchmark:
@@ -16,8 +16,8 @@ rule dimension:
     resources:
         mem_mb=1000,
         runtime=10,
-    script:
-        "../scripts/dimension.py"
+    shell:
+        stage_command("dimension")
 
 
 # A figure apart from the estimate: plotting costs a job more than the estimate, and the report
@@ -28,9 +28,11 @@ rule dimension_figure:
         code=code("dimension_figure"),
     output:
         "reports/figures/seed{seed}/correlation_sum.png",
+    params:
+        **with_job(),
     log:
         "logs/dimension_figure/seed{seed}.log",
     benchmark:
         "logs/benchmarks/dimension_figure/seed{seed}.tsv"
-    script:
-        "../scripts/dimension_figure.py"
+    shell:
+        stage_command("dimension_figure")

@@ -9,7 +9,7 @@ rule train_gas:
     output:
         GAS,
     params:
-        **stage_param_functions("train_gas", part_of=lambda wildcards: wildcards.net),
+        **with_job(stage_param_functions("train_gas", part_of=lambda wildcards: wildcards.net)),
     log:
         "logs/train_gas/seed{seed}/{net}.log",
     benchmark:
@@ -17,5 +17,5 @@ rule train_gas:
     resources:
         mem_mb=1000,
         runtime=30,
-    script:
-        "../scripts/train_gas.py"
+    shell:
+        stage_command("train_gas")

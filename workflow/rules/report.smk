@@ -7,7 +7,8 @@ rule magnification_cases:
     output:
         MAGNIFICATION_CASES,
     params:
-        **stage_param_functions("magnification_cases", part_of=lambda wildcards: wildcards.control),
+        **with_job(stage_param_functions("magnification_cases",
+                                         part_of=lambda wildcards: wildcards.control)),
     log:
         "logs/magnification_cases/{control}_lambda{lambda_final}.log",
     benchmark:
@@ -15,8 +16,8 @@ rule magnification_cases:
     resources:
         mem_mb=500,
         runtime=30,
-    script:
-        "../scripts/magnification_cases.py"
+    shell:
+        stage_command("magnification_cases")
 
 
 rule magnification_check:
@@ -27,12 +28,14 @@ rule magnification_check:
     output:
         table="reports/tables/magnification.csv",
         verdicts=VERDICTS.format(source="magnification"),
+    params:
+        **with_job(),
     log:
         "logs/magnification_check.log",
     benchmark:
         "logs/benchmarks/magnification_check.tsv"
-    script:
-        "../scripts/magnification_check.py"
+    shell:
+        stage_command("magnification_check")
 
 
 rule entropy_table:
@@ -45,13 +48,13 @@ rule entropy_table:
         by_seed="reports/tables/entropy_by_seed.csv",
         verdicts=VERDICTS.format(source="entropy"),
     params:
-        **stage_params(config, "entropy_table"),
+        **with_job(stage_params(config, "entropy_table")),
     log:
         "logs/entropy_table.log",
     benchmark:
         "logs/benchmarks/entropy_table.tsv"
-    script:
-        "../scripts/entropy_table.py"
+    shell:
+        stage_command("entropy_table")
 
 
 rule gas_figures:
@@ -64,15 +67,17 @@ rule gas_figures:
         prototypes="reports/figures/prototypes.png",
         entropy="reports/figures/entropy_traces.png",
     params:
-        nets=FIGURE_NETS,
-        seed=FIGURE_SEED,
-        fields=config["camera"]["receptive_fields"],
+        **with_job(
+            nets=FIGURE_NETS,
+            seed=FIGURE_SEED,
+            fields=config["camera"]["receptive_fields"],
+        ),
     log:
         "logs/gas_figures.log",
     benchmark:
         "logs/benchmarks/gas_figures.tsv"
-    script:
-        "../scripts/gas_figures.py"
+    shell:
+        stage_command("gas_figures")
 
 
 rule behaviour_table:
@@ -89,13 +94,13 @@ rule behaviour_table:
         figure3="reports/tables/figure3_counts.csv",
         verdicts=VERDICTS.format(source="behaviour"),
     params:
-        **stage_params(config, "behaviour_table"),
+        **with_job(stage_params(config, "behaviour_table")),
     log:
         "logs/behaviour_table.log",
     benchmark:
         "logs/benchmarks/behaviour_table.tsv"
-    script:
-        "../scripts/behaviour_table.py"
+    shell:
+        stage_command("behaviour_table")
 
 
 rule behaviour_figures:
@@ -106,15 +111,17 @@ rule behaviour_figures:
     output:
         trials="reports/figures/trials.png",
     params:
-        nets=FIGURE_NETS,
-        seed=FIGURE_SEED,
-        body_diameter=config["robot"]["body_diameter"],
+        **with_job(
+            nets=FIGURE_NETS,
+            seed=FIGURE_SEED,
+            body_diameter=config["robot"]["body_diameter"],
+        ),
     log:
         "logs/behaviour_figures.log",
     benchmark:
         "logs/benchmarks/behaviour_figures.tsv"
-    script:
-        "../scripts/behaviour_figures.py"
+    shell:
+        stage_command("behaviour_figures")
 
 
 # One job per net: a GIF takes longer than most stages, and the report waits for all of them.
@@ -127,16 +134,18 @@ rule animation:
     output:
         "reports/figures/trial_{net}.gif",
     params:
-        seed=FIGURE_SEED,
-        fields=config["camera"]["receptive_fields"],
-        behaviour=config["behaviour"],
-        body_diameter=config["robot"]["body_diameter"],
+        **with_job(
+            seed=FIGURE_SEED,
+            fields=config["camera"]["receptive_fields"],
+            behaviour=config["behaviour"],
+            body_diameter=config["robot"]["body_diameter"],
+        ),
     log:
         "logs/animation/{net}.log",
     benchmark:
         "logs/benchmarks/animation/{net}.tsv"
-    script:
-        "../scripts/animation.py"
+    shell:
+        stage_command("animation")
 
 
 rule sweep_table:
@@ -148,14 +157,16 @@ rule sweep_table:
         table="reports/tables/sweep.csv",
         verdicts=VERDICTS.format(source="sweep"),
     params:
-        base_nets={net: base_net(config, net) for net in NETS
-                   if base_net(config, net) in swept_nets(config)},
+        **with_job(
+            base_nets={net: base_net(config, net) for net in NETS
+                       if base_net(config, net) in swept_nets(config)},
+        ),
     log:
         "logs/sweep_table.log",
     benchmark:
         "logs/benchmarks/sweep_table.tsv"
-    script:
-        "../scripts/sweep_table.py"
+    shell:
+        stage_command("sweep_table")
 
 
 rule claims:
@@ -165,12 +176,14 @@ rule claims:
         code=code("claims"),
     output:
         "reports/tables/claims.csv",
+    params:
+        **with_job(),
     log:
         "logs/claims.log",
     benchmark:
         "logs/benchmarks/claims.tsv"
-    script:
-        "../scripts/claims.py"
+    shell:
+        stage_command("claims")
 
 
 rule table_figure:
@@ -183,13 +196,15 @@ rule table_figure:
     wildcard_constraints:
         figure="|".join(TABLE_FIGURES),
     params:
-        draw=lambda wildcards: TABLE_FIGURES[wildcards.figure].draw,
+        **with_job(
+            draw=lambda wildcards: TABLE_FIGURES[wildcards.figure].draw,
+        ),
     log:
         "logs/table_figure/{figure}.log",
     benchmark:
         "logs/benchmarks/table_figure/{figure}.tsv"
-    script:
-        "../scripts/table_figure.py"
+    shell:
+        stage_command("table_figure")
 
 
 def report_files(wildcards):
@@ -207,11 +222,13 @@ rule report:
     output:
         "reports/report.html",
     params:
-        config=config,
-        benchmarks="logs/benchmarks",
+        **with_job(
+            config=config,
+            benchmarks="logs/benchmarks",
+        ),
     log:
         "logs/report.log",
     benchmark:
         "logs/benchmarks/report.tsv"
-    script:
-        "../scripts/report.py"
+    shell:
+        stage_command("report")

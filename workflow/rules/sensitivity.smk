@@ -116,7 +116,7 @@ use rule collect as sensitivity_collect with:
     output:
         *variant_paths(rules.collect), **variant_named_paths(rules.collect),
     params:
-        **variant_params("collect"),
+        **with_job(variant_params("collect")),
     log:
         variant_log(rules.collect.log[0]),
     benchmark:
@@ -130,7 +130,7 @@ use rule dimension as sensitivity_dimension with:
     output:
         *variant_paths(rules.dimension), **variant_named_paths(rules.dimension),
     params:
-        **variant_params("dimension"),
+        **with_job(variant_params("dimension")),
     log:
         variant_log(rules.dimension.log[0]),
     benchmark:
@@ -145,7 +145,7 @@ use rule train_gas as sensitivity_train_gas with:
     output:
         *variant_paths(rules.train_gas), **variant_named_paths(rules.train_gas),
     params:
-        **variant_params("train_gas", part_of=lambda wildcards: wildcards.net),
+        **with_job(variant_params("train_gas", part_of=lambda wildcards: wildcards.net)),
     log:
         variant_log(rules.train_gas.log[0]),
     benchmark:
@@ -163,7 +163,8 @@ use rule train_sensorimotor as sensitivity_train_sensorimotor with:
     output:
         *variant_paths(rules.train_sensorimotor), **variant_named_paths(rules.train_sensorimotor),
     params:
-        **variant_params("train_sensorimotor", part_of=lambda wildcards: wildcards.net),
+        **with_job(variant_params("train_sensorimotor",
+                                  part_of=lambda wildcards: wildcards.net)),
     log:
         variant_log(rules.train_sensorimotor.log[0]),
     benchmark:
@@ -182,7 +183,7 @@ use rule trials as sensitivity_trials with:
     output:
         *variant_paths(rules.trials), **variant_named_paths(rules.trials),
     params:
-        **variant_params("trials"),
+        **with_job(variant_params("trials")),
     log:
         variant_log(rules.trials.log[0]),
     benchmark:
@@ -197,7 +198,7 @@ use rule entropy_table as sensitivity_entropy_table with:
     output:
         *variant_paths(rules.entropy_table), **variant_named_paths(rules.entropy_table),
     params:
-        **variant_params("entropy_table"),
+        **with_job(variant_params("entropy_table")),
     log:
         variant_log(rules.entropy_table.log[0]),
     benchmark:
@@ -216,7 +217,7 @@ use rule behaviour_table as sensitivity_behaviour_table with:
     output:
         *variant_paths(rules.behaviour_table), **variant_named_paths(rules.behaviour_table),
     params:
-        **variant_params("behaviour_table"),
+        **with_job(variant_params("behaviour_table")),
     log:
         variant_log(rules.behaviour_table.log[0]),
     benchmark:
@@ -232,7 +233,7 @@ use rule sensory_statistics as sensitivity_sensory_statistics with:
     output:
         *variant_paths(rules.sensory_statistics), **variant_named_paths(rules.sensory_statistics),
     params:
-        **variant_params("sensory_statistics"),
+        **with_job(variant_params("sensory_statistics")),
     log:
         variant_log(rules.sensory_statistics.log[0]),
     benchmark:
@@ -274,10 +275,12 @@ rule sensitivity_table:
         table="reports/tables/sensitivity.csv",
         summary="reports/tables/sensitivity_summary.csv",
     params:
-        sensitivity=config.get("sensitivity", {}),
+        **with_job(
+            sensitivity=config.get("sensitivity", {}),
+        ),
     log:
         "logs/sensitivity_table.log",
     benchmark:
         "logs/benchmarks/sensitivity_table.tsv"
-    script:
-        "../scripts/sensitivity_table.py"
+    shell:
+        stage_command("sensitivity_table")

@@ -10,7 +10,7 @@ rule train_sensorimotor:
     output:
         SENSORIMOTOR,
     params:
-        **stage_params(config, "train_sensorimotor"),
+        **with_job(stage_params(config, "train_sensorimotor")),
     log:
         "logs/train_sensorimotor/seed{seed}/{net}.log",
     benchmark:
@@ -18,5 +18,5 @@ rule train_sensorimotor:
     resources:
         mem_mb=1000,
         runtime=30,
-    script:
-        "../scripts/train_sensorimotor.py"
+    shell:
+        stage_command("train_sensorimotor")

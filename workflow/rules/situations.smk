@@ -16,10 +16,10 @@ rule sensory_statistics:
         verdicts=VERDICTS.format(source="representation"),
         figure="reports/figures/sensory_statistics.png",
     params:
-        **stage_params(config, "sensory_statistics"),
+        **with_job(stage_params(config, "sensory_statistics")),
     log:
         "logs/sensory_statistics.log",
     benchmark:
         "logs/benchmarks/sensory_statistics.tsv"
-    script:
-        "../scripts/sensory_statistics.py"
+    shell:
+        stage_command("sensory_statistics")

@@ -17,7 +17,7 @@ rule trials:
         trials=expand(TRIALS, net=NETS, allow_missing=True),
         frames=TRIAL_FRAMES,
     params:
-        **stage_params(config, "trials"),
+        **with_job(stage_params(config, "trials")),
     log:
         "logs/trials/seed{seed}.log",
     benchmark:
@@ -25,5 +25,5 @@ rule trials:
     resources:
         mem_mb=1000,
         runtime=30,
-    script:
-        "../scripts/trials.py"
+    shell:
+        stage_command("trials")
