@@ -10,6 +10,7 @@ write the archive ourselves with a fixed timestamp).
 from __future__ import annotations
 
 import contextlib
+import csv
 import io
 import json
 import os
@@ -105,6 +106,32 @@ def write_csv(path: str | os.PathLike[str], frame: Any, float_format: str = "%.6
     """Write a pandas DataFrame as CSV, atomically, with a fixed float format."""
     with atomic_open(path, "w") as handle:
         frame.to_csv(handle, index=False, float_format=float_format, lineterminator="\n")
+
+
+def write_columns_csv(path: str | os.PathLike[str], columns: Mapping[str, Any],
+                      float_format: str = "%.6g") -> None:
+    """Write named columns as CSV, atomically: the bytes :func:`write_csv` writes for a pandas
+    frame of them, without pandas (whose import alone costs a trials job 0.5 CPU s).
+
+    A float column is written with ``float_format`` and NaN as an empty field, an integer or
+    boolean one as Python writes the number, an object one as ``str`` of each value and None
+    as an empty field (pandas' nullable integers).  ``tests/unit/test_io.py`` compares it with
+    pandas on every kind of value.
+    """
+    formatted = [_csv_fields(values, float_format) for values in columns.values()]
+    with atomic_open(path, "w") as handle:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(list(columns))
+        writer.writerows(zip(*formatted, strict=True))
+
+
+def _csv_fields(values: Any, float_format: str) -> list[str]:
+    array = np.asarray(values)
+    if array.dtype.kind == "f":
+        return [float_format % value if value == value else "" for value in array.tolist()]
+    if array.dtype.kind in "biu":
+        return [str(value) for value in array.tolist()]
+    return ["" if value is None else str(value) for value in array.tolist()]
 
 
 def save_figure(path: str | os.PathLike[str], figure: Any, dpi: int = 120) -> None:

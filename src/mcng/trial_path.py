@@ -9,10 +9,12 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # frames are read through their columns: the trials stage imports no pandas
+    import pandas as pd
 
 # The columns a path holds; reward and goal_reached may be absent (a hand-made trial).
 _COLUMNS = {"step": np.int64, "x": float, "y": float, "heading": float, "command": float,

@@ -18,7 +18,6 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
-import pandas as pd
 
 from mcng.commands import STRAIGHT
 from mcng.intermediates import SENSORY_PREFIX
@@ -26,6 +25,8 @@ from mcng.progress import ProgressLike
 from mcng.trial_path import TrialPath, as_path
 
 if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
+    import pandas as pd
+
     from mcng.scenario import Scenario
     from mcng.sensorimotor import SensorimotorArchitecture
 
@@ -69,17 +70,35 @@ class _TrialColumns:
         # What the robot saw: the animation of Figure 3 shows it beside the winning prototype.
         self.observations.append(np.asarray(observation, dtype=float).ravel())
 
-    def frame(self) -> pd.DataFrame:
-        frame = pd.DataFrame(self.columns)
-        # Nullable integers: step 0 has no command.
-        frame["command"] = pd.array(self.columns["command"], dtype="Int64")
-        frame = frame.astype({"step": np.int64, "x": float, "y": float, "heading": float,
-                              "assembly": np.int64, "reward": float, "collision": bool,
-                              "goal_reached": bool})
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The columns as arrays: ``command`` of objects (an int, or None where there was no
+        command), the others of their types, then the sensory vector's columns."""
+        arrays = {name: np.array(values, dtype=_DTYPES[name])
+                  for name, values in self.columns.items()}
         sensed = np.vstack(self.observations)
         for i in range(sensed.shape[1]):
-            frame[f"{SENSORY_PREFIX}{i}"] = sensed[:, i]
-        return frame
+            arrays[f"{SENSORY_PREFIX}{i}"] = sensed[:, i]
+        return arrays
+
+    def frame(self) -> pd.DataFrame:
+        return trial_frame(self.arrays())
+
+
+# The types of a trial's columns (mcng.intermediates.TRIALS_COLUMNS); command holds None for
+# the start row, which has none.
+_DTYPES = {"side": object, "start": np.int64, "step": np.int64, "x": float, "y": float,
+           "heading": float, "command": object, "assembly": np.int64, "reward": float,
+           "collision": bool, "goal_reached": bool}
+
+
+def trial_frame(columns: Mapping[str, np.ndarray]) -> pd.DataFrame:
+    """A trial table's columns (:func:`trial_set_columns`) as a pandas frame; ``command`` as
+    nullable integers."""
+    import pandas as pd  # here: the trials stage writes its tables without pandas
+
+    frame = pd.DataFrame(dict(columns))
+    frame["command"] = pd.array(list(columns["command"]), dtype="Int64")
+    return frame
 
 
 def run_trial(
@@ -251,6 +270,22 @@ def run_trial_set(
     Trial ``k`` resets the environment with seed ``seed + k`` so that its sensor noise does not
     depend on how long the trials before it ran.
     """
+    return trial_frame(trial_set_columns(env, architecture, classify, starts_by_side,
+                                         max_steps, depth, seed, progress))
+
+
+def trial_set_columns(
+    env: TrialEnv,
+    architecture: SensorimotorArchitecture,
+    classify: Callable[[np.ndarray], int],
+    starts_by_side: Mapping[str, np.ndarray],
+    max_steps: int | Mapping[str, int],
+    depth: int = 1,
+    seed: int = 0,
+    progress: ProgressLike | None = None,
+) -> dict[str, np.ndarray]:
+    """:func:`run_trial_set`'s table as named columns (see :meth:`_TrialColumns.arrays`), in
+    the frame's order: for writing it without pandas (:func:`mcng.io.write_columns_csv`)."""
     rows = _TrialColumns()
     sides: list[str] = []
     start_numbers: list[int] = []
@@ -271,7 +306,20 @@ def run_trial_set(
                 progress.update(done)
     if progress is not None:
         progress.close()
-    trials = rows.frame()
-    trials.insert(0, "side", sides)
-    trials.insert(1, "start", np.array(start_numbers, dtype=np.int64))
-    return trials[["side", "start", *TRIAL_COLUMNS, *sensory_columns(trials)]]
+    trial_columns = rows.arrays()
+    return {"side": np.array(sides, dtype=object),
+            "start": np.array(start_numbers, dtype=np.int64), **trial_columns}
+
+
+def trial_outcomes(columns: Mapping[str, np.ndarray]) -> tuple[int, int, int]:
+    """Of a trial table's columns: the trials, and how many collided and reached the goal.
+
+    A trial's rows are consecutive, from its step 0.
+    """
+    trial = np.cumsum(np.asarray(columns["step"]) == 0) - 1
+    n_trials = int(trial[-1]) + 1 if trial.size else 0
+    collided = np.zeros(n_trials, dtype=bool)
+    reached = np.zeros(n_trials, dtype=bool)
+    np.logical_or.at(collided, trial, np.asarray(columns["collision"], dtype=bool))
+    np.logical_or.at(reached, trial, np.asarray(columns["goal_reached"], dtype=bool))
+    return n_trials, int(collided.sum()), int(reached.sum())

@@ -109,6 +109,10 @@ def test_env_jobs_import_no_statistics_or_plotting():
 
     code = ("import sys\nfrom mcng.env import KheperaEnv\nfrom mcng.sensorimotor import "
             "train_online\nfrom mcng.gas import NeuralGas\nKheperaEnv().reset(seed=0)\n"
+            # The trials stage's modules too: it writes its tables without pandas.
+            "from mcng.trials import trial_set_columns\nfrom mcng.io import write_columns_csv\n"
+            "from mcng.shared_frames import SharedFrames\n"
+            "from mcng.intermediates import load_intermediate\n"
             "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'scipy.linalg',\n"
             "                        'pandas', 'matplotlib')\n"
             "              if m in sys.modules))")

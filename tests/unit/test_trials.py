@@ -188,6 +188,36 @@ def test_jittered_starts_statistics_and_determinism():
     np.testing.assert_array_equal(poses, again)
 
 
+
+def test_the_stage_writes_a_trial_set_as_pandas_writes_its_frame(tmp_path):
+    """The trials stage writes trial_set_columns without pandas: the same bytes as the frame of
+    run_trial_set through pandas, and the same outcome counts as a groupby over the trials."""
+    from mcng.env import KheperaEnv
+    from mcng.io import write_columns_csv, write_csv
+    from mcng.sensorimotor import SensorimotorArchitecture
+    from mcng.trials import run_trial_set, trial_outcomes, trial_set_columns, trial_starts
+
+    env = KheperaEnv(terminate_on_collision=True)
+    rng = np.random.default_rng(4)
+    starts = {side: trial_starts(env.scenario, side, 3, 0.02, 5.0, 0.03, rng)
+              for side in ("left", "right")}
+    starts["safe"] = np.array(list(env.scenario.safe_starts.values()))
+
+    def run(make):
+        architecture = SensorimotorArchitecture(4, random_state=0)
+        return make(env, architecture, lambda v: int(v[:4].sum() > 0.1) + 2 * int(v[1] > 0.3),
+                    starts, {"left": 40, "right": 40, "safe": 5}, depth=3, seed=11)
+
+    frame, columns = run(run_trial_set), run(trial_set_columns)
+    write_csv(tmp_path / "frame.csv", frame)
+    write_columns_csv(tmp_path / "columns.csv", columns)
+    assert (tmp_path / "columns.csv").read_bytes() == (tmp_path / "frame.csv").read_bytes()
+    ends = frame.groupby(["side", "start"])[["collision", "goal_reached"]].any()
+    assert trial_outcomes(columns) == (len(ends), int(ends["collision"].sum()),
+                                       int(ends["goal_reached"].sum()))
+    assert 0 < trial_outcomes(columns)[1] < len(ends) or trial_outcomes(columns)[2] > 0
+
+
 def test_trial_sets_from_safe_starts_have_no_goal_and_their_own_length():
     from mcng.env import KheperaEnv
     from mcng.sensorimotor import SensorimotorArchitecture

@@ -8,13 +8,13 @@ import numpy as np
 from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
 from mcng.intermediates import GAS, SENSORIMOTOR, TRIAL_FRAMES, load_intermediate
-from mcng.io import save_npz, write_csv
+from mcng.io import save_npz, write_columns_csv
 from mcng.progress import Progress
 from mcng.seeding import stream_int, stream_rng
 from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas
 from mcng.shared_frames import FrameTree, SharedFrames
 from mcng.stagelog import stage_log
-from mcng.trials import run_trial_set, trial_starts
+from mcng.trials import trial_outcomes, trial_set_columns, trial_starts
 
 seed = int(snakemake.wildcards.seed)
 settings = snakemake.params.settings
@@ -47,15 +47,15 @@ with stage_log(snakemake.log[0]) as log:
         architecture = SensorimotorArchitecture.from_arrays(
             load_intermediate(sensorimotor_path, SENSORIMOTOR, N=len(prototypes)),
             random_state=stream_int(seed, "choices", net))
-        trials = run_trial_set(shared, architecture, classifier_from_gas(gas), starts,
-                               max_steps, depth=snakemake.params.depth,
-                               seed=stream_int(seed, "trials"),
-                               progress=Progress(n_trials, f"{net} seed {seed} trials",
-                                                 stream=log))
-        write_csv(trials_path, trials)
-        ends = trials.groupby(["side", "start"])[["collision", "goal_reached"]].any()
-        log.write(f"{net}: {n_trials} trials, {int(ends['collision'].sum())} collided, "
-                  f"{int(ends['goal_reached'].sum())} reached the goal\n")
+        # Columns, not a pandas frame: the job writes them without importing pandas.
+        trials = trial_set_columns(shared, architecture, classifier_from_gas(gas), starts,
+                                   max_steps, depth=snakemake.params.depth,
+                                   seed=stream_int(seed, "trials"),
+                                   progress=Progress(n_trials, f"{net} seed {seed} trials",
+                                                     stream=log))
+        write_columns_csv(trials_path, trials)
+        _, collided, reached = trial_outcomes(trials)
+        log.write(f"{net}: {n_trials} trials, {collided} collided, {reached} reached the goal\n")
     save_npz(snakemake.output.frames, shared.tree.to_arrays())
     source = snakemake.input.shared_frames or "no other trials"
     log.write(f"frames: {shared.answered} resets and steps, {shared.simulated} of them "
