@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from importlib.resources import files
 from pathlib import Path
 from typing import Any
@@ -97,20 +98,35 @@ class Obstacle:
             if gap == 0.0:
                 return -r, (cx + r, cy)
             return gap - r, (cx + (x - cx) * r / gap, cy + (y - cy) * r / gap)
-        corners = self.polygon()
-        edges = np.roll(corners, -1, axis=0) - corners
-        gap, point = min((_point_segment_nearest((x, y), a, e) for a, e in
-                          zip(corners, edges, strict=True)), key=lambda item: item[0])
+        edges = self._edges
+        gap, point = min((_point_segment_nearest(x, y, edge) for edge in edges),
+                         key=lambda item: item[0])
         # Counterclockwise polygon: inside means left of every edge.
-        cross = edges[:, 0] * (y - corners[:, 1]) - edges[:, 1] * (x - corners[:, 0])
-        return (-gap if np.all(cross > 0) else gap), point
+        inside = all(ex * (y - ay) - ey * (x - ax) > 0 for ax, ay, ex, ey, _ in edges)
+        return (-gap if inside else gap), point
+
+    @cached_property
+    def _edges(self) -> tuple[tuple[float, float, float, float, float], ...]:
+        """A box's edges, counterclockwise: start (x, y), vector (x, y), squared length.
+
+        Once per obstacle and as Python floats: the behaviour tables ask for the nearest
+        obstacle at every step of every trial's straight run, and NumPy's per-call overhead on
+        these 2-vectors was nearly all of the 560 us a call took.  The arithmetic is the same
+        IEEE operations on the same values, so the results are those of NumPy's, bit for bit.
+        """
+        corners = self.polygon()
+        vectors = np.roll(corners, -1, axis=0) - corners
+        return tuple((float(a[0]), float(a[1]), float(e[0]), float(e[1]), float(e @ e))
+                     for a, e in zip(corners, vectors, strict=True))
 
 
-def _point_segment_nearest(p: tuple[float, float], a: np.ndarray,
-                           e: np.ndarray) -> tuple[float, tuple[float, float]]:
-    t = float(np.clip(((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / float(e @ e), 0.0, 1.0))
-    qx, qy = float(a[0] + t * e[0]), float(a[1] + t * e[1])
-    return math.hypot(p[0] - qx, p[1] - qy), (qx, qy)
+def _point_segment_nearest(x: float, y: float, edge: tuple[float, float, float, float, float]
+                           ) -> tuple[float, tuple[float, float]]:
+    ax, ay, ex, ey, squared_length = edge
+    # min/max, not np.clip: the same value for every number, NaN included.
+    t = min(max(((x - ax) * ex + (y - ay) * ey) / squared_length, 0.0), 1.0)
+    qx, qy = ax + t * ex, ay + t * ey
+    return math.hypot(x - qx, y - qy), (qx, qy)
 
 
 @dataclass(frozen=True)

@@ -6,6 +6,7 @@ import copy
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -195,3 +196,37 @@ def test_nearest_point_of_a_box_and_a_cylinder():
     cylinder = Obstacle("C", "cylinder", (1.0, 1.0), 0.1, radius=0.1)
     distance, point = cylinder.nearest_point(1.0, 1.5)
     assert distance == pytest.approx(0.4) and point == pytest.approx((1.0, 1.1))
+
+
+def _numpy_box_nearest(box: Obstacle, x: float, y: float) -> tuple[float, tuple[float, float]]:
+    """A box's nearest point as NumPy computes it on the polygon's arrays (the code before the
+    edges were kept per obstacle as floats)."""
+    corners = box.polygon()
+    edges = np.roll(corners, -1, axis=0) - corners
+    best = None
+    for a, e in zip(corners, edges, strict=True):
+        t = float(np.clip(((x - a[0]) * e[0] + (y - a[1]) * e[1]) / float(e @ e), 0.0, 1.0))
+        qx, qy = float(a[0] + t * e[0]), float(a[1] + t * e[1])
+        candidate = (math.hypot(x - qx, y - qy), (qx, qy))
+        best = candidate if best is None or candidate[0] < best[0] else best
+    cross = edges[:, 0] * (y - corners[:, 1]) - edges[:, 1] * (x - corners[:, 0])
+    return (-best[0] if np.all(cross > 0) else best[0]), best[1]
+
+
+@pytest.mark.parametrize("path", sorted(SCENARIOS.glob("*.yaml")), ids=lambda p: p.stem)
+def test_a_box_s_nearest_point_is_numpy_s_bit_for_bit(path):
+    """Random points of the arena and points on, just inside and just outside every edge."""
+    boxes = [ob for ob in load_scenario(path).obstacles if ob.shape == "box"]
+    assert boxes
+    rng = np.random.default_rng(5)
+    for box in boxes:
+        xmin, ymin, xmax, ymax = box.bounds()
+        points = list(rng.uniform((xmin - 0.1, ymin - 0.1), (xmax + 0.1, ymax + 0.1), (500, 2)))
+        corners = box.polygon()
+        for k in range(4):
+            for t in np.linspace(0.0, 1.0, 21):
+                p = corners[k] + t * (corners[(k + 1) % 4] - corners[k])
+                points += [p, p + 1e-12, p - 1e-12]
+        for x, y in points:
+            assert box.nearest_point(float(x), float(y)) == _numpy_box_nearest(box, float(x),
+                                                                                float(y))

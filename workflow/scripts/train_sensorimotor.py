@@ -7,7 +7,6 @@ exploration policy), given as the input ``replay`` -- replayed from the default'
 this job's reward.
 """
 
-from mcng.env import KheperaEnv
 from mcng.gas import NeuralGas
 from mcng.intermediates import GAS, RANDOM_WALK, SENSORIMOTOR, load_intermediate
 from mcng.io import save_npz
@@ -51,6 +50,10 @@ with stage_log(snakemake.log[0]) as log:
                   f"({settings['policy']}: the path does not depend on the reward), "
                   "rewards recomputed\n")
     else:
+        # Imported here: a replay needs no simulator (OpenCV's, pymunk's and Gymnasium's
+        # imports are 0.25-0.35 CPU s, a third of a replaying job).
+        from mcng.env import KheperaEnv
+
         env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                          **snakemake.params.world)
         online = train_online(architecture, env, classifier_from_gas(gas), steps,
