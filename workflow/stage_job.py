@@ -5,8 +5,9 @@
 (STAGE: a stage's name, for ``workflow/scripts/STAGE.py``, or a script's path.)
 
 A ``script:`` job starts with Snakemake's preamble, which imports Snakemake to unpickle the
-job's ``snakemake`` object: 0.2 CPU s of every job here (a do-nothing script job took
-0.20-0.30 CPU s, the same script run by ``shell:`` 0.03; 2026-12-18), about 100 CPU s of the
+job's ``snakemake`` object: a do-nothing script job took 0.20-0.30 CPU s here, the same script
+run by ``shell:`` 0.03; with NumPy and PyYAML imported, as every stage does, the median start
+was 0.40 CPU s against 0.30 through this file (2026-12-18): 0.1 s a job, about 50 CPU s of the
 sensitivity run's 509 jobs.  A stage reads only its files, params and wildcards, so the rules
 run their scripts (``workflow/scripts/STAGE.py``) through ``shell:`` and this file instead
 (``stage_command`` and ``with_job`` in ``rules/common.smk``).

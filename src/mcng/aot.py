@@ -53,6 +53,8 @@ LIBRARIES: dict[str, tuple[str, ...]] = {
 }
 KERNEL_MODULES = tuple(module for modules in LIBRARIES.values() for module in modules)
 LIBRARY_STEM = "mcng_kernels"
+# Builds of one library kept per CPU: the current one and the newest of other sources.
+KEEP_BUILDS = 3
 _PACKAGE_DIR = Path(__file__).resolve().parent
 # Options an exported kernel may have: pycc compiles with numba's defaults (no fastmath).
 _EXPORTABLE_OPTIONS = {"cache": (True, False), "fastmath": (False,)}
@@ -303,19 +305,27 @@ def build_library(paths: LibraryPaths) -> dict[str, Any]:
 
 
 def _remove_other_libraries(paths: LibraryPaths) -> None:
-    """Remove the library's builds for other keys of this CPU (an older source or numba).
+    """Remove the library's builds for other keys of this CPU (an older source or numba) but
+    the newest :data:`KEEP_BUILDS`, the one just built among them.
 
-    A build for another CPU stays: on a cluster's shared file system the login node's library
-    and a compute node's of another kind live side by side.
+    Two checkouts (or branches) whose kernels differ and that share a cache (one
+    ``NUMBA_CACHE_DIR``) would otherwise remove each other's build at every run and rebuild
+    their own (10-25 s).  A build for another CPU stays: on a cluster's shared file system the
+    login node's library and a compute node's of another kind live side by side.
     """
     cpu = _cpu()[0]
     stem = f"{LIBRARY_STEM}_{paths.library}_"
+    builds = []
     for metadata in paths.directory.glob(f"{stem}*.json"):
         if metadata == paths.metadata:
             continue
         with contextlib.suppress(OSError, ValueError):
             if json.loads(metadata.read_text(encoding="utf-8")).get("cpu") != cpu:
                 continue
+        with contextlib.suppress(OSError):
+            builds.append((metadata.stat().st_mtime_ns, metadata))
+    builds.sort(reverse=True)
+    for _, metadata in builds[KEEP_BUILDS - 1:]:
         for old in paths.directory.glob(f"{metadata.stem}.*"):
             with contextlib.suppress(OSError):
                 old.unlink()

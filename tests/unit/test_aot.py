@@ -318,9 +318,10 @@ def test_the_child_refuses_another_key_and_the_parent_reports_its_error(tmp_path
         aot._finish_build(child)
 
 
-def test_a_new_build_removes_its_own_old_builds_for_this_cpu(tmp_path: Path,
-                                                              monkeypatch: pytest.MonkeyPatch):
-    """Old builds of the rebuilt library for this CPU go; the other library's, and builds for
+def test_a_new_build_keeps_only_its_newest_old_builds_for_this_cpu(tmp_path: Path,
+                                                                   monkeypatch: pytest.MonkeyPatch):
+    """Of the rebuilt library's old builds for this CPU only the newest KEEP_BUILDS - 1 stay
+    (checkouts sharing a cache do not remove each other's); the other library's, and builds for
     another CPU (a cluster node of another kind, on a shared file system), stay."""
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
     directory = tmp_path / "mcng_aot"
@@ -330,16 +331,25 @@ def test_a_new_build_removes_its_own_old_builds_for_this_cpu(tmp_path: Path,
     nets.metadata.write_text("{}")  # current: not rebuilt, its old builds left alone
     suffix = ".cpython-311-x86_64-linux-gnu.so"
     old = {}
-    for name, key, cpu in (("camera", "0123456789abcdef", aot._cpu()[0]),
-                           ("camera", "fedcba9876543210", "another machine"),
-                           ("nets", "0123456789abcdef", aot._cpu()[0])):
+    here = aot._cpu()[0]
+    builds = [("camera", f"{age:016x}", here, age) for age in range(1, aot.KEEP_BUILDS + 2)]
+    builds += [("camera", "fedcba9876543210", "another machine", 99),
+               ("nets", "0123456789abcdef", here, 99)]
+    for name, key, cpu, age in builds:
         stem = directory / f"mcng_kernels_{name}_{key}"
         stem.with_name(stem.name + suffix).write_text("")
         stem.with_name(stem.name + ".json").write_text(json.dumps({"cpu": cpu}))
-        old[(name, cpu == "another machine")] = stem
+        stamp = 1_700_000_000 - 1000 * age  # age 1 the newest
+        os.utime(stem.with_name(stem.name + ".json"), (stamp, stamp))
+        old[(name, key)] = stem
     monkeypatch.setattr(aot, "_build", lambda missing: fake_build(missing, [], 0.0))
     paths = aot.ensure_libraries()
     assert all(path is not None and path.exists() for path in paths.values())
-    remaining = {where: stem.with_name(stem.name + ".json").exists()
-                 and stem.with_name(stem.name + suffix).exists() for where, stem in old.items()}
-    assert remaining == {("camera", False): False, ("camera", True): True, ("nets", False): True}
+    remaining = {where for where, stem in old.items()
+                 if stem.with_name(stem.name + ".json").exists()
+                 and stem.with_name(stem.name + suffix).exists()}
+    kept_here = {("camera", f"{age:016x}") for age in range(1, aot.KEEP_BUILDS)}
+    assert remaining == kept_here | {("camera", "fedcba9876543210"), ("nets", "0123456789abcdef")}
+    gone = {("camera", f"{age:016x}") for age in range(aot.KEEP_BUILDS, aot.KEEP_BUILDS + 2)}
+    assert not any(path.name.startswith(old[where].name) for where in gone
+                   for path in directory.iterdir())

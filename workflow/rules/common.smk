@@ -117,10 +117,10 @@ REPORT_TEMPLATES = sorted(
 
 
 # Every stage's script runs through workflow/stage_job.py (shell:), not Snakemake's script:
-# directive, whose preamble imports Snakemake in every job (0.2 CPU s a job here). The command
-# names no absolute path (Snakemake reruns a shell rule whose command text changed): the
-# interpreter and the runner come from the environment, set here in every Snakemake process,
-# also a cluster job's.
+# directive, whose preamble imports Snakemake in every job (0.1 CPU s of a job's start here,
+# beside the imports every stage has). The command names no absolute path (Snakemake reruns a
+# shell rule whose command text changed): the interpreter and the runner come from the
+# environment, set here in every Snakemake process, also a cluster job's.
 os.environ["MCNG_STAGE_PYTHON"] = sys.executable
 os.environ["MCNG_STAGE_JOB"] = os.path.join(workflow.basedir, "workflow", "stage_job.py")
 
