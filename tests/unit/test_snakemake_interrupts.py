@@ -3,24 +3,18 @@
 from __future__ import annotations
 
 import asyncio
-import importlib.util
 import io
 import logging
 import signal
 import threading
-from pathlib import Path
 
 import pytest
 from snakemake.logging import ColorizingTextHandler
-
-MODULE = Path(__file__).resolve().parents[2] / "workflow" / "snakemake_interrupts.py"
+from workflow_modules import load_workflow_module
 
 
 def load_module():
-    spec = importlib.util.spec_from_file_location("snakemake_interrupts", MODULE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_workflow_module("snakemake_interrupts")
 
 
 class Handler(ColorizingTextHandler):

@@ -8,16 +8,13 @@ import time
 from pathlib import Path
 
 import pytest
+from workflow_modules import load_workflow_module
 
-MODULE = Path(__file__).resolve().parents[2] / "workflow" / "snakemake_timers.py"
 DELAY = 0.05
 
 
 def load_module():
-    spec = importlib.util.spec_from_file_location("snakemake_timers", MODULE)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_workflow_module("snakemake_timers")
 
 
 class Scheduler:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import subprocess
@@ -10,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from workflow_modules import load_workflow_module
 
 WORKFLOW = Path(__file__).resolve().parents[2] / "workflow"
 RUNNER = WORKFLOW / "stage_job.py"
@@ -55,10 +55,7 @@ rule seen:
 
 
 def load_module():
-    spec = importlib.util.spec_from_file_location("stage_job", RUNNER)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_workflow_module("stage_job")
 
 
 def test_a_script_sees_its_job_as_snakemake_planned_it_and_snakemake_is_not_imported(tmp_path):
