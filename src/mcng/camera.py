@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
@@ -44,7 +44,7 @@ import cv2
 import numpy as np
 
 from mcng.config_sections import ConfigSection, config_from_dict
-from mcng.jit import njit
+from mcng.jit import Kernel, njit
 from mcng.normal_quantile import ndtri
 from mcng.raycast import RayCaster, _cast_fan
 from mcng.scenario import Scenario
@@ -337,8 +337,16 @@ class OmniCamera:
                                    / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
         self._no_noise = np.empty(0, dtype=np.uint16)
         self._image = np.empty((size, size, 3), dtype=np.uint8)
+        # The fast path's buffers, written at every observation instead of allocated.
+        self._panorama = np.empty((cfg.n_radius, cfg.n_azimuth, 3), dtype=np.uint8)
+        self._panorama_f32 = np.empty(self._panorama.shape, dtype=np.float32)
+        self._blue_yellow_map = np.empty((cfg.n_radius, cfg.n_azimuth), dtype=np.float32)
         self._column_means = np.empty(cfg.n_azimuth)
         self._weighted = np.empty(len(cfg.receptive_fields))
+        # Per kernel, the function its calls from here go to (Kernel.resolve), found at the
+        # first: every call passes the camera's own arrays and per-frame values it builds
+        # with the same types (floats, a uint16 noise array), so the types are checked once.
+        self._resolved: dict[Kernel, Callable[..., Any]] = {}
 
     @property
     def mirror_radius(self) -> float:
@@ -416,16 +424,23 @@ class OmniCamera:
         caster = self.caster
         if isinstance(caster, RayCaster):  # cast and render in one compiled call
             g = caster.geometry
-            _cast_and_render(float(x), float(y), float(heading), caster.relative_azimuths,
-                             g.segments, g.segment_heights, g.circles, g.circle_heights,
-                             caster.max_distance, caster.angles, caster.dist, caster.height,
-                             pixels.rays, pixels.tans, pixels.offsets, self._ray_rgb,
-                             cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
+            self._call(_cast_and_render, float(x), float(y), float(heading),
+                       caster.relative_azimuths, g.segments, g.segment_heights, g.circles,
+                       g.circle_heights, caster.max_distance, caster.angles, caster.dist,
+                       caster.height, pixels.rays, pixels.tans, pixels.offsets, self._ray_rgb,
+                       cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
         else:  # another caster (the pymunk baseline of bench_frames.py)
             dist, heights = caster.cast(pose)
             _render(pixels.rays, pixels.tans, pixels.offsets, dist, heights, self._ray_rgb,
                     cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
         return self._image
+
+    def _call(self, kernel: Kernel, *args: Any) -> Any:
+        """``kernel(*args)`` through the function resolved for it at its first call here."""
+        function = self._resolved.get(kernel)
+        if function is None:
+            function = self._resolved[kernel] = kernel.resolve(*args)
+        return function(*args)
 
     def unwrap(self, image: np.ndarray) -> np.ndarray:
         """Polar transformation: the panorama (n_radius, n_azimuth, 3) uint8."""
@@ -466,15 +481,30 @@ class OmniCamera:
         The images are ``omni`` (RGB), ``panorama`` (RGB), ``blue_yellow`` and
         ``intensity`` (float32).
         """
-        if not return_images:  # the fast path: only what reaches the fields
-            panorama = self.unwrap(self._draw(pose, rng, self._unwrapped))
-            return self.fields(self._blue_yellow(panorama))
+        if not return_images:
+            return self._observe_values(pose, rng)
         image = self.render(pose, rng)
         panorama = self.unwrap(image)
         blue_yellow, intensity = self.opponent(panorama)
         values = self.fields(blue_yellow)
         return values, {"omni": image.copy(), "panorama": panorama,
                         "blue_yellow": blue_yellow, "intensity": intensity}
+
+    def _observe_values(self, pose: np.ndarray | tuple[float, float, float],
+                        rng: np.random.Generator | None) -> np.ndarray:
+        """The fast path of :meth:`observe`: only the pixels that reach the fields, the same
+        operations as :meth:`unwrap`, :meth:`_blue_yellow` and :meth:`fields` into the
+        camera's buffers (each OpenCV call returns its ``dst``; should it allocate instead,
+        its result is still the one used)."""
+        image = self._draw(pose, rng, self._unwrapped)
+        panorama = cv2.remap(image, self._map_x, self._map_y, cv2.INTER_LINEAR,
+                             dst=self._panorama, borderMode=cv2.BORDER_REPLICATE)
+        as_float = self._panorama_f32
+        np.copyto(as_float, panorama)
+        blue_yellow = cv2.transform(as_float, _BLUE_YELLOW_ROW, dst=self._blue_yellow_map)
+        self._call(_column_means, blue_yellow, self._column_means)
+        np.matmul(self.weights, self._column_means, out=self._weighted)
+        return self._call(_sensory_values, self._weighted)
 
     def field_columns(self) -> list[list[tuple[int, int]]]:
         """Per field, the column ranges [start, stop) it covers (two if it wraps around)."""

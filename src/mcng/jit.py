@@ -127,10 +127,30 @@ class Kernel:
         # numba's typeof reads this: a kernel called from a kernel is typed as its dispatcher.
         return self.dispatcher._numba_type_
 
-    def _first_call(self, *args: Any) -> Any:
+    def resolve(self, *example: Any) -> Callable[..., Any]:
+        """The function a call with ``example``'s arguments goes to, found once: the library's
+        compiled form whose types they have exactly, else numba's dispatcher.
+
+        For a caller that makes many calls whose arguments always have the types of
+        ``example`` (arrays of its own, and scalars and arrays it builds the same way at every
+        call): the routed call checks every argument at every call, about 6 µs for the
+        camera's 22, and the returned function does not. The caller vouches for the types;
+        the library checks nothing but item sizes.
+        """
+        for function, types in self._compiled_forms():
+            if _exact_types(example, types):
+                self.used.add("library")
+                return function
+        self.used.add("jit")
+        return self.dispatcher
+
+    def _compiled_forms(self) -> list[tuple[Callable[..., Any], tuple[Any, ...]]]:
         from mcng import aot  # here, not at import: aot imports this module
 
-        compiled = aot.compiled_forms(self) if aot_allowed() else []
+        return aot.compiled_forms(self) if aot_allowed() else []
+
+    def _first_call(self, *args: Any) -> Any:
+        compiled = self._compiled_forms()
         self._call = _route(self, compiled) if compiled else self._jit_call
         return self._call(*args)
 

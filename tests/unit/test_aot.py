@@ -173,6 +173,30 @@ def test_only_exact_types_reach_the_library(x, out, where):
     np.testing.assert_array_equal(out.ravel(), 2.0 * x.ravel())
 
 
+@pytest.mark.parametrize(("x", "where"), [(np.arange(4.0), "library"), (np.arange(4), "jit")],
+                         ids=["exact", "int64"])
+def test_a_resolved_kernel_checks_the_types_once(x, where, monkeypatch: pytest.MonkeyPatch):
+    kernel = jit.Kernel(twice_py, {}, ())
+    jit.KERNELS.remove(kernel)
+    calls: list[str] = []
+
+    def library_form(*args):
+        calls.append("library")
+        return twice_py(*args)
+
+    checks = jit.argument_checks([("array", "float64", 1), ("array", "float64", 1)])
+    monkeypatch.setattr(kernel, "_compiled_forms", lambda: [(library_form, checks)])
+    monkeypatch.setattr(jit.Kernel, "dispatcher", property(lambda self: self.py_func))
+    function = kernel.resolve(x, np.zeros(4))
+    assert function is (library_form if where == "library" else twice_py)
+    assert kernel.used == {where}
+    out = np.zeros(4)
+    for _ in range(3):  # no check at the calls: the library form is called as it is
+        function(x, out)
+    assert calls == (["library"] * 3 if where == "library" else [])
+    np.testing.assert_array_equal(out, 2.0 * x)
+
+
 def test_a_read_only_array_goes_to_the_jit():
     kernel, calls = make_routed([("array", "float64", 1), ("array", "float64", 1)])
     x = np.arange(3.0)
