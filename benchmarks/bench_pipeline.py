@@ -31,6 +31,14 @@ observations identical byte for byte. The floor leaves out everything else (rend
 casting, the nets' training, the theory check, Snakemake's own scheduling), so no run of this
 job graph can be faster on this machine with this many cores.
 
+Beside it, the least the run needs with *today's* camera: the floor's start-ups, every frame at
+the camera's whole cost (``OmniCamera.observe``, rendering, unwrap, colour and fields, in this
+process, the fastest of interleaved batches) and the work, as this run measured it, of every
+stage that simulates nothing (the gases, the theory check, the tables, figures and report). It
+leaves out the simulating stages' own work around the frames (the robot's physics, the
+learning, the planning) and Snakemake's, so a goal below it needs a cheaper camera (or faster
+stages that simulate nothing), not a leaner loop around the frames.
+
 Last, the figures against the goals, each beside the floor: issue 11, the default run
 <= 3 min; issue 13, ten seeds <= 90 s, a single seed <= 20 s, every job <= 1 GB and start-up
 <= 0.5 s for the compute stages (beside the least a stage that calls a kernel starts in);
@@ -86,6 +94,9 @@ RUNNER_START = "import sys\nsys.path.insert(0, {workflow!r})\nimport stage_job"
 # The stages every job of which calls a compiled kernel: the camera (collect, and the online
 # steps and trials), the NG (train_gas, magnification_cases).
 KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnification_cases")
+# The stages that simulate frames (a replaying train_sensorimotor job simulates none but counts
+# here: its work is left out of the bound with today's camera, which keeps the bound low).
+SIMULATING_STAGES = ("collect", "train_sensorimotor", "trials")
 # The least a job that calls a compiled kernel pays: loading the kernels' ahead-of-time library
 # the run built (mcng.aot) and a first call of one of its functions; or, where the library could
 # not be built, numba's import and a first call of a kernel from numba's cache.
@@ -107,6 +118,7 @@ def one(x):
 """
 FLOOR_KERNEL_CALL = "import floor_kernel\nfloor_kernel.one(1)"
 FRAME_FLOOR_REPEATS = (7, 300)  # batches, frames per batch
+CAMERA = "the whole camera"  # frame_seconds's part that is not the floor's
 
 
 def clean_checkout(destination: Path) -> Path:
@@ -202,18 +214,23 @@ def job_floor_seconds(workspace: Path) -> dict[str, float | str]:
                 "kind": kind}
 
 
-def frame_floor_seconds(workspace: Path) -> dict[str, float]:
-    """CPU seconds per frame of the default camera's polar unwrap and of its noise draws."""
+def frame_seconds(workspace: Path) -> dict[str, float]:
+    """CPU seconds per frame of the default camera's polar unwrap, of its noise draws (the
+    floor's parts) and of its whole frame (``observe``: render, unwrap, colour and fields, with
+    noise, over the scenario's starts); interleaved, the fastest batch of each: the least each
+    takes."""
     config = load_config([workspace / "config" / "config.yaml"])
     scenario = load_scenario(workspace / config["scenario"])
     camera = OmniCamera(scenario, config["camera"])
     rng = np.random.default_rng(0)
     image = camera.render(next(iter(scenario.starts.values())), rng).copy()
+    poses = itertools.cycle(scenario.starts.values())
     parts = {"unwrap": lambda: camera.unwrap(image),
-             "noise draws": lambda: uniform_uint16(rng, image.size)}
+             "noise draws": lambda: uniform_uint16(rng, image.size),
+             CAMERA: lambda: camera.observe(next(poses), rng)}
     batches, frames = FRAME_FLOOR_REPEATS
     best = dict.fromkeys(parts, float("inf"))
-    for _ in range(batches):  # interleaved, the fastest batch of each: the least it can take
+    for _ in range(batches):
         for part, run in parts.items():
             start = time.process_time()
             for _ in range(frames):
@@ -263,17 +280,20 @@ def frames_simulated(workspace: Path, extra: list[str]) -> dict[str, int]:
 
 @dataclass(frozen=True)
 class Floor:
-    """A run's floor on this machine (see the module's docstring)."""
+    """A run's floor on this machine, and its least time with today's camera (see the module's
+    docstring)."""
 
     wall_s: float  # the least wall time of the run
     kernel_startup_s: float  # the least CPU time before a kernel stage's work
-    account: str  # how the floor was reached, for the reader
+    camera_wall_s: float  # the least wall time with today's camera and non-simulating stages
+    account: str  # how both were reached, for the reader
 
 
 def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
     """The run's floor, measured now."""
     job_floor = job_floor_seconds(workspace)
-    frame_floor = frame_floor_seconds(workspace)
+    frame_floor = frame_seconds(workspace)
+    per_camera_frame = frame_floor.pop(CAMERA)
     frames = frames_simulated(workspace, extra)
     kernel_jobs = int(stages.loc[stages.index.isin(KERNEL_STAGES), "jobs"].sum())
     other_jobs = int(stages["jobs"].sum()) - kernel_jobs
@@ -284,6 +304,8 @@ def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
     total = startup + n_frames * per_frame
     frame_counts = ", ".join(f"{part} {count:,}" for part, count in frames.items())
     frame_parts = ", ".join(f"{part} {value * 1e6:.0f}" for part, value in frame_floor.items())
+    other_work = non_simulating_work(stages)
+    with_camera = startup + n_frames * per_camera_frame + other_work
     account = (
         "floor on this machine, measured now (what no change of our code removes):\n"
         f"  start-up: {kernel_jobs} jobs calling a compiled kernel x {job_floor['kernel']:.2f} s"
@@ -291,8 +313,20 @@ def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
         f" + {other_jobs} other jobs x {job_floor['script']:.2f} s = {startup:.0f} CPU s\n"
         f"  frames: {n_frames:,} ({frame_counts}) x {per_frame * 1e6:.0f} us ({frame_parts})"
         f" = {n_frames * per_frame:.0f} CPU s\n"
-        f"  = {total:.0f} CPU s: at least {total / cores:.0f} s wall on {cores} cores")
-    return Floor(total / cores, job_floor["kernel start-up"], account)
+        f"  = {total:.0f} CPU s: at least {total / cores:.0f} s wall on {cores} cores\n"
+        "with today's camera, measured now (the floor's start-ups, each frame's whole camera, "
+        "the non-simulating stages' work in this run):\n"
+        f"  start-up {startup:.0f} + frames {n_frames:,} x {per_camera_frame * 1e6:.0f} us"
+        f" = {n_frames * per_camera_frame:.0f} + the non-simulating stages' work"
+        f" {other_work:.0f} = {with_camera:.0f} CPU s: at least {with_camera / cores:.0f} s wall"
+        f" on {cores} cores")
+    return Floor(total / cores, job_floor["kernel start-up"], with_camera / cores, account)
+
+
+def non_simulating_work(stages: pd.DataFrame) -> float:
+    """CPU seconds of work (after start-up) of the run's stages that simulate no frame."""
+    others = stages.loc[~stages.index.isin(SIMULATING_STAGES)]
+    return float((others["work_cpu_s"] * others["jobs"]).sum())
 
 
 def report(name: str, wall: float, stages: pd.DataFrame, floor: Floor) -> None:
@@ -310,8 +344,10 @@ def report(name: str, wall: float, stages: pd.DataFrame, floor: Floor) -> None:
         verdict = "met" if wall <= goal else "MISSED"
         reach = ("below this machine's floor" if goal < floor.wall_s
                  else "above this machine's floor")
+        camera = "below" if goal < floor.camera_wall_s else "above"
         print(f"goal ({label}) <= {goal:.0f} s: {verdict} ({wall:.1f} s); the goal is {reach} "
-              f"({floor.wall_s:.0f} s)")
+              f"({floor.wall_s:.0f} s) and {camera} the least with today's camera "
+              f"({floor.camera_wall_s:.0f} s)")
     memory_verdict = "met" if peak <= MEMORY_GOAL_MB else "MISSED"
     print(f"goal every job <= {MEMORY_GOAL_MB:.0f} MB: {memory_verdict} "
           f"(largest {peak:.0f} MB)")
