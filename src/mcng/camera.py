@@ -292,6 +292,11 @@ def _sensory_values(weighted_by):  # pragma: no cover - compiled
     return out
 
 
+def _checked_call(kernel: Kernel, *args: Any) -> Any:
+    """``kernel(*args)``, routed as any call is (the arguments' types checked)."""
+    return kernel(*args)
+
+
 @dataclass(frozen=True)
 class _PixelSet:
     """Pixels to render, as the kernel reads them: ray, elevation tangent, offset in the image."""
@@ -442,9 +447,10 @@ class OmniCamera:
             function = self._resolved[kernel] = kernel.resolve(*args)
         return function(*args)
 
-    def unwrap(self, image: np.ndarray) -> np.ndarray:
-        """Polar transformation: the panorama (n_radius, n_azimuth, 3) uint8."""
-        return cv2.remap(image, self._map_x, self._map_y, cv2.INTER_LINEAR,
+    def unwrap(self, image: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Polar transformation: the panorama (n_radius, n_azimuth, 3) uint8, into ``out``
+        when it is of that shape and type (OpenCV allocates otherwise: use the result)."""
+        return cv2.remap(image, self._map_x, self._map_y, cv2.INTER_LINEAR, dst=out,
                          borderMode=cv2.BORDER_REPLICATE)
 
     @staticmethod
@@ -454,13 +460,19 @@ class OmniCamera:
         return maps[..., 0], maps[..., 1]
 
     @staticmethod
-    def _blue_yellow(panorama: np.ndarray) -> np.ndarray:
-        """The blue-yellow map alone, equal to ``opponent(panorama)[0]`` bit for bit.
+    def _blue_yellow(panorama: np.ndarray, as_float: np.ndarray | None = None,
+                     out: np.ndarray | None = None) -> np.ndarray:
+        """The blue-yellow map alone, equal to ``opponent(panorama)[0]`` bit for bit; the
+        panorama's float32 copy into ``as_float`` and the map into ``out`` when given.
 
         B - (R + G) / 2 of integers 0..255 is a multiple of 0.5 below 2^9, exact in float32
         whatever the order of the operations.
         """
-        return cv2.transform(panorama.astype(np.float32), _BLUE_YELLOW_ROW)
+        if as_float is None:
+            as_float = panorama.astype(np.float32)
+        else:
+            np.copyto(as_float, panorama)
+        return cv2.transform(as_float, _BLUE_YELLOW_ROW, dst=out)
 
     def fields(self, blue_yellow: np.ndarray) -> np.ndarray:
         """The sensory vector (n_fields,) float32 in [0, 1] from a blue-yellow map.
@@ -469,9 +481,13 @@ class OmniCamera:
         one matrix product, which stays NumPy's (BLAS), so the values are those of the
         straightforward expression bit for bit.
         """
-        _column_means(np.ascontiguousarray(blue_yellow), self._column_means)
+        # A caller's map goes through the kernels' routed calls, which check its type.
+        return self._fields(np.ascontiguousarray(blue_yellow), _checked_call)
+
+    def _fields(self, blue_yellow: np.ndarray, call: Callable[..., Any]) -> np.ndarray:
+        call(_column_means, blue_yellow, self._column_means)
         np.matmul(self.weights, self._column_means, out=self._weighted)
-        return _sensory_values(self._weighted)
+        return call(_sensory_values, self._weighted)
 
     def observe(self, pose: np.ndarray | tuple[float, float, float],
                 rng: np.random.Generator | None = None, return_images: bool = False
@@ -481,30 +497,17 @@ class OmniCamera:
         The images are ``omni`` (RGB), ``panorama`` (RGB), ``blue_yellow`` and
         ``intensity`` (float32).
         """
-        if not return_images:
-            return self._observe_values(pose, rng)
+        if not return_images:  # the fast path: only what reaches the fields, into buffers
+            panorama = self.unwrap(self._draw(pose, rng, self._unwrapped), self._panorama)
+            blue_yellow = self._blue_yellow(panorama, self._panorama_f32,
+                                            self._blue_yellow_map)
+            return self._fields(blue_yellow, self._call)
         image = self.render(pose, rng)
         panorama = self.unwrap(image)
         blue_yellow, intensity = self.opponent(panorama)
         values = self.fields(blue_yellow)
         return values, {"omni": image.copy(), "panorama": panorama,
                         "blue_yellow": blue_yellow, "intensity": intensity}
-
-    def _observe_values(self, pose: np.ndarray | tuple[float, float, float],
-                        rng: np.random.Generator | None) -> np.ndarray:
-        """The fast path of :meth:`observe`: only the pixels that reach the fields, the same
-        operations as :meth:`unwrap`, :meth:`_blue_yellow` and :meth:`fields` into the
-        camera's buffers (each OpenCV call returns its ``dst``; should it allocate instead,
-        its result is still the one used)."""
-        image = self._draw(pose, rng, self._unwrapped)
-        panorama = cv2.remap(image, self._map_x, self._map_y, cv2.INTER_LINEAR,
-                             dst=self._panorama, borderMode=cv2.BORDER_REPLICATE)
-        as_float = self._panorama_f32
-        np.copyto(as_float, panorama)
-        blue_yellow = cv2.transform(as_float, _BLUE_YELLOW_ROW, dst=self._blue_yellow_map)
-        self._call(_column_means, blue_yellow, self._column_means)
-        np.matmul(self.weights, self._column_means, out=self._weighted)
-        return self._call(_sensory_values, self._weighted)
 
     def field_columns(self) -> list[list[tuple[int, int]]]:
         """Per field, the column ranges [start, stop) it covers (two if it wraps around)."""

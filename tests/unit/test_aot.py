@@ -13,6 +13,7 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -144,8 +145,9 @@ def twice_py(x, out):  # pragma: no cover - compiled
     out[:] = 2.0 * x
 
 
-def make_routed(checks_of: list[tuple]) -> tuple[jit.Kernel, list[str]]:
-    """A kernel whose library form records its calls and then runs the Python function."""
+def kernel_with_library_form() -> tuple[jit.Kernel, Callable[..., None], list[str]]:
+    """A kernel (not among the module's kernels) and a library form of it that records its
+    calls in the list and then runs the Python function."""
     kernel = jit.Kernel(twice_py, {}, ())
     jit.KERNELS.remove(kernel)
     calls: list[str] = []
@@ -154,6 +156,12 @@ def make_routed(checks_of: list[tuple]) -> tuple[jit.Kernel, list[str]]:
         calls.append("library")
         return twice_py(*args)
 
+    return kernel, library_form, calls
+
+
+def make_routed(checks_of: list[tuple]) -> tuple[jit.Kernel, list[str]]:
+    """A kernel whose calls are routed to its recording library form or to the JIT."""
+    kernel, library_form, calls = kernel_with_library_form()
     kernel._call = jit._route(kernel, [(library_form, jit.argument_checks(checks_of))])
     return kernel, calls
 
@@ -176,14 +184,7 @@ def test_only_exact_types_reach_the_library(x, out, where):
 @pytest.mark.parametrize(("x", "where"), [(np.arange(4.0), "library"), (np.arange(4), "jit")],
                          ids=["exact", "int64"])
 def test_a_resolved_kernel_checks_the_types_once(x, where, monkeypatch: pytest.MonkeyPatch):
-    kernel = jit.Kernel(twice_py, {}, ())
-    jit.KERNELS.remove(kernel)
-    calls: list[str] = []
-
-    def library_form(*args):
-        calls.append("library")
-        return twice_py(*args)
-
+    kernel, library_form, calls = kernel_with_library_form()
     checks = jit.argument_checks([("array", "float64", 1), ("array", "float64", 1)])
     monkeypatch.setattr(kernel, "_compiled_forms", lambda: [(library_form, checks)])
     monkeypatch.setattr(jit.Kernel, "dispatcher", property(lambda self: self.py_func))
