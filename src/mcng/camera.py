@@ -194,13 +194,14 @@ def uniform_uint16(rng: np.random.Generator, size: int) -> np.ndarray:
 
 
 @njit(cache=True)
-def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_height, palette,
-            gain, noise_idx, noise_table, out):  # pragma: no cover - compiled
-    """Render the pixels listed into ``out`` (flat RGB); the others stay as they are.
+def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, heights, ray_rgb,
+            cam_height, palette, gain, noise_idx, noise_table, out):  # pragma: no cover
+    """Render the pixels listed into ``out`` (flat RGB or RGBA); the others stay as they are.
 
     Pixel ``k`` is seen along ray ``pixel_rays[k]`` (−1: outside the mirror) at elevation
-    tangent ``pixel_tans[k]`` and is stored at ``out[pixel_offsets[k]:+3]``; its noise is
-    ``noise_table[noise_idx[pixel_offsets[k] + channel]]`` (the draws of the whole image).
+    tangent ``pixel_tans[k]`` and its R, G, B are stored at ``out[pixel_offsets[k]:+3]``; its
+    noise is ``noise_table[noise_idx[pixel_noise_offsets[k] + channel]]`` (the draws of the
+    whole RGB image, whatever the layout of ``out``).
     """
     n_rays = dist.size
     lo = np.empty(n_rays)
@@ -242,9 +243,10 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_h
             r, g, b = base[c, 0], base[c, 1], base[c, 2]
         q = pixel_offsets[k]
         if with_noise:
-            r += noise_table[noise_idx[q]]
-            g += noise_table[noise_idx[q + 1]]
-            b += noise_table[noise_idx[q + 2]]
+            n = pixel_noise_offsets[k]
+            r += noise_table[noise_idx[n]]
+            g += noise_table[noise_idx[n + 1]]
+            b += noise_table[noise_idx[n + 2]]
         out[q] = np.uint8(min(max(r + 0.5, 0.0), 255.0))
         out[q + 1] = np.uint8(min(max(g + 0.5, 0.0), 255.0))
         out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
@@ -252,17 +254,17 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_h
 
 @njit(cache=True, exports=(
     "void(f8, f8, f8, f8[::1], f8[:, ::1], f8[::1], f8[:, ::1], f8[::1], f8, f8[::1], f8[::1],"
-    " f8[::1], i4[::1], f8[::1], i8[::1], f8[:, ::1], f8, f8[:, ::1], f8, u2[::1], f8[::1],"
-    " u1[::1])",))
+    " f8[::1], i4[::1], f8[::1], i8[::1], i8[::1], f8[:, ::1], f8, f8[:, ::1], f8, u2[::1],"
+    " f8[::1], u1[::1])",))
 def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights, circles,
                      circle_heights, max_distance, angles, dist, heights, pixel_rays,
-                     pixel_tans, pixel_offsets, ray_rgb, cam_height, palette, gain, noise_idx,
-                     noise_table, out):  # pragma: no cover - compiled
+                     pixel_tans, pixel_offsets, pixel_noise_offsets, ray_rgb, cam_height,
+                     palette, gain, noise_idx, noise_table, out):  # pragma: no cover - compiled
     """The ray cast of :mod:`mcng.raycast` and :func:`_render` in one compiled call."""
     _cast_fan(x, y, heading, relative_azimuths, segments, segment_heights, circles,
               circle_heights, max_distance, angles, dist, heights)
-    _render(pixel_rays, pixel_tans, pixel_offsets, dist, heights, ray_rgb, cam_height, palette,
-            gain, noise_idx, noise_table, out)
+    _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, heights, ray_rgb,
+            cam_height, palette, gain, noise_idx, noise_table, out)
 
 
 @njit(cache=True, exports=("void(f4[:, ::1], f8[::1])",))
@@ -299,17 +301,21 @@ def _checked_call(kernel: Kernel, *args: Any) -> Any:
 
 @dataclass(frozen=True)
 class _PixelSet:
-    """Pixels to render, as the kernel reads them: ray, elevation tangent, offset in the image."""
+    """Pixels to render, as the kernel reads them: ray, elevation tangent, offset in the image
+    of ``channels`` channels (3 or 4), offset among the RGB image's noise draws."""
 
     rays: np.ndarray
     tans: np.ndarray
     offsets: np.ndarray
+    noise_offsets: np.ndarray
 
     @classmethod
-    def of(cls, indices: np.ndarray, az_idx: np.ndarray, tan_el: np.ndarray) -> _PixelSet:
+    def of(cls, indices: np.ndarray, az_idx: np.ndarray, tan_el: np.ndarray,
+           channels: int = 3) -> _PixelSet:
+        noise_offsets = (3 * indices).astype(np.int64)
+        offsets = noise_offsets if channels == 3 else (channels * indices).astype(np.int64)
         return cls(np.ascontiguousarray(az_idx[indices]),
-                   np.ascontiguousarray(tan_el[indices]),
-                   (3 * indices).astype(np.int64))
+                   np.ascontiguousarray(tan_el[indices]), offsets, noise_offsets)
 
 
 class OmniCamera:
@@ -337,12 +343,18 @@ class OmniCamera:
         self._map_x, self._map_y = self._polar_maps()
         self._unwrapped_pixels = self._pixels_read_by_unwrap()
         self._all = _PixelSet.of(np.arange(size * size), self._az_idx, self._tan_el)
-        self._unwrapped = _PixelSet.of(self._unwrapped_pixels, self._az_idx, self._tan_el)
+        # The fast path renders into an RGBA image whose alpha stays 0: OpenCV's remap of four
+        # channels took 0.6x the time of three here (2026-12-18), and dropping the fourth
+        # with cvtColor costs less than that saves; the R, G and B are the same bit for bit.
+        self._unwrapped = _PixelSet.of(self._unwrapped_pixels, self._az_idx, self._tan_el,
+                                       channels=4)
         self._noise_table = (ndtri((np.arange(2 ** _NOISE_TABLE_BITS) + 0.5)
                                    / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
         self._no_noise = np.empty(0, dtype=np.uint16)
         self._image = np.empty((size, size, 3), dtype=np.uint8)
         # The fast path's buffers, written at every observation instead of allocated.
+        self._image_rgba = np.zeros((size, size, 4), dtype=np.uint8)
+        self._panorama_rgba = np.empty((cfg.n_radius, cfg.n_azimuth, 4), dtype=np.uint8)
         self._panorama = np.empty((cfg.n_radius, cfg.n_azimuth, 3), dtype=np.uint8)
         self._panorama_f32 = np.empty(self._panorama.shape, dtype=np.float32)
         self._blue_yellow_map = np.empty((cfg.n_radius, cfg.n_azimuth), dtype=np.float32)
@@ -412,11 +424,13 @@ class OmniCamera:
         Without ``rng`` the image is noise-free at nominal lighting.  The returned array is
         reused by the next call; copy it to keep it.
         """
-        return self._draw(pose, rng, self._all)
+        return self._draw(pose, rng, self._all, self._image)
 
     def _draw(self, pose: np.ndarray | tuple[float, float, float],
-              rng: np.random.Generator | None, pixels: _PixelSet) -> np.ndarray:
-        """Render ``pixels`` of the image; the random draws are those of the whole image."""
+              rng: np.random.Generator | None, pixels: _PixelSet, image: np.ndarray
+              ) -> np.ndarray:
+        """Render ``pixels`` into ``image`` (the layout ``pixels`` is for); the random draws
+        are those of the whole RGB image."""
         cfg = self.config
         x, y, heading = pose
         gain, noise_idx = 1.0, self._no_noise
@@ -425,20 +439,22 @@ class OmniCamera:
                 gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
             if cfg.noise_std > 0:
                 noise_idx = uniform_uint16(rng, self._image.size)
-        out = self._image.reshape(-1)
+        out = image.reshape(-1)
         caster = self.caster
         if isinstance(caster, RayCaster):  # cast and render in one compiled call
             g = caster.geometry
             self._call(_cast_and_render, float(x), float(y), float(heading),
                        caster.relative_azimuths, g.segments, g.segment_heights, g.circles,
                        g.circle_heights, caster.max_distance, caster.angles, caster.dist,
-                       caster.height, pixels.rays, pixels.tans, pixels.offsets, self._ray_rgb,
-                       cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
+                       caster.height, pixels.rays, pixels.tans, pixels.offsets,
+                       pixels.noise_offsets, self._ray_rgb, cfg.height, self._palette, gain,
+                       noise_idx, self._noise_table, out)
         else:  # another caster (the pymunk baseline of bench_frames.py)
             dist, heights = caster.cast(pose)
-            _render(pixels.rays, pixels.tans, pixels.offsets, dist, heights, self._ray_rgb,
-                    cfg.height, self._palette, gain, noise_idx, self._noise_table, out)
-        return self._image
+            _render(pixels.rays, pixels.tans, pixels.offsets, pixels.noise_offsets, dist,
+                    heights, self._ray_rgb, cfg.height, self._palette, gain, noise_idx,
+                    self._noise_table, out)
+        return image
 
     def _call(self, kernel: Kernel, *args: Any) -> Any:
         """``kernel(*args)`` through the function resolved for it at its first call here."""
@@ -498,7 +514,9 @@ class OmniCamera:
         ``intensity`` (float32).
         """
         if not return_images:  # the fast path: only what reaches the fields, into buffers
-            panorama = self.unwrap(self._draw(pose, rng, self._unwrapped), self._panorama)
+            image = self._draw(pose, rng, self._unwrapped, self._image_rgba)
+            panorama = cv2.cvtColor(self.unwrap(image, self._panorama_rgba), cv2.COLOR_RGBA2RGB,
+                                    dst=self._panorama)
             blue_yellow = self._blue_yellow(panorama, self._panorama_f32,
                                             self._blue_yellow_map)
             return self._fields(blue_yellow, self._call)
