@@ -126,16 +126,27 @@ def clean_checkout(destination: Path) -> Path:
     return destination
 
 
-def run_pipeline(workspace: Path, extra: list[str]) -> float:
-    """Wall time (s) of ``snakemake -j2`` in ``workspace``."""
+@dataclass(frozen=True)
+class Run:
+    """A run's wall time and the CPU time of Snakemake and everything it started (s)."""
+
+    wall_s: float
+    cpu_s: float
+
+
+def run_pipeline(workspace: Path, extra: list[str]) -> Run:
+    """``snakemake -j2`` in ``workspace``: its wall time, and its CPU time with its children's."""
     command = [sys.executable, "-m", "snakemake", "-j2", *extra]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     finished = subprocess.run(command, cwd=workspace, capture_output=True, text=True,
                               env={**os.environ, "PYTHONPATH": str(workspace / "src")})
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if finished.returncode != 0:
         sys.exit(f"{' '.join(command)} failed:\n{finished.stderr[-3000:]}")
-    return wall
+    cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+    return Run(wall, cpu)
 
 
 def stage_table(workspace: Path) -> pd.DataFrame:
@@ -329,7 +340,8 @@ def non_simulating_work(stages: pd.DataFrame) -> float:
     return float((others["work_cpu_s"] * others["jobs"]).sum())
 
 
-def report(name: str, wall: float, stages: pd.DataFrame, floor: Floor) -> None:
+def report(name: str, run: Run, stages: pd.DataFrame, floor: Floor) -> None:
+    wall = run.wall_s
     print(f"\n== {TITLES[name]}: {wall:.1f} s wall on {os.cpu_count()} cores "
           f"(load average before the run: {os.getloadavg()[0]:.1f})")
     print(stages.to_string(float_format=lambda v: f"{v:8.2f}"))
@@ -338,7 +350,8 @@ def report(name: str, wall: float, stages: pd.DataFrame, floor: Floor) -> None:
     peak = stages["max_rss_mb"].max()
     print(f"job time {job_time:.1f} s in {int(stages['jobs'].sum())} jobs "
           f"(ratio to wall {job_time / wall:.2f}: the parallelism -j2 achieved); "
-          f"CPU time {cpu_time:.1f} s")
+          f"CPU time {cpu_time:.1f} s; Snakemake's own process and what it ran besides the "
+          f"jobs' scripts (the kernels' build, the jobs' shells) {run.cpu_s - cpu_time:.1f} CPU s")
     print(floor.account)
     for label, goal in RUNS[name][1].items():
         verdict = "met" if wall <= goal else "MISSED"
@@ -369,9 +382,9 @@ def main() -> None:
             continue
         with tempfile.TemporaryDirectory(prefix="mcng-bench-") as tmp:
             workspace = clean_checkout(Path(tmp) / "mcng")
-            wall = run_pipeline(workspace, extra)
+            run = run_pipeline(workspace, extra)
             stages = stage_table(workspace)
-            report(name, wall, stages, floor_of(workspace, extra, stages))
+            report(name, run, stages, floor_of(workspace, extra, stages))
 
 
 if __name__ == "__main__":
