@@ -195,13 +195,14 @@ def uniform_uint16(rng: np.random.Generator, size: int) -> np.ndarray:
 
 @njit(cache=True)
 def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, heights, ray_rgb,
-            cam_height, palette, gain, noise_idx, noise_table, out):  # pragma: no cover
+            cam_height, palette, gain, noise_idx, noise_table, noise, out):  # pragma: no cover
     """Render the pixels listed into ``out`` (flat RGB or RGBA); the others stay as they are.
 
     Pixel ``k`` is seen along ray ``pixel_rays[k]`` (−1: outside the mirror) at elevation
     tangent ``pixel_tans[k]`` and its R, G, B are stored at ``out[pixel_offsets[k]:+3]``; its
     noise is ``noise_table[noise_idx[pixel_noise_offsets[k] + channel]]`` (the draws of the
-    whole RGB image, whatever the layout of ``out``).
+    whole RGB image, whatever the layout of ``out``), gathered into ``noise[3 k + channel]``
+    (scratch, three per pixel listed) first.
     """
     n_rays = dist.size
     lo = np.empty(n_rays)
@@ -224,6 +225,15 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, he
         for ch in range(3):
             shade[a, ch] = ray_rgb[a, ch] * gain
     with_noise = noise_idx.size > 0
+    if with_noise:
+        # The table lookups apart from the rendering: each is independent of the others, so
+        # in a loop of their own they overlap in memory (the table is 512 kB), where below
+        # they would wait on each pixel's colour; the render took 0.85x the time (2026-12-22).
+        for k in range(pixel_rays.size):
+            n = pixel_noise_offsets[k]
+            noise[3 * k] = noise_table[noise_idx[n]]
+            noise[3 * k + 1] = noise_table[noise_idx[n + 1]]
+            noise[3 * k + 2] = noise_table[noise_idx[n + 2]]
     for k in range(pixel_rays.size):
         a = pixel_rays[k]
         # Scalars, not row views: taking a row view per pixel measured twice as slow.
@@ -243,10 +253,9 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, he
             r, g, b = base[c, 0], base[c, 1], base[c, 2]
         q = pixel_offsets[k]
         if with_noise:
-            n = pixel_noise_offsets[k]
-            r += noise_table[noise_idx[n]]
-            g += noise_table[noise_idx[n + 1]]
-            b += noise_table[noise_idx[n + 2]]
+            r += noise[3 * k]
+            g += noise[3 * k + 1]
+            b += noise[3 * k + 2]
         out[q] = np.uint8(min(max(r + 0.5, 0.0), 255.0))
         out[q + 1] = np.uint8(min(max(g + 0.5, 0.0), 255.0))
         out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
@@ -255,16 +264,17 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, he
 @njit(cache=True, exports=(
     "void(f8, f8, f8, f8[::1], f8[:, ::1], f8[::1], f8[:, ::1], f8[::1], f8, f8[::1], f8[::1],"
     " f8[::1], i4[::1], f8[::1], i8[::1], i8[::1], f8[:, ::1], f8, f8[:, ::1], f8, u2[::1],"
-    " f8[::1], u1[::1])",))
+    " f8[::1], f8[::1], u1[::1])",))
 def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights, circles,
                      circle_heights, max_distance, angles, dist, heights, pixel_rays,
                      pixel_tans, pixel_offsets, pixel_noise_offsets, ray_rgb, cam_height,
-                     palette, gain, noise_idx, noise_table, out):  # pragma: no cover - compiled
+                     palette, gain, noise_idx, noise_table, noise, out
+                     ):  # pragma: no cover - compiled
     """The ray cast of :mod:`mcng.raycast` and :func:`_render` in one compiled call."""
     _cast_fan(x, y, heading, relative_azimuths, segments, segment_heights, circles,
               circle_heights, max_distance, angles, dist, heights)
     _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, heights, ray_rgb,
-            cam_height, palette, gain, noise_idx, noise_table, out)
+            cam_height, palette, gain, noise_idx, noise_table, noise, out)
 
 
 @njit(cache=True, exports=("void(f4[:, ::1], f8[::1])",))
@@ -352,6 +362,9 @@ class OmniCamera:
                                    / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
         self._no_noise = np.empty(0, dtype=np.uint16)
         self._image = np.empty((size, size, 3), dtype=np.uint8)
+        # The render's scratch: the listed pixels' noise, three values each (the whole image's
+        # pixels at most).
+        self._pixel_noise = np.empty(self._image.size)
         # The fast path's buffers, written at every observation instead of allocated.
         self._image_rgba = np.zeros((size, size, 4), dtype=np.uint8)
         self._panorama_rgba = np.empty((cfg.n_radius, cfg.n_azimuth, 4), dtype=np.uint8)
@@ -448,12 +461,12 @@ class OmniCamera:
                        g.circle_heights, caster.max_distance, caster.angles, caster.dist,
                        caster.height, pixels.rays, pixels.tans, pixels.offsets,
                        pixels.noise_offsets, self._ray_rgb, cfg.height, self._palette, gain,
-                       noise_idx, self._noise_table, out)
+                       noise_idx, self._noise_table, self._pixel_noise, out)
         else:  # another caster (the pymunk baseline of bench_frames.py)
             dist, heights = caster.cast(pose)
             _render(pixels.rays, pixels.tans, pixels.offsets, pixels.noise_offsets, dist,
                     heights, self._ray_rgb, cfg.height, self._palette, gain, noise_idx,
-                    self._noise_table, out)
+                    self._noise_table, self._pixel_noise, out)
         return image
 
     def _call(self, kernel: Kernel, *args: Any) -> Any:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from mcng.raycast import PymunkRayCaster, RayCaster, RayGeometry, cast_rays
+from mcng.raycast import PymunkRayCaster, RayCaster, RayGeometry, _shapes_in_reach, cast_rays
 from mcng.robot import Robot
 from mcng.scenario import Obstacle, Scenario, default_scenario_path, load_scenario
 
@@ -85,3 +85,42 @@ def test_numba_caster_agrees_with_pymunk():
         np.testing.assert_allclose(d1, d2, rtol=1e-9, atol=1e-12)
         np.testing.assert_array_equal(h1, h2)
         checked += 1
+
+
+def test_only_shapes_within_range_are_tested():
+    """From (0.3, 0.2) with a 0.35 m range: the bottom and left walls (0.2 and 0.3 m away) and
+    the near cylinder (0.3 m to its edge) are tested; the right and top walls (0.9 and 0.6 m),
+    the box (0.4 m to its nearest side) and the far cylinder are not."""
+    near = Obstacle("near", "cylinder", (0.65, 0.2), 0.1, radius=0.05)
+    box = Obstacle("box", "box", (0.3, 0.68), 0.1, size=(0.2, 0.16), angle=0.0)
+    far = Obstacle("far", "cylinder", (1.1, 0.7), 0.1, radius=0.05)
+    geometry = arena(near, box, far)
+    segments, circles = _shapes_in_reach(0.3, 0.2, geometry.segments, geometry.circles, 0.35)
+    assert segments.tolist() == [0, 3]  # walls bottom, right, top, left; then the box's sides
+    assert circles.tolist() == [0]
+    every_segment, every_circle = _shapes_in_reach(0.3, 0.2, geometry.segments,
+                                                   geometry.circles, np.inf)
+    assert every_segment.tolist() == list(range(8)) and every_circle.tolist() == [0, 1]
+
+
+@pytest.mark.parametrize("scenario", ["paper", "cramped"])
+def test_a_finite_range_gives_every_ray_the_result_of_testing_every_shape(scenario):
+    """Leaving out the shapes beyond range changes no ray by a bit: within range each ray has
+    the distance and height of the cast that tests every shape (an infinite range), beyond it
+    no hit. Poses all over the arena, also inside obstacles and on walls."""
+    sc = load_scenario(default_scenario_path().with_name(f"{scenario}.yaml"))
+    geometry = RayGeometry.from_scenario(sc)
+    rng = np.random.default_rng(11)
+    angles = rng.uniform(-4.0, 4.0, 360)
+    in_range = 0
+    for _ in range(300):
+        x, y = rng.uniform(0.0, sc.width), rng.uniform(0.0, sc.height)
+        every_dist, every_height = cast_rays(geometry, x, y, angles)
+        for max_distance in (0.6, 0.25):
+            dist, height = cast_rays(geometry, x, y, angles, max_distance=max_distance)
+            hit = every_dist < max_distance
+            np.testing.assert_array_equal(dist[hit], every_dist[hit])
+            np.testing.assert_array_equal(height[hit], every_height[hit])
+            assert np.all(dist[~hit] == np.inf) and np.all(height[~hit] == 0.0)
+            in_range += int(hit.sum())
+    assert in_range > 10_000  # the comparison is not vacuous
