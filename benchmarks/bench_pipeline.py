@@ -67,8 +67,9 @@ os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")
 import numpy as np
 import pandas as pd
 
-from mcng.camera import OmniCamera, uniform_uint16
+from mcng.camera import OmniCamera
 from mcng.config import load_config
+from mcng.pcg64 import uniform_uint16
 from mcng.scenario import load_scenario
 from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
 from mcng.stagelog import read_resources

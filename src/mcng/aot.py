@@ -48,7 +48,7 @@ from mcng.jit import AOT_SWITCH, KERNELS, Kernel, aot_allowed, argument_checks
 # nets' (two libraries, built side by side, and an edit rebuilds only its own).  A kernel may
 # call kernels of its own library only.
 LIBRARIES: dict[str, tuple[str, ...]] = {
-    "camera": ("mcng.normal_quantile", "mcng.raycast", "mcng.camera"),
+    "camera": ("mcng.normal_quantile", "mcng.raycast", "mcng.pcg64", "mcng.camera"),
     "nets": ("mcng.gas", "mcng.sensorimotor"),
 }
 KERNEL_MODULES = tuple(module for modules in LIBRARIES.values() for module in modules)

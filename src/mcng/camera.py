@@ -35,7 +35,6 @@ the field at nominal lighting.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
@@ -46,6 +45,7 @@ import numpy as np
 from mcng.config_sections import ConfigSection, config_from_dict
 from mcng.jit import Kernel, njit
 from mcng.normal_quantile import ndtri
+from mcng.pcg64 import uniform_uint16
 from mcng.raycast import RayCaster, _cast_fan
 from mcng.scenario import Scenario
 
@@ -62,7 +62,6 @@ OPPONENT_MATRIX = np.array([[-0.5, -0.5, 1.0], [1 / 3, 1 / 3, 1 / 3]], dtype=np.
 
 _BLUE_YELLOW_ROW = OPPONENT_MATRIX[:1].copy()
 _NOISE_TABLE_BITS = 16
-_LITTLE_ENDIAN = sys.byteorder == "little"
 
 
 @dataclass(frozen=True)
@@ -174,23 +173,6 @@ def field_weights(config: CameraConfig) -> np.ndarray:
         hi = np.minimum(offset + width / 2, rf.width_deg / 2)
         weights[k] = np.clip(hi - lo, 0.0, None)
     return weights / weights.sum(axis=1, keepdims=True)
-
-
-def uniform_uint16(rng: np.random.Generator, size: int) -> np.ndarray:
-    """``rng.integers(0, 2**16, size, dtype=np.uint16)``, the same values, about twice as fast.
-
-    For the full 16-bit range NumPy fills the array from ``next_uint32`` halves (low half
-    first), and PCG64's ``next_uint32`` returns the low then the high half of each 64-bit
-    output; so on a little-endian machine the array is the raw 64-bit stream viewed as
-    uint16 whenever no half-used 32-bit word is pending in the generator and ``size`` is a
-    multiple of 4 (then none is left pending either).  Otherwise, and for other bit
-    generators, this calls ``rng.integers``.  The tests compare both over many draws.
-    """
-    bitgen = rng.bit_generator
-    if (size % 4 == 0 and _LITTLE_ENDIAN and type(bitgen) is np.random.PCG64
-            and not bitgen.state["has_uint32"]):
-        return bitgen.random_raw(size // 4).view(np.uint16)
-    return rng.integers(0, 2 ** _NOISE_TABLE_BITS, size=size, dtype=np.uint16)
 
 
 @njit(cache=True)
@@ -365,6 +347,8 @@ class OmniCamera:
         # The render's scratch: the listed pixels' noise, three values each (the whole image's
         # pixels at most).
         self._pixel_noise = np.empty(self._image.size)
+        # The frame's noise draws, as the 64-bit outputs they come from (mcng.pcg64).
+        self._noise_words = np.empty(self._image.size // 4, dtype=np.uint64)
         # The fast path's buffers, written at every observation instead of allocated.
         self._image_rgba = np.zeros((size, size, 4), dtype=np.uint8)
         self._panorama_rgba = np.empty((cfg.n_radius, cfg.n_azimuth, 4), dtype=np.uint8)
@@ -451,7 +435,7 @@ class OmniCamera:
             if cfg.lighting_jitter > 0:
                 gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
             if cfg.noise_std > 0:
-                noise_idx = uniform_uint16(rng, self._image.size)
+                noise_idx = uniform_uint16(rng, self._image.size, self._noise_words)
         out = image.reshape(-1)
         caster = self.caster
         if isinstance(caster, RayCaster):  # cast and render in one compiled call

@@ -20,7 +20,9 @@ the dtype and number of dimensions, C-contiguous, aligned and writable, or a Pyt
 scalar of the type.  Anything else goes to the JIT, which compiles a specialisation for it.
 
 A kernel called from another kernel is typed by numba through :attr:`Kernel._numba_type_`:
-its dispatcher, as if the module had made it at import.
+its dispatcher, as if the module had made it at import.  An :class:`Intrinsic` (an operation
+in LLVM's own terms, ``numba.extending.intrinsic``) is made the same way, when numba first
+types a kernel that calls it.
 
 Before numba's first use, :func:`load_blas_alone` loads ``scipy.linalg.cython_blas`` under
 its own name, without running its package's ``__init__``.  One of numba's registries
@@ -43,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["KERNELS", "Kernel", "load_blas_alone", "njit"]
+__all__ = ["KERNELS", "Intrinsic", "Kernel", "load_blas_alone", "njit"]
 
 BLAS_MODULE = "scipy.linalg.cython_blas"
 _PACKAGE = BLAS_MODULE.rpartition(".")[0]
@@ -220,3 +222,34 @@ def njit(function: Callable[..., Any] | None = None, *, exports: Sequence[str] =
         return Kernel(py_func, options, exports)
 
     return decorate if function is None else decorate(function)
+
+
+class Intrinsic:
+    """An operation kernels call as a numba intrinsic, made when numba first types one of them.
+
+    ``numba.extending.intrinsic`` at import would import numba in every job; ``build`` makes
+    the intrinsic (and imports numba) only then, and numba types the calls through
+    :attr:`_numba_type_`.  A call from Python, as a kernel makes under ``NUMBA_DISABLE_JIT``,
+    goes to ``python``, the same operation.
+    """
+
+    def __init__(self, python: Callable[..., Any], build: Callable[[], Any]) -> None:
+        functools.update_wrapper(self, python)
+        self.python = python
+        self._build = build
+        self._intrinsic: Any = None
+
+    def __call__(self, *args: Any) -> Any:
+        return self.python(*args)
+
+    @property
+    def _numba_type_(self) -> Any:
+        from numba.core.registry import cpu_target
+
+        typing = cpu_target.typing_context
+        if self._intrinsic is None:
+            self._intrinsic = self._build()
+            # numba registers an intrinsic as it is made; its typing context reads the
+            # registry again only when refreshed.
+            typing.refresh()
+        return typing.resolve_value_type(self._intrinsic)

@@ -86,11 +86,11 @@ def test_the_libraries_give_the_jits_bits_and_spare_numba(libraries: dict[str, P
         assert value.tobytes() == from_library[key].tobytes(), key
     # With the libraries the job never imports numba; every kernel it called came from them.
     assert said_library[0] == "False"
-    assert said_library[1].startswith("kernels: 8 from the ahead-of-time libraries")
+    assert said_library[1].startswith("kernels: 9 from the ahead-of-time libraries")
     assert all(str(path) in said_library[1] for path in libraries.values())
     assert "JIT" not in said_library[1]
     assert said_jit[0] == "True"
-    assert said_jit[1].startswith("kernels: 8 through numba's JIT (the ahead-of-time libraries "
+    assert said_jit[1].startswith("kernels: 9 through numba's JIT (the ahead-of-time libraries "
                                   "are switched off: MCNG_AOT=0)")
 
 

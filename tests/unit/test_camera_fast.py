@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from camera_reference import reference_image, reference_observe
 
-from mcng.camera import OmniCamera, uniform_uint16
+from mcng.camera import OmniCamera
 from mcng.env import KheperaEnv
 from mcng.robot import Robot
 
@@ -25,21 +25,6 @@ def poses_in_the_arena(n: int, seed: int) -> list[np.ndarray]:
             pass
         poses.append(env.pose)
     return poses
-
-
-def test_uniform_uint16_equals_integers_over_mixed_draws():
-    ours, theirs = np.random.default_rng(3), np.random.default_rng(3)
-    for k in range(200):
-        # Interleave the other draws the environment makes, including 32-bit ones that
-        # leave half a word pending (small-range integers) and odd sizes.
-        for rng in (ours, theirs):
-            rng.random()
-            if k % 3 == 0:
-                rng.integers(0, 3)
-        size = 27648 if k % 5 else 27646
-        np.testing.assert_array_equal(uniform_uint16(ours, size),
-                                      theirs.integers(0, 2 ** 16, size=size, dtype=np.uint16))
-    assert ours.random() == theirs.random()
 
 
 def test_unread_pixels_do_not_reach_the_panorama():
