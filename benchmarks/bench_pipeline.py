@@ -7,7 +7,7 @@
 Each run starts from a fresh ``git clone`` of this repository's HEAD (so uncommitted edits are
 not measured) and runs ``snakemake -j2`` on the default config (ten seeds); the single-seed
 run adds ``config/single-seed.yaml`` (seeds: [0]), the sensitivity run
-``config/sensitivity.yaml`` (only when asked for: it takes half an hour or more here).
+``config/sensitivity.yaml`` (only when asked for: it took 13-21 minutes here in December 2026).
 
 Per stage it prints the number of jobs, the total, mean and largest job time, the mean CPU
 time split into *start-up* (Python, the stage's runner and the script's imports: what a job
@@ -27,9 +27,11 @@ run's one build of that library is left out, as a run after it pays none. Every 
 simulated (the random walks, the online steps and the trials, counted from the outputs; a
 variant's replayed online steps were not simulated, nor the trial frames shared between trials)
 needs OpenCV's polar unwrap of the image and the frame's noise draws, the stream that keeps
-observations identical byte for byte. The floor leaves out everything else (rendering, ray
-casting, the nets' training, the theory check, Snakemake's own scheduling), so no run of this
-job graph can be faster on this machine with this many cores.
+observations identical byte for byte (the quickest way we have to draw it, ``mcng.pcg64``'s
+compiled PCG64, which makes NumPy's stream faster than NumPy's ``random_raw``). The floor
+leaves out everything else (rendering, ray casting, the nets' training, the theory check,
+Snakemake's own scheduling), so no run of this job graph can be faster on this machine with
+this many cores.
 
 Beside it, the least the run needs with *today's* camera: the floor's start-ups, every frame at
 the camera's whole cost (``OmniCamera.observe``, rendering, unwrap, colour and fields, in this
@@ -83,7 +85,7 @@ RUNS = {"single": (["--configfile", "config/single-seed.yaml"],
                         {"issue 14, the sensitivity run": 900.0})}
 TITLES = {"single": "paper-scale single seed", "full": "the default run (ten seeds)",
           "sensitivity": "the sensitivity run (the default and its variants)"}
-# Run by default: the sensitivity run takes half an hour or more here (--only sensitivity).
+# Run by default: the sensitivity run takes a quarter of an hour or more here (--only sensitivity).
 DEFAULT_RUNS = ("single", "full")
 MEMORY_GOAL_MB = 1000.0
 STARTUP_GOAL_S = 0.5
