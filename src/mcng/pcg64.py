@@ -5,7 +5,10 @@ environment's ``numpy.random.Generator``.  For the full 16-bit range NumPy fills
 bit generator's 64-bit outputs (:func:`uniform_uint16` says when), which ``random_raw`` makes
 at 5-7 ns each here, a call through a function pointer per output.  :func:`_fill_raw` makes the
 same outputs, bit for bit, in a compiled loop: 17-18 µs for a frame's 6 912 against 38-54
-(2026-12-22), and the generator is then moved past them with ``PCG64.advance``.
+(2026-12-22).  It steps the generator's own state, in place, through the address NumPy gives
+compiled code (:func:`_state_in_place`): reading ``bitgen.state`` into the kernel's words and
+moving the generator past them with ``PCG64.advance`` had cost a third as much again, and a
+frame took 0.88x the time without them (2026-12-22, eleventh session).
 
 PCG64 is NumPy's 128-bit linear congruential generator with the XSL-RR output: the state steps
 to ``state * MULTIPLIER + increment`` (mod 2^128) and each output is the xor of the new state's
@@ -16,8 +19,9 @@ widening multiplication and two more; on the halves as 64-bit integers it took 1
 
 from __future__ import annotations
 
+import ctypes
 import sys
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -27,6 +31,8 @@ from mcng.jit import Intrinsic, njit
 MULTIPLIER = 0x2360ED051FC65DA44385DF649FCCF645
 _WORD = (1 << 64) - 1
 _LITTLE_ENDIAN = sys.byteorder == "little"
+# Where ``has_uint32`` and ``uinteger`` follow the state's pointer in NumPy's ``pcg64_state``.
+_PENDING = ctypes.sizeof(ctypes.c_void_p)
 
 
 def _step_in_python(state_high: Any, state_low: Any, increment_high: Any,
@@ -73,19 +79,66 @@ _step = Intrinsic(_step_in_python, _step_intrinsic)
 
 @njit(cache=True, exports=("void(u8[::1], u8[::1])",))
 def _fill_raw(words, out):  # pragma: no cover - compiled
-    """The next ``out.size`` outputs of the PCG64 state ``words`` (state high, low, increment
-    high, low) into ``out``; the state advanced past them is left in ``words``."""
-    state_high = words[0]
-    state_low = words[1]
-    increment_high = words[2]
-    increment_low = words[3]
+    """The next ``out.size`` outputs of the PCG64 state ``words`` into ``out``, and the state
+    advanced past them left in ``words``.
+
+    ``words`` is the state as NumPy keeps it on a little-endian machine: the 128-bit state's
+    low and high halves, then the increment's (:func:`_state_in_place`).
+    """
+    state_low = words[0]
+    state_high = words[1]
+    increment_low = words[2]
+    increment_high = words[3]
     for k in range(out.size):
         state_high, state_low = _step(state_high, state_low, increment_high, increment_low)
         mixed = state_high ^ state_low
         rotation = state_high >> np.uint64(58)
         out[k] = (mixed >> rotation) | (mixed << ((np.uint64(64) - rotation) & np.uint64(63)))
-    words[0] = state_high
-    words[1] = state_low
+    words[0] = state_low
+    words[1] = state_high
+
+
+class _StateInPlace(NamedTuple):
+    """A bit generator and two views into its C state: the 128-bit state and increment
+    (``words``, :func:`_fill_raw`'s layout) and ``has_uint32``, ``uinteger`` (``pending``)."""
+
+    bit_generator: np.random.PCG64
+    words: np.ndarray
+    pending: np.ndarray
+
+
+# The last generator's views.  Holding the generator keeps the memory they view alive.
+_last_in_place: _StateInPlace | None = None
+
+
+def _state_in_place(bitgen: np.random.BitGenerator) -> _StateInPlace | None:
+    """Views into ``bitgen``'s state, or None where its layout is not the one expected.
+
+    ``PCG64.ctypes.state_address`` is NumPy's address of the generator's C state for compiled
+    code: a pointer to the 128-bit state and increment, then ``has_uint32`` and ``uinteger``.
+    Where the compiler has a 128-bit integer (GCC and Clang on 64-bit machines) each is two
+    64-bit words, low half first on a little-endian machine; NumPy's emulation elsewhere
+    stores the high half first.  So the views are checked against ``bitgen.state`` before
+    they are used, and a generator whose layout differs draws through NumPy instead.
+    """
+    global _last_in_place
+    entry = _last_in_place
+    if entry is not None and entry.bit_generator is bitgen:
+        return entry
+    if not _LITTLE_ENDIAN or type(bitgen) is not np.random.PCG64:
+        return None
+    address = bitgen.ctypes.state_address
+    words = np.ctypeslib.as_array(
+        (ctypes.c_uint64 * 4).from_address(ctypes.c_void_p.from_address(address).value))
+    pending = np.ctypeslib.as_array((ctypes.c_uint32 * 2).from_address(address + _PENDING))
+    state = bitgen.state
+    expected = [state["state"]["state"] & _WORD, state["state"]["state"] >> 64,
+                state["state"]["inc"] & _WORD, state["state"]["inc"] >> 64,
+                state["has_uint32"], state["uinteger"]]
+    if [int(value) for value in (*words, *pending)] != expected:
+        return None
+    entry = _last_in_place = _StateInPlace(bitgen, words, pending)
+    return entry
 
 
 def uniform_uint16(rng: np.random.Generator, size: int, out: np.ndarray | None = None
@@ -98,37 +151,24 @@ def uniform_uint16(rng: np.random.Generator, size: int, out: np.ndarray | None =
     output; so on a little-endian machine the array is the raw 64-bit stream viewed as uint16
     whenever no half-used 32-bit word is pending in the generator and ``size`` is a multiple
     of 4 (then none is left pending either).  Those outputs come from :func:`_fill_raw`, into
-    ``out`` (``size // 4`` uint64, C-contiguous) when given, and the generator is advanced past
-    them.  Otherwise, and for other bit generators, this calls ``rng.integers``.  The tests
-    compare both, values and states, over many draws.
+    ``out`` (``size // 4`` uint64, C-contiguous) when given, stepping the generator's own
+    state in place (:func:`_state_in_place`), under its lock as NumPy's draws are: reading
+    ``bitgen.state`` and moving the generator on with ``advance`` took a third of the time
+    of the draws themselves.  A used half-word NumPy keeps (``uinteger``) stays, as drawing
+    raw outputs leaves it.  Otherwise, and for other bit generators, this calls
+    ``rng.integers``.  The tests compare both, values and states, over many draws.
     """
     bitgen = rng.bit_generator
-    if size % 4 == 0 and _LITTLE_ENDIAN and type(bitgen) is np.random.PCG64:
-        state = bitgen.state
-        if not state["has_uint32"]:
-            n_words = size // 4
-            if out is None:
-                out = np.empty(n_words, dtype=np.uint64)
-            elif out.shape != (n_words,) or out.dtype != np.uint64 or not out.flags.carray:
-                raise ValueError(f"out: expected a C-contiguous uint64 array of {n_words}, got "
-                                 f"{out.dtype} {out.shape}")
-            inner = state["state"]
-            words = np.array([inner["state"] >> 64, inner["state"] & _WORD,
-                              inner["inc"] >> 64, inner["inc"] & _WORD], dtype=np.uint64)
-            _fill_raw(words, out)
-            _move_past(bitgen, state, words, n_words)
-            return out.view(np.uint16)
+    in_place = _state_in_place(bitgen) if size % 4 == 0 else None
+    if in_place is not None:
+        n_words = size // 4
+        if out is None:
+            out = np.empty(n_words, dtype=np.uint64)
+        elif out.shape != (n_words,) or out.dtype != np.uint64 or not out.flags.carray:
+            raise ValueError(f"out: expected a C-contiguous uint64 array of {n_words}, got "
+                             f"{out.dtype} {out.shape}")
+        with bitgen.lock:
+            if not in_place.pending[0]:
+                _fill_raw(in_place.words, out)
+                return out.view(np.uint16)
     return rng.integers(0, 2 ** 16, size=size, dtype=np.uint16)
-
-
-def _move_past(bitgen: np.random.PCG64, state: dict[str, Any], words: np.ndarray,
-               n_words: int) -> None:
-    """Leave ``bitgen`` as drawing ``n_words`` raw outputs from ``state`` would (``words``: the
-    state after them).  ``advance`` is the quick way, but it also clears the stale half-word a
-    32-bit draw leaves behind, which drawing keeps (and a saved state shows): where there is
-    one, the state is set whole."""
-    if not state["uinteger"]:
-        bitgen.advance(n_words)
-        return
-    bitgen.state = {**state, "state": {"state": int(words[0]) << 64 | int(words[1]),
-                                       "inc": state["state"]["inc"]}}

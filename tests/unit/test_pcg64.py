@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from mcng import pcg64
 from mcng.pcg64 import _fill_raw, _step, _step_in_python, uniform_uint16
 
 FRAME = 27648  # a 96 x 96 RGB image's draws
@@ -68,14 +69,59 @@ def test_uniform_uint16_equals_integers_over_mixed_draws():
 def test_the_kernel_gives_numpys_raw_outputs_and_its_state():
     rng = np.random.default_rng(12345)
     inner = rng.bit_generator.state["state"]
-    words = np.array([inner["state"] >> 64, inner["state"] & (2 ** 64 - 1),
-                      inner["inc"] >> 64, inner["inc"] & (2 ** 64 - 1)], dtype=np.uint64)
+    words = np.array([inner["state"] & (2 ** 64 - 1), inner["state"] >> 64,
+                      inner["inc"] & (2 ** 64 - 1), inner["inc"] >> 64], dtype=np.uint64)
     out = np.empty(1000, dtype=np.uint64)
     _fill_raw(words, out)
     np.testing.assert_array_equal(out, rng.bit_generator.random_raw(1000))
     after = rng.bit_generator.state["state"]["state"]
-    assert (int(words[0]) << 64 | int(words[1])) == after
-    assert (int(words[2]) << 64 | int(words[3])) == inner["inc"]
+    assert (int(words[1]) << 64 | int(words[0])) == after
+    assert (int(words[3]) << 64 | int(words[2])) == inner["inc"]
+
+
+def counting_kernel(monkeypatch) -> list[int]:
+    """Count the calls of the compiled fill (the in-place path) from here on."""
+    calls = []
+    kernel = pcg64._fill_raw
+
+    def fill(words, out):
+        calls.append(out.size)
+        kernel(words, out)
+
+    monkeypatch.setattr(pcg64, "_fill_raw", fill)
+    return calls
+
+
+def test_the_draws_step_the_generators_own_state(monkeypatch):
+    """The fill runs on the generator's state in place, with no pass through ``bitgen.state``,
+    and the generator then draws on as NumPy's would; another generator gets its own views."""
+    calls = counting_kernel(monkeypatch)
+    first, second = np.random.default_rng(21), np.random.default_rng(22)
+    twins = np.random.default_rng(21), np.random.default_rng(22)
+    assert pcg64._state_in_place(first.bit_generator) is not None  # the layout is NumPy's here
+    for k in range(6):
+        ours, numpys = (first, twins[0]) if k % 2 else (second, twins[1])
+        np.testing.assert_array_equal(uniform_uint16(ours, FRAME),
+                                      numpys.integers(0, 2 ** 16, FRAME, dtype=np.uint16))
+        assert ours.random() == numpys.random()
+        assert_same_stream(ours, numpys)
+    assert calls == [FRAME // 4] * 6
+
+
+def test_a_generator_of_another_layout_draws_through_numpy(monkeypatch):
+    """Where the views do not show the generator's state (here: read at the wrong offset),
+    the draws are NumPy's own, values and state."""
+    calls = counting_kernel(monkeypatch)
+    monkeypatch.setattr(pcg64, "_last_in_place", None)
+    monkeypatch.setattr(pcg64, "_PENDING", 0)
+    ours, numpys = np.random.default_rng(5), np.random.default_rng(5)
+    assert pcg64._state_in_place(ours.bit_generator) is None
+    np.testing.assert_array_equal(uniform_uint16(ours, FRAME),
+                                  numpys.integers(0, 2 ** 16, FRAME, dtype=np.uint16))
+    assert ours.bit_generator.state == numpys.bit_generator.state
+    other = np.random.Generator(np.random.PCG64DXSM(5))
+    assert pcg64._state_in_place(other.bit_generator) is None
+    assert calls == []
 
 
 def test_the_step_from_python_is_the_intrinsics():
