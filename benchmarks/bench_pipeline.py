@@ -39,7 +39,11 @@ process, the fastest of interleaved batches) and the work, as this run measured 
 stage that simulates nothing (the gases, the theory check, the tables, figures and report). It
 leaves out the simulating stages' own work around the frames (the robot's physics, the
 learning, the planning) and Snakemake's, so a goal below it needs a cheaper camera (or faster
-stages that simulate nothing), not a leaner loop around the frames.
+stages that simulate nothing), not a leaner loop around the frames.  With Snakemake's process
+added as the run spent it (its scheduling and ``benchmark:`` sampling, the kernels' one build,
+the jobs' shells), it is the least this job graph needs with today's camera and today's
+Snakemake: what the run spent above that is the simulating stages' work around their frames,
+and their frames costing more in the jobs than in this process's batches.
 
 Last, the figures against the goals, each beside the floor: issue 11, the default run
 <= 3 min; issue 13, ten seeds <= 90 s, a single seed <= 20 s, every job <= 1 GB and start-up
@@ -300,11 +304,14 @@ class Floor:
     wall_s: float  # the least wall time of the run
     kernel_startup_s: float  # the least CPU time before a kernel stage's work
     camera_wall_s: float  # the least wall time with today's camera and non-simulating stages
-    account: str  # how both were reached, for the reader
+    snakemake_wall_s: float  # that, with Snakemake's process as this run spent it
+    account: str  # how they were reached, for the reader
 
 
-def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
-    """The run's floor, measured now."""
+def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame,
+             snakemake_cpu_s: float) -> Floor:
+    """The run's floor, measured now; ``snakemake_cpu_s`` is what the run spent besides its
+    jobs' scripts (:func:`outside_jobs_cpu_seconds`)."""
     job_floor = job_floor_seconds(workspace)
     frame_floor = frame_seconds(workspace)
     per_camera_frame = frame_floor.pop(CAMERA)
@@ -320,6 +327,7 @@ def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
     frame_parts = ", ".join(f"{part} {value * 1e6:.0f}" for part, value in frame_floor.items())
     other_work = non_simulating_work(stages)
     with_camera = startup + n_frames * per_camera_frame + other_work
+    with_snakemake = with_camera + snakemake_cpu_s
     account = (
         "floor on this machine, measured now (what no change of our code removes):\n"
         f"  start-up: {kernel_jobs} jobs calling a compiled kernel x {job_floor['kernel']:.2f} s"
@@ -333,8 +341,26 @@ def floor_of(workspace: Path, extra: list[str], stages: pd.DataFrame) -> Floor:
         f"  start-up {startup:.0f} + frames {n_frames:,} x {per_camera_frame * 1e6:.0f} us"
         f" = {n_frames * per_camera_frame:.0f} + the non-simulating stages' work"
         f" {other_work:.0f} = {with_camera:.0f} CPU s: at least {with_camera / cores:.0f} s wall"
-        f" on {cores} cores")
-    return Floor(total / cores, job_floor["kernel start-up"], with_camera / cores, account)
+        f" on {cores} cores\n"
+        "with today's camera and this run's Snakemake (its own process, the kernels' build and "
+        "the jobs' shells, as this run spent them):\n"
+        f"  {with_camera:.0f} + {snakemake_cpu_s:.0f} = {with_snakemake:.0f} CPU s: at least "
+        f"{with_snakemake / cores:.0f} s wall on {cores} cores; the rest of the run's CPU time is "
+        "the simulating stages' work around their frames, and their frames costing more in the "
+        "jobs than here")
+    return Floor(total / cores, job_floor["kernel start-up"], with_camera / cores,
+                 with_snakemake / cores, account)
+
+
+def jobs_cpu_seconds(stages: pd.DataFrame) -> float:
+    """CPU seconds of the run's jobs' scripts, start-up and work, from their logs."""
+    return float((stages["mean_cpu_s"] * stages["jobs"]).sum())
+
+
+def outside_jobs_cpu_seconds(run: Run, stages: pd.DataFrame) -> float:
+    """CPU seconds the run spent besides its jobs' scripts: Snakemake's own process, the
+    kernels' build and the jobs' shells."""
+    return run.cpu_s - jobs_cpu_seconds(stages)
 
 
 def non_simulating_work(stages: pd.DataFrame) -> float:
@@ -349,21 +375,24 @@ def report(name: str, run: Run, stages: pd.DataFrame, floor: Floor) -> None:
           f"(load average before the run: {os.getloadavg()[0]:.1f})")
     print(stages.to_string(float_format=lambda v: f"{v:8.2f}"))
     job_time = stages["total_s"].sum()
-    cpu_time = (stages["mean_cpu_s"] * stages["jobs"]).sum()
+    cpu_time = jobs_cpu_seconds(stages)
     peak = stages["max_rss_mb"].max()
     print(f"job time {job_time:.1f} s in {int(stages['jobs'].sum())} jobs "
           f"(ratio to wall {job_time / wall:.2f}: the parallelism -j2 achieved); "
           f"CPU time {cpu_time:.1f} s; Snakemake's own process and what it ran besides the "
-          f"jobs' scripts (the kernels' build, the jobs' shells) {run.cpu_s - cpu_time:.1f} CPU s")
+          f"jobs' scripts (the kernels' build, the jobs' shells) "
+          f"{outside_jobs_cpu_seconds(run, stages):.1f} CPU s")
     print(floor.account)
     for label, goal in RUNS[name][1].items():
         verdict = "met" if wall <= goal else "MISSED"
         reach = ("below this machine's floor" if goal < floor.wall_s
                  else "above this machine's floor")
         camera = "below" if goal < floor.camera_wall_s else "above"
+        snakemake = "below" if goal < floor.snakemake_wall_s else "above"
         print(f"goal ({label}) <= {goal:.0f} s: {verdict} ({wall:.1f} s); the goal is {reach} "
-              f"({floor.wall_s:.0f} s) and {camera} the least with today's camera "
-              f"({floor.camera_wall_s:.0f} s)")
+              f"({floor.wall_s:.0f} s), {camera} the least with today's camera "
+              f"({floor.camera_wall_s:.0f} s) and {snakemake} that with this run's Snakemake "
+              f"({floor.snakemake_wall_s:.0f} s)")
     memory_verdict = "met" if peak <= MEMORY_GOAL_MB else "MISSED"
     print(f"goal every job <= {MEMORY_GOAL_MB:.0f} MB: {memory_verdict} "
           f"(largest {peak:.0f} MB)")
@@ -387,7 +416,8 @@ def main() -> None:
             workspace = clean_checkout(Path(tmp) / "mcng")
             run = run_pipeline(workspace, extra)
             stages = stage_table(workspace)
-            report(name, run, stages, floor_of(workspace, extra, stages))
+            report(name, run, stages,
+                   floor_of(workspace, extra, stages, outside_jobs_cpu_seconds(run, stages)))
 
 
 if __name__ == "__main__":
