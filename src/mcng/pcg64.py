@@ -118,8 +118,9 @@ def _state_in_place(bitgen: np.random.BitGenerator) -> _StateInPlace | None:
     code: a pointer to the 128-bit state and increment, then ``has_uint32`` and ``uinteger``.
     Where the compiler has a 128-bit integer (GCC and Clang on 64-bit machines) each is two
     64-bit words, low half first on a little-endian machine; NumPy's emulation elsewhere
-    stores the high half first.  So the views are checked against ``bitgen.state`` before
-    they are used, and a generator whose layout differs draws through NumPy instead.
+    stores the high half first.  So the views are taken only where both structs lie inside
+    the generator object, as NumPy keeps them, and checked against ``bitgen.state`` before they
+    are used; a generator laid out otherwise draws through NumPy instead.
     """
     global _last_in_place
     entry = _last_in_place
@@ -128,8 +129,11 @@ def _state_in_place(bitgen: np.random.BitGenerator) -> _StateInPlace | None:
     if not _LITTLE_ENDIAN or type(bitgen) is not np.random.PCG64:
         return None
     address = bitgen.ctypes.state_address
-    words = np.ctypeslib.as_array(
-        (ctypes.c_uint64 * 4).from_address(ctypes.c_void_p.from_address(address).value))
+    words_address = ctypes.c_void_p.from_address(address).value
+    # NumPy keeps both structs inside the generator object; nothing outside it is ever read.
+    if not (_inside(bitgen, address, _PENDING + 8) and _inside(bitgen, words_address, 32)):
+        return None
+    words = np.ctypeslib.as_array((ctypes.c_uint64 * 4).from_address(words_address))
     pending = np.ctypeslib.as_array((ctypes.c_uint32 * 2).from_address(address + _PENDING))
     state = bitgen.state
     expected = [state["state"]["state"] & _WORD, state["state"]["state"] >> 64,
@@ -139,6 +143,13 @@ def _state_in_place(bitgen: np.random.BitGenerator) -> _StateInPlace | None:
         return None
     entry = _last_in_place = _StateInPlace(bitgen, words, pending)
     return entry
+
+
+def _inside(obj: object, address: int | None, size: int) -> bool:
+    """Whether ``size`` bytes from ``address`` lie within the C struct of the object ``obj``
+    (CPython: ``id`` is the object's address, ``__basicsize__`` its struct's size)."""
+    start = id(obj)
+    return address is not None and start <= address <= start + type(obj).__basicsize__ - size
 
 
 def uniform_uint16(rng: np.random.Generator, size: int, out: np.ndarray | None = None

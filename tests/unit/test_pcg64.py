@@ -146,3 +146,16 @@ def test_a_wrong_buffer_is_refused(out):
     with pytest.raises(ValueError, match="out: expected a C-contiguous uint64 array of 6912"):
         uniform_uint16(rng, FRAME, out)
     assert rng.bit_generator.state == before  # nothing drawn
+
+
+def test_the_state_is_read_only_inside_the_generator_object():
+    """The views are taken only where NumPy's structs lie within the generator object."""
+    bitgen = np.random.PCG64(1)
+    address = bitgen.ctypes.state_address
+    size = type(bitgen).__basicsize__
+    assert pcg64._inside(bitgen, address, 16)
+    assert pcg64._inside(bitgen, id(bitgen), size)
+    assert not pcg64._inside(bitgen, id(bitgen), size + 1)
+    assert not pcg64._inside(bitgen, id(bitgen) - 1, 8)
+    assert not pcg64._inside(bitgen, None, 8)
+    assert not pcg64._inside(bitgen, id(np.random.PCG64(2)), 8)
