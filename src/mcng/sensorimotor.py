@@ -349,15 +349,17 @@ def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
 
     For a :class:`~mcng.gas.NeuralGas` the winner is taken straight from its compiled kernel
     (the same nearest prototype, lowest index on ties, as ``predict``), without ``predict``'s
-    checks of a whole data set: a trial calls this at every step.
+    checks of a whole data set: a trial calls this at every step.  The kernel's call is
+    resolved once (:meth:`mcng.jit.Kernel.resolve`): it always gets the two arrays made here.
     """
     if isinstance(gas, NeuralGas):
         prototypes = np.ascontiguousarray(gas.prototypes_, dtype=np.float64)
         row = np.empty((1, prototypes.shape[1]))
+        nearest = winners.resolve(row, prototypes)
 
         def classify_with_kernel(observation: np.ndarray) -> int:
             row[0] = observation
-            return int(winners(row, prototypes)[0])
+            return int(nearest(row, prototypes)[0])
 
         return classify_with_kernel
 
