@@ -1,6 +1,6 @@
 """Benchmark: our Grassberger–Procaccia estimate against scikit-dimension's ``CorrInt``.
 
-For each set of known correlation dimension in ``mcng.known_sets.KNOWN_SETS``, prints the
+For each set of known correlation dimension in ``mcng.learning.known_sets.KNOWN_SETS``, prints the
 truth, our estimate, error and time, and ``skdim.id.CorrInt`` (defaults k1=10, k2=20: the
 slope of log C between the median 10th- and 20th-neighbour distances) on the same points.
 CorrInt has no Theiler window, so it sees the flows' temporal neighbours.  The last row is the
@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mcng.dimension import correlation_dimension
-from mcng.known_sets import KNOWN_SETS
+from mcng.learning.dimension import correlation_dimension
+from mcng.learning.known_sets import KNOWN_SETS
 
 
 @dataclass(frozen=True)

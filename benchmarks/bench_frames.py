@@ -35,8 +35,8 @@ os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")
 
 import numpy as np
 
-from mcng.env import KheperaEnv
-from mcng.raycast import PymunkRayCaster
+from mcng.world.env import KheperaEnv
+from mcng.world.raycast import PymunkRayCaster
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "unit"))
 from camera_reference import reference_observe

@@ -5,7 +5,8 @@ All train N = 30 units on the same 8-D data (19 535 robot-like vectors); the com
 run the smoothed magnification control (m = 2/3, d_eff = 3) over the whole schedule
 λ 15 → 0.01.  Measured:
 
-- the training kernel (``mcng.gas._train_kernel``) beside main's kernel as it was before the
+- the training kernel (``mcng.learning.gas._train_kernel``) beside main's kernel as it was before
+the
   optimisation, kept in ``tests/unit/gas_baseline.py``: the two run the same steps in
   alternation, ``reps`` times each; steps/s from the fastest and the median run, wall and
   CPU time, and the ratio of the two kernels measured in this run (the machine's load
@@ -37,8 +38,8 @@ import numba
 import numpy as np
 from minisom import MiniSom
 
-from mcng import gas
-from mcng.gas import NeuralGas, draw_indices
+from mcng.learning import gas
+from mcng.learning.gas import NeuralGas, draw_indices
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "unit"))
 import gas_baseline
@@ -117,7 +118,7 @@ def cpu_name() -> str:
 
 @contextlib.contextmanager
 def baseline_kernels() -> Iterator[None]:
-    """``mcng.gas`` with main's frozen kernels in place of the current ones."""
+    """``mcng.learning.gas`` with main's frozen kernels in place of the current ones."""
     saved = gas._train_kernel, getattr(gas, WINNERS)
     gas._train_kernel = gas_baseline._train_kernel
     setattr(gas, WINNERS, gas_baseline._winners)

@@ -13,21 +13,21 @@ Per stage it prints the number of jobs, the total, mean and largest job time, th
 time split into *start-up* (Python, the stage's runner and the script's imports: what a job
 spends before its first line of work) and *work*, and the largest peak memory.  The wall
 time comes from the rules' ``benchmark:`` files, the rest from the line each job ends its log
-with (``mcng.stagelog``: the operating system's account of the job's process, split where the
-script opens its log); Snakemake's files sample a job once a second at first and so miss up to
+with (``mcng.pipeline.stagelog``: the operating system's account of the job's process, split where
+the script opens its log); Snakemake's files sample a job once a second at first and so miss up to
 a second of it.  A sensitivity variant's job counts as its rule's.
 
 Then the run's *floor* on this machine, measured in the same run: what its jobs must spend
 whatever our code does. Every job starts Python and the stage's runner (workflow/stage_job.py,
 which gives the script its job instead of Snakemake's ``script:`` preamble); a job of a
 stage that calls a compiled kernel also loads the kernels' ahead-of-time library that the run
-built (mcng.aot) and makes a first call (where the run could build none: imports numba and
+built (mcng.common.aot) and makes a first call (where the run could build none: imports numba and
 makes a first call, which loads numba's registries even for a kernel read from the cache). The
 run's one build of that library is left out, as a run after it pays none. Every frame the run
 simulated (the random walks, the online steps and the trials, counted from the outputs; a
 variant's replayed online steps were not simulated, nor the trial frames shared between trials)
 needs OpenCV's polar unwrap of the image and the frame's noise draws, the stream that keeps
-observations identical byte for byte (the quickest way we have to draw it, ``mcng.pcg64``'s
+observations identical byte for byte (the quickest way we have to draw it, ``mcng.world.pcg64``'s
 compiled PCG64, which makes NumPy's stream faster than NumPy's ``random_raw``). The floor
 leaves out everything else (rendering, ray casting, the nets' training, the theory check,
 Snakemake's own scheduling), so no run of this job graph can be faster on this machine with
@@ -73,12 +73,12 @@ os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")
 import numpy as np
 import pandas as pd
 
-from mcng.camera import OmniCamera
-from mcng.config import load_config
-from mcng.pcg64 import uniform_uint16
-from mcng.scenario import load_scenario
-from mcng.sensitivity import Reuse, default_config, reuse_plan, variants
-from mcng.stagelog import read_resources
+from mcng.pipeline.config import load_config
+from mcng.pipeline.sensitivity import Reuse, default_config, reuse_plan, variants
+from mcng.pipeline.stagelog import read_resources
+from mcng.world.camera import OmniCamera
+from mcng.world.pcg64 import uniform_uint16
+from mcng.world.scenario import load_scenario
 
 REPO = Path(__file__).resolve().parents[1]
 # name: (extra snakemake arguments, wall-time goals in seconds: {goal: seconds})
@@ -105,8 +105,8 @@ KERNEL_STAGES = ("collect", "train_gas", "train_sensorimotor", "trials", "magnif
 # here: its work is left out of the bound with today's camera, which keeps the bound low).
 SIMULATING_STAGES = ("collect", "train_sensorimotor", "trials")
 # The least a job that calls a compiled kernel pays: loading the kernels' ahead-of-time library
-# the run built (mcng.aot) and a first call of one of its functions; or, where the library could
-# not be built, numba's import and a first call of a kernel from numba's cache.
+# the run built (mcng.common.aot) and a first call of one of its functions; or, where the library
+# could not be built, numba's import and a first call of a kernel from numba's cache.
 FLOOR_LIBRARY_LOAD = """import importlib.util, json, sys
 import numpy as np
 spec = importlib.util.spec_from_file_location({name!r}, {path!r})
@@ -114,9 +114,10 @@ library = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(library)
 """
 FLOOR_LIBRARY_CALL = """kernels = json.load(open({metadata!r}))["kernels"]
-getattr(library, kernels["mcng.gas.winners"][0]["export"])(np.zeros((1, 8)), np.ones((2, 8)))
+getattr(library, kernels["mcng.learning.gas.winners"][0]["export"])(np.zeros((1, 8)), np.ones((2,
+8)))
 """
-FLOOR_KERNEL = """from mcng.jit import njit
+FLOOR_KERNEL = """from mcng.common.jit import njit
 
 
 @njit(cache=True)
@@ -160,7 +161,7 @@ def stage_table(workspace: Path) -> pd.DataFrame:
     """Per rule: jobs, total and largest job time (s), mean CPU time (s) in all, before the
     stage began and in its work, largest peak memory (MB).  Job times are the ``benchmark:``
     files' wall ``s``; the rest is the job's own account at the end of its log
-    (mcng.stagelog)."""
+    (mcng.pipeline.stagelog)."""
     rows = []
     root = workspace / "logs" / "benchmarks"
     for path in sorted(root.rglob("*.tsv")):
@@ -197,7 +198,7 @@ def child_cpu_seconds(code: str, cwd: Path, environment: dict[str, str],
 def built_library(workspace: Path) -> tuple[str, Path, Path] | None:
     """The nets' ahead-of-time library the run in ``workspace`` built (module name, file,
     metadata), or None if there is none."""
-    code = ("from mcng.aot import current_paths\np = current_paths(\"nets\")\n"
+    code = ("from mcng.common.aot import current_paths\np = current_paths(\"nets\")\n"
             "print(p.module_name, p.module, p.metadata, sep='\\n')")
     found = subprocess.run([sys.executable, "-c", code], cwd=workspace, capture_output=True,
                            text=True, check=True,
@@ -221,7 +222,7 @@ def job_floor_seconds(workspace: Path) -> dict[str, float | str]:
             kind = "Python, the stage's runner, loading the kernels' library and a first call"
         else:
             Path(tmp, "floor_kernel.py").write_text(FLOOR_KERNEL, encoding="utf-8")
-            start_up = f"{runner}\nfrom mcng.jit import njit"
+            start_up = f"{runner}\nfrom mcng.common.jit import njit"
             kernel_job = f"{runner}\n{FLOOR_KERNEL_CALL}"
             child_cpu_seconds(kernel_job, workspace, environment, repeats=1)  # compile, cache
             kind = ("Python, the stage's runner, numba's import and first call: the run built "
@@ -259,7 +260,7 @@ def frame_seconds(workspace: Path) -> dict[str, float]:
 
 def replayed_results(workspace: Path, extra: list[str]) -> set[Path]:
     """The sensitivity variants' sensorimotor results learned along the default's recorded
-    path (mcng.sensitivity.Reuse.REPLAY): their online steps were not simulated."""
+    path (mcng.pipeline.sensitivity.Reuse.REPLAY): their online steps were not simulated."""
     configs = [workspace / "config" / "config.yaml"]
     configs += [workspace / value for flag, value in itertools.pairwise(extra)
                 if flag == "--configfile"]

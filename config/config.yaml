@@ -98,7 +98,7 @@ trials:
     position_std: 0.02       # m
     heading_std_deg: 5.0
 
-situations:                  # the sensory statistics of the random walks (mcng.situations)
+situations:                  # the sensory statistics of the random walks (mcng.experiment.situations)
   near: 0.05                 # m from the robot's edge to the nearest surface: a near (critical) view
   far: 0.10                  # m: beyond this from everything, the robot is clearly in free space
   ahead_deg: 45.0            # a near obstacle within this angle of the heading is "ahead"

@@ -4,7 +4,7 @@
 # Each axis is one open choice; each of its variants an overlay of config keys merged onto the
 # run's config, varied one axis at a time around the default (not every combination). A variant
 # reruns only the stages that read what it changes and reuses the default's other results
-# (mcng.sensitivity): a depth variant runs only its trials; a reward variant its sensorimotor
+# (mcng.pipeline.sensitivity): a depth variant runs only its trials; a reward variant its sensorimotor
 # learning and trials, but the learning replays the default's recorded online steps under its
 # own reward instead of simulating them (under the exploration policy the path does not depend
 # on the reward; a reactive run's reward variant simulates); the policy variant its sensorimotor
@@ -27,7 +27,7 @@ sensitivity:
     # The evaluation signal's values (default straight 1, turn 0.5, collision -1): with 0.5 a
     # depth-5 planner prefers "four straight, then collide" to "three turns, then two straight".
     # This axis and the next reuse the default's walks and gases and replay its online steps
-    # (mcng.stages.REPLAYABLE).
+    # (mcng.pipeline.stages.REPLAYABLE).
     turn_reward:
       turn0.8: {reward: {turn: 0.8}}
     collision_reward:

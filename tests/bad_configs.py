@@ -1,6 +1,6 @@
 """Kinds of bad configuration, each with the key its error message must name.
 
-Shared by the unit tests of mcng.config and the workflow tests that run Snakemake on them.
+Shared by the unit tests of mcng.pipeline.config and the workflow tests that run Snakemake on them.
 """
 
 BAD_EDITS = [
@@ -66,10 +66,10 @@ BAD_EDITS = [
 ]
 BAD_IDS = [kind for kind, _, _ in BAD_EDITS]
 
-# Every kind above is refused by mcng.config.validate_config (the unit tests check each one's
-# message); the Snakefile calls it once, before any job.  That wiring -- refused on Snakemake's
-# terminal, no job started, no output touched -- is checked by a full Snakemake start (seconds
-# each) on one kind per layer of the validator: the schema, a value check, a check across
+# Every kind above is refused by mcng.pipeline.config.validate_config (the unit tests check each
+# one's message); the Snakefile calls it once, before any job.  That wiring -- refused on
+# Snakemake's terminal, no job started, no output touched -- is checked by a full Snakemake start
+# (seconds each) on one kind per layer of the validator: the schema, a value check, a check across
 # sections, and the files the config names.
 WORKFLOW_KINDS = ["wrong type", "unknown key", "huge Theiler window", "controlled net alone",
                   "more units than transitions", "missing scenario",

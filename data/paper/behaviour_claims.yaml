@@ -1,5 +1,5 @@
 # The paper's behavioural claims (Villmann & Heinze, section 5.2 and the caption of Figure 3),
-# as data for mcng.behaviour.claim_verdicts.
+# as data for mcng.experiment.behaviour.claim_verdicts.
 #
 # The paper ran ONE trial per net and start on the real robot; its "values" below are single
 # observations, not rates.  Here each claim is tested over seeds (the unit of replication: a

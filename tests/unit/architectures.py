@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.sensorimotor import SensorimotorArchitecture
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
 
 
 def trap_architecture() -> SensorimotorArchitecture:

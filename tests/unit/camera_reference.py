@@ -12,7 +12,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from mcng.camera import (
+from mcng.world.camera import (
     BACKGROUND_RGB,
     BY_YELLOW,
     FLOOR_RGB,

@@ -1,6 +1,6 @@
 """The Neural Gas kernels of main as of commit 7e25bc1, frozen as the baseline.
 
-``mcng.gas``'s optimised kernels must give exactly (bit for bit) what these give: the same
+``mcng.learning.gas``'s optimised kernels must give exactly (bit for bit) what these give: the same
 prototypes, winners, control state, capped steps and log-rate sum for the same inputs.  The
 benchmark (``benchmarks/bench_gas.py``) times them side by side.  Copied verbatim from
 ``src/mcng/gas.py`` (``_train_kernel``, ``_partial_order``, ``_local_rate``, ``_literal_rate``,

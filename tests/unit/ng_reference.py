@@ -1,4 +1,4 @@
-"""Plain-numpy reference of :mod:`mcng.gas`'s training loop, written from the equations.
+"""Plain-numpy reference of :mod:`mcng.learning.gas`'s training loop, written from the equations.
 
 Deliberately naive: full stable argsort and its inverse for the ranks, every unit updated,
 exp(−k/λ) evaluated directly.  It takes the same pre-drawn indices as the kernel, so the two

@@ -1,4 +1,5 @@
-"""mcng.aot and mcng.jit: the ahead-of-time libraries give the JIT's bits, for exact types only.
+"""mcng.common.aot and mcng.common.jit: the ahead-of-time libraries give the JIT's bits, for exact
+types only.
 
 The libraries are built once per change of the kernels' source (10-25 s here), where the
 workflow tests' workspaces find them too (tests/conftest.py points NUMBA_CACHE_DIR there).
@@ -19,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mcng import aot, jit
+from mcng.common import aot, jit
 
 SRC = Path(aot.__file__).resolve().parent
 
@@ -29,10 +30,10 @@ SRC = Path(aot.__file__).resolve().parent
 WORKLOAD = """
 import sys
 import numpy as np
-from mcng.env import KheperaEnv
-from mcng.gas import NeuralGas
-from mcng.sensorimotor import SensorimotorArchitecture
-from mcng.aot import usage_line
+from mcng.world.env import KheperaEnv
+from mcng.learning.gas import NeuralGas
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.common.aot import usage_line
 
 env = KheperaEnv(terminate_on_collision=False)
 env.reset(seed=3)
@@ -274,7 +275,7 @@ def test_every_module_with_kernels_is_compiled_and_reads_only_its_own_library():
                 own = aot.LIBRARIES.get(library_of.get(module, ""), ())
                 names = {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
                 foreign = {name: imports[name] for name in names if name in imports
-                           and imports[name] not in (*own, "mcng.jit")}
+                           and imports[name] not in (*own, "mcng.common.jit")}
                 assert not foreign, f"{path.name}: kernel {node.name} reads {foreign}"
     assert defining == set(aot.KERNEL_MODULES)
 

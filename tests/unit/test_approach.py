@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.approach import (
+from mcng.experiment.approach import (
     StraightRun,
     collision_hit,
     first_approach,
@@ -16,8 +16,8 @@ from mcng.approach import (
     near_steps,
     straight_run,
 )
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.scenario import Obstacle, Scenario
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
+from mcng.world.scenario import Obstacle, Scenario
 
 STEP, RADIUS = 0.021, 0.0275
 

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from mcng.behaviour import (
+from mcng.experiment.behaviour import (
     behaviour_table,
     check_claim,
     claim_verdicts,
@@ -21,9 +21,7 @@ from mcng.behaviour import (
     trial_metrics_frame,
     wilson_interval,
 )
-from mcng.figures.behaviour import figure_behaviour_stats, figure_trials
-from mcng.robot import RobotConfig
-from mcng.verdicts import (
+from mcng.experiment.verdicts import (
     NOT_SUPPORTED,
     SUPPORTED,
     UNDECIDABLE,
@@ -31,6 +29,8 @@ from mcng.verdicts import (
     merge_verdicts,
     verdict_frame,
 )
+from mcng.report.figures.behaviour import figure_behaviour_stats, figure_trials
+from mcng.world.robot import RobotConfig
 
 CLAIMS = Path(__file__).resolve().parents[2] / "data" / "paper" / "behaviour_claims.yaml"
 
@@ -378,8 +378,8 @@ def test_five_nets_wrap_onto_a_second_row_of_three():
 def test_animation_writes_a_small_gif_with_a_frame_per_step(tmp_path):
     from PIL import Image
 
-    from mcng.figures.animation import animate_trials
-    from mcng.scenario import default_scenario_path, load_scenario
+    from mcng.report.figures.animation import animate_trials
+    from mcng.world.scenario import default_scenario_path, load_scenario
 
     azimuths = [22.5, 7.5, -7.5, -22.5, -67.5, -142.5, 142.5, 67.5]
     widths = [15.0] * 4 + [75.0] * 4
@@ -405,7 +405,7 @@ def test_blitted_frames_are_full_redraws_of_each_state():
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from mcng.figures.animation import _blitted_frames
+    from mcng.report.figures.animation import _blitted_frames
 
     figure = Figure(figsize=(3, 2), dpi=50)
     FigureCanvasAgg(figure)
@@ -437,8 +437,8 @@ def test_blitted_frames_are_full_redraws_of_each_state():
 
 
 def test_trials_split_from_the_long_frame_are_the_groupby_trials_in_step_order():
-    from mcng.trial_path import TrialPath, split_trials
-    from mcng.trials import trial_metrics
+    from mcng.experiment.trial_path import TrialPath, split_trials
+    from mcng.experiment.trials import trial_metrics
 
     rng = np.random.default_rng(5)
     rows = []

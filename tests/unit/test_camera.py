@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from mcng.camera import BY_YELLOW, CameraConfig, OmniCamera, column_azimuths, field_weights
-from mcng.scenario import Obstacle, Scenario
+from mcng.world.camera import BY_YELLOW, CameraConfig, OmniCamera, column_azimuths, field_weights
+from mcng.world.scenario import Obstacle, Scenario
 
 W, H, WALL = 1.2, 0.8, 0.08
 QUIET = {"noise_std": 0.0, "lighting_jitter": 0.0}
@@ -151,7 +151,7 @@ def test_noise_and_lighting_come_from_the_generator():
 
 
 def test_pipeline_and_scenario_figures_draw():
-    from mcng.figures.world import figure_camera_pipeline, figure_scenario
+    from mcng.report.figures.world import figure_camera_pipeline, figure_scenario
 
     sc = arena(Obstacle("C", "cylinder", (0.6, 0.4), 0.1, radius=0.05))
     figure = figure_camera_pipeline((0.3, 0.4, 0.0), scenario=sc, seed=1)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from camera_reference import reference_image, reference_observe
 
-from mcng.camera import OmniCamera
-from mcng.env import KheperaEnv
-from mcng.robot import Robot
+from mcng.world.camera import OmniCamera
+from mcng.world.env import KheperaEnv
+from mcng.world.robot import Robot
 
 
 def poses_in_the_arena(n: int, seed: int) -> list[np.ndarray]:
@@ -76,7 +76,7 @@ def test_env_steps_equal_the_straightforward_camera():
 def test_normal_quantile_equals_scipy_bit_for_bit():
     from scipy.special import ndtri as scipy_ndtri
 
-    from mcng.normal_quantile import ndtri
+    from mcng.world.normal_quantile import ndtri
 
     table = (np.arange(2 ** 16) + 0.5) / 2 ** 16  # the camera's noise table
     np.testing.assert_array_equal(ndtri(table), scipy_ndtri(table))
@@ -87,17 +87,19 @@ def test_normal_quantile_equals_scipy_bit_for_bit():
 
 def test_env_jobs_import_no_statistics_or_plotting():
     """The simulator's jobs start without scipy.special/stats/linalg, pandas or matplotlib
-    (numba's first kernel would import all of scipy.linalg but for mcng.jit; the bare
+    (numba's first kernel would import all of scipy.linalg but for mcng.common.jit; the bare
     ``scipy`` package is a fraction of the cost)."""
     import subprocess
     import sys
 
-    code = ("import sys\nfrom mcng.env import KheperaEnv\nfrom mcng.sensorimotor import "
-            "train_online\nfrom mcng.gas import NeuralGas\nKheperaEnv().reset(seed=0)\n"
+    code = ("import sys\nfrom mcng.world.env import KheperaEnv\n"
+            "from mcng.learning.sensorimotor import train_online\n"
+            "from mcng.learning.gas import NeuralGas\nKheperaEnv().reset(seed=0)\n"
             # The trials stage's modules too: it writes its tables without pandas.
-            "from mcng.trials import trial_set_columns\nfrom mcng.io import write_columns_csv\n"
-            "from mcng.shared_frames import SharedFrames\n"
-            "from mcng.intermediates import load_intermediate\n"
+            "from mcng.experiment.trials import trial_set_columns\n"
+            "from mcng.common.io import write_columns_csv\n"
+            "from mcng.experiment.shared_frames import SharedFrames\n"
+            "from mcng.pipeline.intermediates import load_intermediate\n"
             "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'scipy.linalg',\n"
             "                        'pandas', 'matplotlib')\n"
             "              if m in sys.modules))")

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from mcng.checks import invariant_problems, result_checks, table_problems
+from mcng.report.checks import invariant_problems, result_checks, table_problems
 
 
 def write(tmp_path, frame, name="entropy_by_seed"):
@@ -72,7 +72,7 @@ def test_result_checks_report_each_controlled_net():
 
 
 def test_command_line_fails_on_problems_and_in_strict_mode_on_results(tmp_path, capsys):
-    from mcng.checks import main
+    from mcng.report.checks import main
 
     schema = {"tables": {"entropy": {"columns": {
         "net_controlled": "str", "compared_with": "str", "seeds_controlled_above": "int",
@@ -94,7 +94,7 @@ def test_command_line_fails_on_problems_and_in_strict_mode_on_results(tmp_path, 
 
 
 def test_verdicts_other_than_the_three_allowed_are_problems():
-    from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+    from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
     claims = pd.DataFrame({"id": ["a", "b", "c", "d"], "p_value": [0.01, 0.5, 0.2, 0.3],
                            "verdict": [SUPPORTED, NOT_SUPPORTED, UNDECIDABLE, UNDECIDABLE]})
@@ -107,7 +107,7 @@ def test_verdicts_other_than_the_three_allowed_are_problems():
 
 def test_the_verdict_vocabulary_is_the_reports():
     """The three verdicts are words the report and README use: pinned, not derived."""
-    from mcng.verdicts import VERDICTS
+    from mcng.experiment.verdicts import VERDICTS
 
     assert VERDICTS == ("supported", "not supported", "not decidable at this sample size")
 
@@ -143,7 +143,7 @@ def test_magnification_check_fails_a_miss_of_065():
 
 
 def test_strict_mode_fails_on_a_magnification_miss(tmp_path):
-    from mcng.checks import main
+    from mcng.report.checks import main
 
     frame = magnification_frame(0.35).assign(n_units=30, steps=1000, alpha_std=0.0,
                                              entropy=3.0, entropy_max=np.log(30), replicates=1,

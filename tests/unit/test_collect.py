@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mcng.collect import collect_random_walk
-from mcng.commands import STRAIGHT
-from mcng.reward import RewardConfig as RewardConfig
-from mcng.robot import RobotConfig
+from mcng.world.collect import collect_random_walk
+from mcng.world.commands import STRAIGHT
+from mcng.world.reward import RewardConfig as RewardConfig
+from mcng.world.robot import RobotConfig
 
 DTYPES = {
     "observations": (np.float32, (8,)), "next_observations": (np.float32, (8,)),
@@ -92,7 +92,7 @@ def test_progress_is_reported():
 
 
 def test_the_walk_does_not_depend_on_the_reward_and_its_rewards_follow_from_it(walk):
-    """Why a reward variant reuses the default's walks (mcng.stages.RECORD_ONLY): the path,
+    """Why a reward variant reuses the default's walks (mcng.pipeline.stages.RECORD_ONLY): the path,
     the views and the collisions are the same under another reward, and train_sensorimotor
     evaluates them under its own (RewardConfig.of_steps, the numbers the walk records)."""
     other = collect_random_walk(N, seed=4, reward={"straight": 1.0, "turn": 0.8,

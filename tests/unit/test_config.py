@@ -6,7 +6,7 @@ import pytest
 import yaml
 from bad_configs import BAD_EDITS, BAD_IDS
 
-from mcng.config import (
+from mcng.pipeline.config import (
     ConfigError,
     load_config,
     merge,
@@ -97,7 +97,7 @@ def test_the_theory_check_takes_the_schedule_but_its_end_and_its_rules_settings(
 
 
 def test_build_gas_takes_m_and_d_eff_from_the_dimension(config):
-    from mcng.nets import build_gas, needs_dimension
+    from mcng.learning.nets import build_gas, needs_dimension
 
     ng = build_gas(net_settings(config, "ng"), None, 0)
     assert ng.control == "none" and ng.m == 0.0 and ng.d_eff is None

@@ -13,12 +13,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from mcng.camera import MIN_SIZES, CameraConfig
-from mcng.config import GAS_SETTINGS, RULE_SETTINGS, load_config, schema_problems
-from mcng.gas import NeuralGas
-from mcng.reward import RewardConfig
-from mcng.robot import RobotConfig
-from mcng.sensorimotor import SensorimotorArchitecture
+from mcng.learning.gas import NeuralGas
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.pipeline.config import GAS_SETTINGS, RULE_SETTINGS, load_config, schema_problems
+from mcng.world.camera import MIN_SIZES, CameraConfig
+from mcng.world.reward import RewardConfig
+from mcng.world.robot import RobotConfig
 
 REPO = Path(__file__).resolve().parents[2]
 SECTIONS = {"robot": RobotConfig, "camera": CameraConfig, "reward": RewardConfig}

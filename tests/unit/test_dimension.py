@@ -27,9 +27,9 @@ import pytest
 from matplotlib.figure import Figure
 from scipy.spatial.distance import pdist, squareform
 
-from mcng.dimension import CorrelationDimension, correlation_dimension
-from mcng.figures.dimension import figure_correlation_sum
-from mcng.known_sets import circle, cube, henon, lorenz, sphere
+from mcng.learning.dimension import CorrelationDimension, correlation_dimension
+from mcng.learning.known_sets import circle, cube, henon, lorenz, sphere
+from mcng.report.figures.dimension import figure_correlation_sum
 
 N_POINTS = 3000
 LOWER_BIAS = {1: 0.05, 2: 0.10, 3: 0.22, 4: 0.45, 5: 0.70}

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from mcng import gas
-from mcng.entropy import winner_entropy
+from mcng.learning import gas
+from mcng.learning.entropy import winner_entropy
 
 
 def test_winner_entropy_function():

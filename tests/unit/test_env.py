@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.env import KheperaEnv
-from mcng.scenario import Scenario, default_scenario_path
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
+from mcng.world.env import KheperaEnv
+from mcng.world.scenario import Scenario, default_scenario_path
 
 REWARD = {"straight": 1.0, "turn": 0.25, "collision": -2.0}
 

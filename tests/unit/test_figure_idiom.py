@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-FIGURES = sorted((Path(__file__).resolve().parents[2] / "src/mcng/figures").glob("*.py"))
+FIGURES = sorted((Path(__file__).resolve().parents[2] / "src/mcng/report/figures").glob("*.py"))
 
 
 @pytest.mark.parametrize("path", FIGURES, ids=[p.name for p in FIGURES])

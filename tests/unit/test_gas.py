@@ -1,4 +1,4 @@
-"""Tests of mcng.gas: equivalence with the numpy reference and with main's frozen kernels
+"""Tests of mcng.learning.gas: equivalence with the numpy reference and with main's frozen kernels
 (``gas_baseline.py``), validation, stability, entropy."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from ng_reference import robot_like_data, train_reference
 
-from mcng import gas as gas_module
-from mcng.gas import NeuralGas, draw_indices
+from mcng.learning import gas as gas_module
+from mcng.learning.gas import NeuralGas, draw_indices
 
 SCHEDULE = {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5, "eps_final": 0.005}
 
@@ -101,7 +101,7 @@ def test_literal_rule_at_m0_is_plain_ng(robot):
 
 def test_literal_rule_calibration_sets_the_median_rate(robot):
     """eps0 scales ε₀(t) by exactly its factor; at the start the median rate is eps0 · ε(t)."""
-    from mcng.gas import literal_reference_bracket
+    from mcng.learning.gas import literal_reference_bracket
 
     rng = np.random.default_rng(0)
     W = robot[rng.choice(len(robot), 30, replace=False)]
@@ -234,7 +234,11 @@ def test_figures_draw(robot):
     import pandas as pd
     from matplotlib.figure import Figure
 
-    from mcng.figures.gas import figure_entropy_traces, figure_magnification, figure_prototypes
+    from mcng.report.figures.gas import (
+        figure_entropy_traces,
+        figure_magnification,
+        figure_prototypes,
+    )
 
     gas = NeuralGas(n_units=30, steps=3000, entropy_checkpoints=3, random_state=0).fit(robot)
     azimuths = [22.5, 7.5, -7.5, -22.5, -67.5, -142.5, 142.5, 67.5]
@@ -251,8 +255,8 @@ def test_figures_draw(robot):
 
 
 def test_information_optimal_exponent_gives_alpha_one():
-    from mcng.gas import information_optimal_exponent
-    from mcng.magnification import alpha_theory
+    from mcng.experiment.magnification import alpha_theory
+    from mcng.learning.gas import information_optimal_exponent
 
     for d in (1.0, 2.0, 3.3, 8.0):
         assert alpha_theory(d, information_optimal_exponent(d)) == pytest.approx(1.0)
@@ -295,7 +299,7 @@ def _assert_same_fit(new, old):
 
 
 def _dataset(name: str) -> np.ndarray:
-    from mcng.magnification import sample_ramp
+    from mcng.experiment.magnification import sample_ramp
 
     rng = np.random.default_rng(7)
     if name == "ramp-1d":

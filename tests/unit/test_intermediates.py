@@ -8,8 +8,9 @@ import zipfile
 import numpy as np
 import pytest
 
-from mcng.collect import collect_random_walk
-from mcng.intermediates import (
+from mcng.common.io import save_npz
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.pipeline.intermediates import (
     DIMENSION,
     RANDOM_WALK,
     SENSORIMOTOR,
@@ -18,9 +19,8 @@ from mcng.intermediates import (
     load_intermediate,
     load_trials,
 )
-from mcng.io import save_npz
-from mcng.sensorimotor import SensorimotorArchitecture
-from mcng.stagelog import read_resources, stage_log
+from mcng.pipeline.stagelog import read_resources, stage_log
+from mcng.world.collect import collect_random_walk
 
 T = 40
 

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.io import (
+from mcng.common.io import (
     atomic_open,
     load_npz,
     save_npz,

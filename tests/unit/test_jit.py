@@ -1,4 +1,4 @@
-"""mcng.jit: numba starts without scipy.linalg, and BLAS and SciPy still work after it."""
+"""mcng.common.jit: numba starts without scipy.linalg, and BLAS and SciPy still work after it."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from mcng import jit
+from mcng.common import jit
 
 
 def run_fresh(code: str) -> str:
@@ -18,7 +18,7 @@ def run_fresh(code: str) -> str:
 
 
 def test_a_kernel_starts_without_scipy_linalg():
-    code = ("import sys\nimport numpy as np\nfrom mcng.jit import njit, BLAS_MODULE\n"
+    code = ("import sys\nimport numpy as np\nfrom mcng.common.jit import njit, BLAS_MODULE\n"
             "@njit\ndef twice(x):\n    return 2 * x\n"
             "print(twice(np.arange(3)).tolist(), 'scipy.linalg' in sys.modules,"
             " BLAS_MODULE in sys.modules)")
@@ -36,7 +36,7 @@ def test_without_the_loader_numba_imports_scipy_linalg():
 def test_blas_in_a_kernel_and_scipy_linalg_afterwards_still_work():
     """numba's np.dot finds its BLAS routines in the module loaded alone; scipy.linalg and
     scipy.stats, imported later, run their packages normally and share that module."""
-    code = ("import numpy as np\nfrom mcng.jit import njit, BLAS_MODULE\n"
+    code = ("import numpy as np\nfrom mcng.common.jit import njit, BLAS_MODULE\n"
             "@njit\ndef dot(a, b):\n    return np.dot(a, b)\n"
             "a = np.arange(6.0).reshape(2, 3)\nb = np.arange(3.0)\n"
             "print(dot(a, b).tolist())\n"

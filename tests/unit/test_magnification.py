@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from mcng.magnification import (
+from mcng.experiment.magnification import (
     RAMP_KAPPA,
     alpha_theory,
     fit_exponent,

@@ -1,6 +1,6 @@
 """The nets' order and labels, shared by the tables and the figures."""
 
-from mcng.net_names import net_label, ordered_nets
+from mcng.experiment.net_names import net_label, ordered_nets
 
 
 def test_the_papers_nets_come_first_then_the_others_alphabetically():

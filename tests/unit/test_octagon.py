@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from mcng.figures.octagon import octagon_triangles
+from mcng.report.figures.octagon import octagon_triangles
 
 AZIMUTHS = [22.5, 7.5, -7.5, -22.5, -67.5, -142.5, 142.5, 67.5]
 WIDTHS = [15, 15, 15, 15, 75, 75, 75, 75]

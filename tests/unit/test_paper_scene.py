@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mcng.collect import collect_random_walk
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.robot import Robot
-from mcng.scenario import Scenario, default_scenario_path, load_scenario
-from mcng.situations import clearance
+from mcng.experiment.situations import clearance
+from mcng.world.collect import collect_random_walk
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
+from mcng.world.robot import Robot
+from mcng.world.scenario import Scenario, default_scenario_path, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "data" / "scenarios"
 MAX_STEPS = 150

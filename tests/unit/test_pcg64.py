@@ -1,12 +1,13 @@
-"""The noise draws of mcng.pcg64 against NumPy's: the same values and the same generator state."""
+"""The noise draws of mcng.world.pcg64 against NumPy's: the same values and the same generator
+state."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from mcng import pcg64
-from mcng.pcg64 import _fill_raw, _step, _step_in_python, uniform_uint16
+from mcng.world import pcg64
+from mcng.world.pcg64 import _fill_raw, _step, _step_in_python, uniform_uint16
 
 FRAME = 27648  # a 96 x 96 RGB image's draws
 

@@ -2,8 +2,8 @@
 
 import math
 
-from mcng.provenance import benchmark_frame
-from mcng.stagelog import StageResources, resources_line
+from mcng.pipeline.provenance import benchmark_frame
+from mcng.pipeline.stagelog import StageResources, resources_line
 
 
 def _benchmark(path, seconds, sampled_rss):

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from mcng.raycast import PymunkRayCaster, RayCaster, RayGeometry, _shapes_in_reach, cast_rays
-from mcng.robot import Robot
-from mcng.scenario import Obstacle, Scenario, default_scenario_path, load_scenario
+from mcng.world.raycast import PymunkRayCaster, RayCaster, RayGeometry, _shapes_in_reach, cast_rays
+from mcng.world.robot import Robot
+from mcng.world.scenario import Obstacle, Scenario, default_scenario_path, load_scenario
 
 W, H, WALL = 1.2, 0.8, 0.08
 

@@ -7,9 +7,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.config import load_config
-from mcng.report import TEMPLATE_DIR, VIEWS, ReportInputs, caption_text, render_report
-from mcng.report_sections import (
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, verdict_frame
+from mcng.pipeline.config import load_config
+from mcng.report.page import TEMPLATE_DIR, VIEWS, ReportInputs, caption_text, render_report
+from mcng.report.sections import (
     SECTIONS,
     Figure,
     Section,
@@ -20,7 +21,6 @@ from mcng.report_sections import (
     report_inputs,
     table_figures,
 )
-from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, verdict_frame
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -158,5 +158,5 @@ def test_every_view_has_a_template_and_every_drawn_figure_a_function():
     assert set(drawn) == {"magnification", "behaviour_stats", "sweep", "sensitivity"}
     for figure in drawn.values():
         module, _, function = figure.draw.partition(":")
-        assert module.startswith("mcng.figures.")
+        assert module.startswith("mcng.report.figures.")
         assert callable(getattr(importlib.import_module(module), function))

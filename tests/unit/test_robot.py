@@ -8,9 +8,9 @@ import re
 import numpy as np
 import pytest
 
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.robot import Robot, RobotConfig, wrap_angle
-from mcng.scenario import Obstacle, Scenario
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
+from mcng.world.robot import Robot, RobotConfig, wrap_angle
+from mcng.world.scenario import Obstacle, Scenario
 
 W, H = 1.2, 0.8
 CFG = RobotConfig()

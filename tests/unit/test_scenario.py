@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from mcng.scenario import (
+from mcng.world.scenario import (
     Obstacle,
     Scenario,
     ScenarioError,
@@ -180,7 +180,7 @@ def test_from_dict_matches_file():
 def test_safe_starts_are_clear_for_twenty_straight_steps():
     """The "safe situations" of every packaged scenario: a straight run from each safe start
     does not collide for 20 steps of the Khepera (2.1 cm, radius 2.75 cm)."""
-    from mcng.approach import straight_run
+    from mcng.experiment.approach import straight_run
 
     for sc in (load_scenario(default_scenario_path()), load_scenario(CRAMPED)):
         assert len(sc.safe_starts) >= 3 and not set(sc.safe_starts) & set(sc.starts)

@@ -3,8 +3,8 @@
 import subprocess
 import sys
 
-from mcng.seeding import stream_int, stream_rng
-from mcng.sources import module_sources
+from mcng.common.seeding import stream_int, stream_rng
+from mcng.pipeline.sources import module_sources
 
 
 def test_streams_are_reproducible_and_independent():
@@ -15,26 +15,27 @@ def test_streams_are_reproducible_and_independent():
 
 
 def test_stream_seed_is_the_same_in_another_process():
-    code = "from mcng.seeding import stream_int; print(stream_int(7, 'collect'))"
+    code = "from mcng.common.seeding import stream_int; print(stream_int(7, 'collect'))"
     other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                            check=True).stdout.strip()
     assert int(other) == stream_int(7, "collect")
 
 
 def test_module_sources_follow_imports_transitively():
-    names = {path.name for path in module_sources("mcng.config")}
+    names = {path.name for path in module_sources("mcng.pipeline.config")}
     assert {"__init__.py", "config.py", "scenario.py"} <= names
-    figure = {path.as_posix() for path in module_sources("mcng.figures.octagon")}
-    assert any(p.endswith("mcng/figures/__init__.py") for p in figure)
+    figure = {path.as_posix() for path in module_sources("mcng.report.figures.octagon")}
+    assert any(p.endswith("mcng/report/figures/__init__.py") for p in figure)
     assert not any(p.endswith("mcng/gas.py") for p in figure)
 
 
 def test_file_sources_include_the_script_and_what_it_imports(tmp_path):
-    from mcng.sources import file_sources
+    from mcng.pipeline.sources import file_sources
 
     script = tmp_path / "stage.py"
-    script.write_text("import json\nfrom mcng.tables import entropy_table\nfrom mcng import io\n")
+    script.write_text("import json\nfrom mcng.experiment.tables import entropy_table\n"
+                      "from mcng.common import io\n")
     names = {path.name for path in file_sources(script)}
-    # tables.py imports mcng.seedstats inside a function: still a source of the stage.
+    # tables.py imports mcng.experiment.seedstats inside a function: still a source of the stage.
     assert names == {"stage.py", "__init__.py", "tables.py", "entropy.py", "seedstats.py",
                      "verdicts.py", "io.py"}

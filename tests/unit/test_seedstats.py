@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mcng.seedstats import (
+from mcng.experiment.seedstats import (
     bootstrap_mean_interval,
     seed_test,
     sign_flip_p,
     verdict,
     wilson_interval,
 )
-from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 
 # Darwin's Zea mays: height differences (eighths of an inch) of 15 crossed and self-fertilised
 # pairs.  Fisher (The Design of Experiments, 1935, section 21) counted 1 726 of the 2^15 sign
@@ -90,7 +90,7 @@ def test_wilson_interval_edge_cases():
 
 
 def test_newcombe_interval_gives_newcombes_textbook_value():
-    from mcng.seedstats import newcombe_interval
+    from mcng.experiment.seedstats import newcombe_interval
 
     # Newcombe (1998), Statistics in Medicine 17, 873, Table II example (a): 56/70 - 48/80.
     low, high = newcombe_interval(56, 70, 48, 80)

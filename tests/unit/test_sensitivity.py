@@ -8,10 +8,10 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
-from mcng import sensitivity as sens
-from mcng.config import ConfigError, load_config, load_schema, merge
-from mcng.figures.sensitivity import figure_sensitivity
-from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.pipeline import sensitivity as sens
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.pipeline.config import ConfigError, load_config, load_schema, merge
+from mcng.report.figures.sensitivity import figure_sensitivity
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow/schemas/config.schema.yaml"
@@ -201,7 +201,7 @@ def test_a_sensitivity_run_does_not_combine_with_a_sweep(config, schema):
 
 
 def test_a_badly_named_variant_fails_the_schema(config, schema):
-    from mcng.config import schema_problems
+    from mcng.pipeline.config import schema_problems
 
     problems = schema_problems(with_axes(config, {"d": {"a/b": {}}}), schema)
     assert problems and problems[0].startswith("sensitivity.axes.d")

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 from architectures import trap_architecture
 
-from mcng import sensorimotor
-from mcng.collect import collect_random_walk
-from mcng.commands import LEFT, N_COMMANDS, RIGHT, STRAIGHT
-from mcng.env import KheperaEnv
-from mcng.gas import NeuralGas
-from mcng.reward import RewardConfig
-from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
+from mcng.learning import sensorimotor
+from mcng.learning.gas import NeuralGas
+from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
+from mcng.world.collect import collect_random_walk
+from mcng.world.commands import LEFT, N_COMMANDS, RIGHT, STRAIGHT
+from mcng.world.env import KheperaEnv
+from mcng.world.reward import RewardConfig
 
 
 class CorridorEnv(gym.Env):
@@ -305,7 +305,7 @@ def test_cached_q_values_follow_learning():
 
 
 def test_classifier_of_a_neural_gas_is_its_predict():
-    from mcng.gas import NeuralGas
+    from mcng.learning.gas import NeuralGas
 
     rng = np.random.default_rng(0)
     prototypes = rng.random((30, 8))
@@ -320,15 +320,15 @@ def test_classifier_of_a_neural_gas_is_its_predict():
 
 def test_the_classifier_checks_the_kernels_types_once(monkeypatch):
     """Its kernel call is resolved when the classifier is made, not checked at every step."""
-    import mcng.jit
-    from mcng.gas import NeuralGas
+    import mcng.common.jit
+    from mcng.learning.gas import NeuralGas
 
     rng = np.random.default_rng(1)
     gas = NeuralGas.from_prototypes(rng.random((30, 8)))
     classify = classifier_from_gas(gas)
     checks = []
-    exact_types = mcng.jit._exact_types
-    monkeypatch.setattr(mcng.jit, "_exact_types",
+    exact_types = mcng.common.jit._exact_types
+    monkeypatch.setattr(mcng.common.jit, "_exact_types",
                         lambda *args: checks.append(1) or exact_types(*args))
     observations = rng.random((50, 8)).astype(np.float32)
     labels = [classify(observation) for observation in observations]

@@ -6,13 +6,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.env import KheperaEnv
-from mcng.intermediates import TRIAL_FRAMES, load_intermediate
-from mcng.io import save_npz
-from mcng.sensorimotor import SensorimotorArchitecture
-from mcng.shared_frames import FrameTree, SharedFrames
-from mcng.trials import run_trial_set
+from mcng.common.io import save_npz
+from mcng.experiment.shared_frames import FrameTree, SharedFrames
+from mcng.experiment.trials import run_trial_set
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.pipeline.intermediates import TRIAL_FRAMES, load_intermediate
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
+from mcng.world.env import KheperaEnv
 
 # Command sequences from two starts: shared prefixes, branches at the start and late, a start
 # visited again after the other (so the environment must be put back at the branch point), and

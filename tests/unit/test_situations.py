@@ -8,8 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.scenario import Obstacle, Scenario
-from mcng.situations import (
+from mcng.experiment.situations import (
     AHEAD,
     FREE,
     SIDE,
@@ -23,7 +22,8 @@ from mcng.situations import (
     situation_kinds,
     situation_shares,
 )
-from mcng.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.world.scenario import Obstacle, Scenario
 
 RADIUS = 0.025
 
@@ -129,8 +129,8 @@ def test_representation_table_judges_only_controlled_nets():
 def test_representation_verdicts_are_claims_rows_for_the_controlled_nets_only():
     import pandas as pd
 
-    from mcng.situations import representation_table, representation_verdicts
-    from mcng.verdicts import merge_verdicts, verdict_frame
+    from mcng.experiment.situations import representation_table, representation_verdicts
+    from mcng.experiment.verdicts import merge_verdicts, verdict_frame
 
     by_seed = pd.DataFrame([
         {"net": net, "seed": seed, "units_near": near, "n_units": 30, "data_share_near": 0.1,

@@ -3,7 +3,7 @@
 import subprocess
 import sys
 
-from mcng.stagelog import (
+from mcng.pipeline.stagelog import (
     StageResources,
     peak_memory_mb,
     process_cpu_seconds,
@@ -43,7 +43,7 @@ def test_the_peak_memory_is_this_processs_not_its_parents():
     child that execs Python after its parent grew to 300 MB, far beyond what the child uses."""
     code = ("import subprocess, sys\n"
             "ballast = b'x' * (300 * 2**20)\n"  # written, so resident
-            "print(subprocess.run([sys.executable, '-c', 'from mcng.stagelog import "
+            "print(subprocess.run([sys.executable, '-c', 'from mcng.pipeline.stagelog import "
             "peak_memory_mb; print(peak_memory_mb())'], capture_output=True, text=True,"
             " check=True).stdout)")
     child_peak = float(subprocess.run([sys.executable, "-c", code], capture_output=True,
@@ -52,7 +52,7 @@ def test_the_peak_memory_is_this_processs_not_its_parents():
 
 
 def test_a_stage_that_called_kernels_says_where_they_ran(tmp_path, monkeypatch):
-    from mcng import jit
+    from mcng.common import jit
 
     def twice(x):  # pragma: no cover - never called
         return 2 * x

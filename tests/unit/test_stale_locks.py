@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from mcng.stale_locks import claim_run
+from mcng.pipeline.stale_locks import claim_run
 
 SRC = Path(__file__).resolve().parents[2] / "src"
 
@@ -19,7 +19,7 @@ SRC = Path(__file__).resolve().parents[2] / "src"
 RUN = """
 import sys
 from pathlib import Path
-from mcng.stale_locks import claim_run
+from mcng.pipeline.stale_locks import claim_run
 locks, owners = Path(sys.argv[1]), Path(sys.argv[2])
 claim = claim_run(locks, owners)
 locks.mkdir(exist_ok=True)

@@ -4,9 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.config import ConfigError, base_net, net_settings, sweep_nets, swept_nets
-from mcng.seedstats import bootstrap_mean_interval, wilson_interval
-from mcng.sweep import sweep_table, sweep_verdict
+from mcng.experiment.seedstats import bootstrap_mean_interval, wilson_interval
+from mcng.experiment.sweep import sweep_table, sweep_verdict
+from mcng.pipeline.config import ConfigError, base_net, net_settings, sweep_nets, swept_nets
 
 CONFIG = {
     "gas": {"lambda_initial": 10.0, "lambda_final": 0.01, "eps_initial": 0.5,
@@ -112,7 +112,7 @@ def test_sweep_verdict_needs_three_sizes():
 
 
 def test_cochran_armitage_against_a_known_value():
-    from mcng.sweep import cochran_armitage
+    from mcng.experiment.sweep import cochran_armitage
 
     # A textbook-sized example: proportions 0.1, 0.2, 0.3 in groups of 100, scores 0, 1, 2:
     # p_bar = 0.2, T = 20, Var = 0.16 * (500 - 300**2 / 300) = 32, z = 20 / sqrt(32).

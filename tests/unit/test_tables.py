@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.tables import entropy_by_seed, entropy_table
+from mcng.experiment.tables import entropy_by_seed, entropy_table
 
 PAPER = pd.DataFrame({"n_units": [30, 30], "steps": [100, 300],
                       "entropy_ng": [3.1, np.nan], "entropy_controlled": [3.3, 3.35],
@@ -56,7 +56,7 @@ def test_the_papers_values_stand_beside_the_papers_rule_only():
 
 
 def test_entropy_verdicts_are_paired_over_seeds():
-    from mcng.tables import entropy_table, entropy_verdicts
+    from mcng.experiment.tables import entropy_table, entropy_verdicts
 
     def by_seed(n_seeds, above):
         rows = []
@@ -84,8 +84,8 @@ def test_entropy_verdicts_are_paired_over_seeds():
 
 
 def test_every_control_rule_gets_its_own_entropy_verdict():
-    from mcng.tables import entropy_verdicts
-    from mcng.verdicts import merge_verdicts, verdict_frame
+    from mcng.experiment.tables import entropy_verdicts
+    from mcng.experiment.verdicts import merge_verdicts, verdict_frame
 
     even, skewed = np.full(30, 4), np.r_[np.full(29, 1), 100]
     records = [record(s, "ng", skewed, 100, "none") for s in range(6)]

@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 from architectures import trap_architecture
 
-from mcng.commands import LEFT, RIGHT, STRAIGHT
-from mcng.sensorimotor import SensorimotorArchitecture
-from mcng.trials import jittered_starts, run_trial, trial_metrics
+from mcng.experiment.trials import jittered_starts, run_trial, trial_metrics
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.world.commands import LEFT, RIGHT, STRAIGHT
 
 
 class StripEnv(gym.Env):
@@ -192,10 +192,15 @@ def test_jittered_starts_statistics_and_determinism():
 def test_the_stage_writes_a_trial_set_as_pandas_writes_its_frame(tmp_path):
     """The trials stage writes trial_set_columns without pandas: the same bytes as the frame of
     run_trial_set through pandas, and the same outcome counts as a groupby over the trials."""
-    from mcng.env import KheperaEnv
-    from mcng.io import write_columns_csv, write_csv
-    from mcng.sensorimotor import SensorimotorArchitecture
-    from mcng.trials import run_trial_set, trial_outcomes, trial_set_columns, trial_starts
+    from mcng.common.io import write_columns_csv, write_csv
+    from mcng.experiment.trials import (
+        run_trial_set,
+        trial_outcomes,
+        trial_set_columns,
+        trial_starts,
+    )
+    from mcng.learning.sensorimotor import SensorimotorArchitecture
+    from mcng.world.env import KheperaEnv
 
     env = KheperaEnv(terminate_on_collision=True)
     rng = np.random.default_rng(4)
@@ -219,9 +224,9 @@ def test_the_stage_writes_a_trial_set_as_pandas_writes_its_frame(tmp_path):
 
 
 def test_trial_sets_from_safe_starts_have_no_goal_and_their_own_length():
-    from mcng.env import KheperaEnv
-    from mcng.sensorimotor import SensorimotorArchitecture
-    from mcng.trials import run_trial_set, sensory_columns
+    from mcng.experiment.trials import run_trial_set, sensory_columns
+    from mcng.learning.sensorimotor import SensorimotorArchitecture
+    from mcng.world.env import KheperaEnv
 
     env = KheperaEnv(terminate_on_collision=True)
     architecture = SensorimotorArchitecture(4, random_state=0)

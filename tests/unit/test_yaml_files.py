@@ -1,4 +1,4 @@
-"""mcng.yaml_files: libyaml's parser gives what PyYAML's own safe loader gives."""
+"""mcng.common.yaml_files: libyaml's parser gives what PyYAML's own safe loader gives."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from mcng.yaml_files import SafeLoader, load_yaml
+from mcng.common.yaml_files import SafeLoader, load_yaml
 
 REPO = Path(__file__).resolve().parents[2]
 YAML_FILES = subprocess.run(["git", "ls-files", "*.yaml", "*.yml"], cwd=REPO, check=True,

@@ -19,8 +19,8 @@ from markupsafe import escape
 from snakemake_runs import planned_jobs, snakemake
 from workspace import make_workspace
 
-from mcng.checks import table_problems
-from mcng.verdicts import VERDICTS
+from mcng.experiment.verdicts import VERDICTS
+from mcng.report.checks import table_problems
 
 pytestmark = pytest.mark.workflow
 

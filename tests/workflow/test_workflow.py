@@ -22,9 +22,9 @@ from bad_configs import WORKFLOW_EDITS, WORKFLOW_KINDS
 from snakemake_runs import planned_jobs, snakemake, snakemake_popen
 from workspace import make_workspace
 
-from mcng.checks import result_checks, table_problems
-from mcng.config import load_config
-from mcng.io import load_npz
+from mcng.common.io import load_npz
+from mcng.pipeline.config import load_config
+from mcng.report.checks import result_checks, table_problems
 
 pytestmark = pytest.mark.workflow
 

@@ -12,15 +12,15 @@ from snakemake_interrupts import keep_interrupts
 from stage_job import job_param
 from snakemake_timers import coalesce_reevaluations
 
-from mcng.claims import load_claims, load_figure3
-from mcng.config import (ConfigError, base_net, net_settings, sweep_nets, swept_nets,
+from mcng.experiment.claims import load_claims, load_figure3
+from mcng.pipeline.config import (ConfigError, base_net, net_settings, sweep_nets, swept_nets,
                          validate_config)
-from mcng.nets import needs_dimension
-from mcng.report_sections import report_inputs, table_figures
-from mcng.sensitivity import validate_sensitivity
-from mcng.sources import file_sources, module_sources
-from mcng.stages import stage_params, world_params
-from mcng.stale_locks import claim_run
+from mcng.learning.nets import needs_dimension
+from mcng.report.sections import report_inputs, table_figures
+from mcng.pipeline.sensitivity import validate_sensitivity
+from mcng.pipeline.sources import file_sources, module_sources
+from mcng.pipeline.stages import stage_params, world_params
+from mcng.pipeline.stale_locks import claim_run
 
 CONFIG_SCHEMA = os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml")
 try:
@@ -61,10 +61,10 @@ if workflow.is_main_process and sys.flags.dont_write_bytecode:
 
 onstart:
     # Before the first job (and not on a dry run): compile the kernels ahead of time, once per
-    # change of their source (mcng.aot; 10-25 s).  A job then loads them in a millisecond
+    # change of their source (mcng.common.aot; 10-25 s).  A job then loads them in a millisecond
     # instead of importing numba and loading its registries (about 1.1 CPU s a job here).
     if workflow.is_main_process:
-        from mcng.aot import ensure_libraries
+        from mcng.common.aot import ensure_libraries
 
         ensure_libraries(sys.stderr)
 
@@ -112,7 +112,7 @@ TABLE_FIGURES = table_figures()
 # The report's templates and style sheet: an edit of one reruns the report, as code does.
 REPORT_TEMPLATES = sorted(
     os.path.relpath(os.path.join(folder, name))
-    for folder, _, names in os.walk(os.path.join(workflow.basedir, "src/mcng/templates/report"))
+    for folder, _, names in os.walk(os.path.join(workflow.basedir, "src/mcng/report/templates"))
     for name in names)
 
 
@@ -151,7 +151,7 @@ def with_job(params=None, /, **named):
 
 
 def stage_param_functions(stage, part_of, config_of=lambda wildcards: config):
-    """A stage's params: (mcng.stages) as one function of a job's wildcards per param, for a
+    """A stage's params: (mcng.pipeline.stages) as one function of a job's wildcards per param, for a
     stage whose slice depends on the job: its net or control rule (part_of), or its variant's
     config (config_of)."""
 
@@ -184,7 +184,7 @@ DIMENSION = "data/interim/seed{seed}/dimension.json"
 GAS = "data/interim/seed{seed}/gas_{net}.npz"
 SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
 TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
-# Every frame the seed's trials met (mcng.shared_frames), for trials of the same world to share.
+# Every frame the seed's trials met (mcng.experiment.shared_frames), for trials of the same world to share.
 TRIAL_FRAMES = "data/processed/seed{seed}/trial_frames.npz"
 # The magnification check's cases under one control rule and one end of the schedule: one job
 # each, so that the rules and schedules run in parallel.

@@ -187,7 +187,7 @@ rule claims:
 
 
 rule table_figure:
-    # A figure of the section list (mcng.report_sections) drawn from the tables it names.
+    # A figure of the section list (mcng.report.sections) drawn from the tables it names.
     input:
         tables=lambda wildcards: TABLE_FIGURES[wildcards.figure].table_paths,
         code=table_figure_code,

@@ -1,7 +1,7 @@
 # The sensitivity run (config/sensitivity.yaml): every variant's stages are the default's rules
 # (`use rule`) with the variant as a wildcard, their results under data/sensitivity/{variant}/
 # and their logs under logs/sensitivity/{variant}/. A variant's job reads the default's file
-# wherever the variant reuses it (mcng.sensitivity.reuse_plan: the stage reads nothing the
+# wherever the variant reuses it (mcng.pipeline.sensitivity.reuse_plan: the stage reads nothing the
 # variant changes, nor any result that does), so only the stages that differ run. A stage the
 # plan replays (a reward variant's sensorimotor learning under the exploration policy) runs, but
 # reads the default's result as its input replay= and learns the default's recorded path again
@@ -10,7 +10,7 @@
 # sensitivity section nothing here is planned.
 import re
 
-from mcng.sensitivity import Reuse, default_config, reuse_plan, shares_trial_frames, variants
+from mcng.pipeline.sensitivity import Reuse, default_config, reuse_plan, shares_trial_frames, variants
 
 VARIANTS = variants(config)
 REUSE = {name: reuse_plan(default_config(config), variant.config)

@@ -2,7 +2,7 @@
 # One job per seed runs every net's trials: the nets of a seed share their start poses and
 # noise seeds (a paired design), and a job's start-up would otherwise cost more than a net's
 # trials. The job also keeps every frame its trials met (frames=): trials that choose the same
-# commands from the same start share them (mcng.shared_frames), within the job and, in the
+# commands from the same start share them (mcng.experiment.shared_frames), within the job and, in the
 # sensitivity run, a variant's trials in the default's world with the default's (shared_frames=).
 
 

@@ -1,5 +1,5 @@
-# The declared schema of the output tables under reports/tables/, checked by mcng.checks
-# (`python -m mcng.checks reports/tables workflow/schemas/tables.yaml`) in the tests and CI.
+# The declared schema of the output tables under reports/tables/, checked by mcng.report.checks
+# (`python -m mcng.report.checks reports/tables workflow/schemas/tables.yaml`) in the tests and CI.
 # Types: int, float, bool, str; a trailing ? allows empty cells (NaN).
 tables:
   entropy:            # Table 1, one row per controlled net
@@ -94,7 +94,7 @@ tables:
       mean_curvature: float?
       mean_cumulative_evaluation: float
       mean_near_free_space_share: float?
-  claims:             # every stage's verdicts on the paper's claims (mcng.verdicts)
+  claims:             # every stage's verdicts on the paper's claims (mcng.experiment.verdicts)
     columns:
       source: str
       id: str

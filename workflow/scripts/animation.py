@@ -1,11 +1,11 @@
 """Stage animation: Figure 3, alive -- one net's GIF of the first seed's nominal trials."""
 
-from mcng.behaviour import free_space_assemblies
-from mcng.figures.animation import animate_trials
-from mcng.intermediates import GAS, load_intermediate, load_trials
-from mcng.net_names import net_label
-from mcng.scenario import load_scenario
-from mcng.stagelog import stage_log
+from mcng.experiment.behaviour import free_space_assemblies
+from mcng.experiment.net_names import net_label
+from mcng.pipeline.intermediates import GAS, load_intermediate, load_trials
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.figures.animation import animate_trials
+from mcng.world.scenario import load_scenario
 
 params = snakemake.params
 net = snakemake.wildcards.net

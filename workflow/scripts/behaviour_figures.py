@@ -1,11 +1,11 @@
 """Stage behaviour_figures: Figure 3 for one seed (the collision statistics are the section
 list's, drawn by the table_figure rule)."""
 
-from mcng.figures.behaviour import figure_trials
-from mcng.intermediates import load_trials
-from mcng.io import save_figure
-from mcng.scenario import load_scenario
-from mcng.stagelog import stage_log
+from mcng.common.io import save_figure
+from mcng.pipeline.intermediates import load_trials
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.figures.behaviour import figure_trials
+from mcng.world.scenario import load_scenario
 
 with stage_log(snakemake.log[0]) as log:
     trials_by_net = {}

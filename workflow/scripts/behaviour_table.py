@@ -4,7 +4,8 @@ import itertools
 
 import pandas as pd
 
-from mcng.behaviour import (
+from mcng.common.io import write_csv
+from mcng.experiment.behaviour import (
     behaviour_table,
     claim_verdicts,
     figure3_counts,
@@ -13,11 +14,10 @@ from mcng.behaviour import (
     load_figure3,
     trial_metrics_frame,
 )
-from mcng.intermediates import GAS, load_intermediate, load_trials
-from mcng.io import write_csv
-from mcng.scenario import load_scenario
-from mcng.stagelog import stage_log
-from mcng.verdicts import verdict_frame
+from mcng.experiment.verdicts import verdict_frame
+from mcng.pipeline.intermediates import GAS, load_intermediate, load_trials
+from mcng.pipeline.stagelog import stage_log
+from mcng.world.scenario import load_scenario
 
 params = snakemake.params
 with stage_log(snakemake.log[0]) as log:

@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from mcng.io import write_csv
-from mcng.stagelog import stage_log
-from mcng.verdicts import merge_verdicts
+from mcng.common.io import write_csv
+from mcng.experiment.verdicts import merge_verdicts
+from mcng.pipeline.stagelog import stage_log
 
 with stage_log(snakemake.log[0]) as log:
     claims = merge_verdicts([pd.read_csv(path, keep_default_na=False, na_values=[""])

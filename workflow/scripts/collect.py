@@ -1,10 +1,10 @@
-"""Stage collect: the random walk of one seed (see mcng.collect)."""
+"""Stage collect: the random walk of one seed (see mcng.world.collect)."""
 
-from mcng.collect import collect_random_walk
-from mcng.io import save_npz
-from mcng.progress import Progress
-from mcng.seeding import stream_int
-from mcng.stagelog import stage_log
+from mcng.common.io import save_npz
+from mcng.common.progress import Progress
+from mcng.common.seeding import stream_int
+from mcng.pipeline.stagelog import stage_log
+from mcng.world.collect import collect_random_walk
 
 seed = int(snakemake.wildcards.seed)
 n_transitions = snakemake.params.settings["transitions"]

@@ -1,10 +1,10 @@
 """Stage dimension: the Grassberger-Procaccia dimension of one seed's sensory vectors."""
 
-from mcng.dimension import correlation_dimension
-from mcng.intermediates import RANDOM_WALK, load_intermediate
-from mcng.io import write_json
-from mcng.seeding import stream_int
-from mcng.stagelog import stage_log
+from mcng.common.io import write_json
+from mcng.common.seeding import stream_int
+from mcng.learning.dimension import correlation_dimension
+from mcng.pipeline.intermediates import RANDOM_WALK, load_intermediate
+from mcng.pipeline.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 settings = snakemake.params.settings

@@ -1,10 +1,10 @@
 """Stage dimension_figure: one seed's correlation sum and local slopes, with the fit range."""
 
-from mcng.dimension import CorrelationDimension
-from mcng.figures.dimension import figure_correlation_sum
-from mcng.intermediates import DIMENSION, load_intermediate
-from mcng.io import save_figure
-from mcng.stagelog import stage_log
+from mcng.common.io import save_figure
+from mcng.learning.dimension import CorrelationDimension
+from mcng.pipeline.intermediates import DIMENSION, load_intermediate
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.figures.dimension import figure_correlation_sum
 
 seed = int(snakemake.wildcards.seed)
 with stage_log(snakemake.log[0]):

@@ -4,11 +4,11 @@ import itertools
 
 import pandas as pd
 
-from mcng.intermediates import GAS, load_intermediate
-from mcng.io import write_csv
-from mcng.stagelog import stage_log
-from mcng.tables import entropy_by_seed, entropy_table, entropy_verdicts
-from mcng.verdicts import verdict_frame
+from mcng.common.io import write_csv
+from mcng.experiment.tables import entropy_by_seed, entropy_table, entropy_verdicts
+from mcng.experiment.verdicts import verdict_frame
+from mcng.pipeline.intermediates import GAS, load_intermediate
+from mcng.pipeline.stagelog import stage_log
 
 seeds_and_nets = itertools.product(snakemake.params.seeds, snakemake.params.nets)
 with stage_log(snakemake.log[0]) as log:

@@ -2,12 +2,12 @@
 
 from functools import partial
 
-from mcng.figures.gas import figure_entropy_traces, figure_prototypes
-from mcng.figures.world import draw_scenario
-from mcng.intermediates import GAS, load_intermediate
-from mcng.io import save_figure
-from mcng.scenario import load_scenario
-from mcng.stagelog import stage_log
+from mcng.common.io import save_figure
+from mcng.pipeline.intermediates import GAS, load_intermediate
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.figures.gas import figure_entropy_traces, figure_prototypes
+from mcng.report.figures.world import draw_scenario
+from mcng.world.scenario import load_scenario
 
 fields = snakemake.params.fields
 with stage_log(snakemake.log[0]) as log:

@@ -1,8 +1,8 @@
 """Stage magnification_cases: α' of every case of the theory check, under one rule and λ_f."""
 
-from mcng.io import write_csv
-from mcng.magnification import magnification_table
-from mcng.stagelog import stage_log
+from mcng.common.io import write_csv
+from mcng.experiment.magnification import magnification_table
+from mcng.pipeline.stagelog import stage_log
 
 wildcards = snakemake.wildcards
 with stage_log(snakemake.log[0]) as log:

@@ -1,12 +1,12 @@
-"""Stage report: the self-contained HTML page (see mcng.report and mcng.report_sections)."""
+"""Stage report: the self-contained HTML page (see mcng.report.page and mcng.report.sections)."""
 
 from pathlib import Path
 
-from mcng.intermediates import DIMENSION, load_intermediate
-from mcng.io import write_text
-from mcng.report import ReportInputs, render_report
-from mcng.scenario import load_scenario
-from mcng.stagelog import stage_log
+from mcng.common.io import write_text
+from mcng.pipeline.intermediates import DIMENSION, load_intermediate
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.page import ReportInputs, render_report
+from mcng.world.scenario import load_scenario
 
 inputs = snakemake.input
 with stage_log(snakemake.log[0]) as log:

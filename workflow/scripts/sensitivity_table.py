@@ -1,11 +1,11 @@
 """Stage sensitivity_table: every claim's verdict in the default and in each variant, and per
-claim whether it is robust or which choices flip it (mcng.sensitivity)."""
+claim whether it is robust or which choices flip it (mcng.pipeline.sensitivity)."""
 
 import pandas as pd
 
-from mcng.io import write_csv
-from mcng.sensitivity import DEFAULT, sensitivity_summary, sensitivity_table, variants
-from mcng.stagelog import stage_log
+from mcng.common.io import write_csv
+from mcng.pipeline.sensitivity import DEFAULT, sensitivity_summary, sensitivity_table, variants
+from mcng.pipeline.stagelog import stage_log
 
 with stage_log(snakemake.log[0]) as log:
     # Only the axes, names and overlays are needed here, not the variants' merged configs.

@@ -1,16 +1,13 @@
 """Stage sensory_statistics: clearance and situations of the random walks, and where every
-net's prototypes sit on the clearance scale (see mcng.situations)."""
+net's prototypes sit on the clearance scale (see mcng.experiment.situations)."""
 
 import itertools
 
 import numpy as np
 import pandas as pd
 
-from mcng.figures.situations import figure_sensory_statistics
-from mcng.intermediates import GAS, RANDOM_WALK, load_intermediate
-from mcng.io import save_figure, write_csv
-from mcng.scenario import load_scenario
-from mcng.situations import (
+from mcng.common.io import save_figure, write_csv
+from mcng.experiment.situations import (
     clearance,
     clearance_histogram,
     placement_table,
@@ -19,8 +16,11 @@ from mcng.situations import (
     representation_verdicts,
     sensory_table,
 )
-from mcng.stagelog import stage_log
-from mcng.verdicts import verdict_frame
+from mcng.experiment.verdicts import verdict_frame
+from mcng.pipeline.intermediates import GAS, RANDOM_WALK, load_intermediate
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.figures.situations import figure_sensory_statistics
+from mcng.world.scenario import load_scenario
 
 params = snakemake.params
 settings = params.settings

@@ -3,10 +3,10 @@ verdict on the paper's "too few neurons"."""
 
 import pandas as pd
 
-from mcng.io import write_csv
-from mcng.stagelog import stage_log
-from mcng.sweep import sweep_table, sweep_verdict
-from mcng.verdicts import verdict_frame
+from mcng.common.io import write_csv
+from mcng.experiment.sweep import sweep_table, sweep_verdict
+from mcng.experiment.verdicts import verdict_frame
+from mcng.pipeline.stagelog import stage_log
 
 with stage_log(snakemake.log[0]) as log:
     metrics = pd.read_csv(snakemake.input.metrics)

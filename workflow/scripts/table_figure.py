@@ -4,8 +4,8 @@ import importlib
 
 import pandas as pd
 
-from mcng.io import save_figure
-from mcng.stagelog import stage_log
+from mcng.common.io import save_figure
+from mcng.pipeline.stagelog import stage_log
 
 with stage_log(snakemake.log[0]) as log:
     module, _, function = snakemake.params.draw.partition(":")

@@ -2,12 +2,12 @@
 
 import numpy as np
 
-from mcng.intermediates import DIMENSION, RANDOM_WALK, load_intermediate
-from mcng.io import save_npz
-from mcng.nets import build_gas, needs_dimension
-from mcng.progress import Progress
-from mcng.seeding import stream_int
-from mcng.stagelog import stage_log
+from mcng.common.io import save_npz
+from mcng.common.progress import Progress
+from mcng.common.seeding import stream_int
+from mcng.learning.nets import build_gas, needs_dimension
+from mcng.pipeline.intermediates import DIMENSION, RANDOM_WALK, load_intermediate
+from mcng.pipeline.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 net = snakemake.wildcards.net

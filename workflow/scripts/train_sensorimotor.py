@@ -1,19 +1,17 @@
 """Stage train_sensorimotor: competence and evaluation weights of one net's assemblies.
 
 First the random transitions of the world stage, then further steps with the configured policy,
-learning as it goes (see mcng.sensorimotor): in the simulator, or -- for a sensitivity variant
-whose online path is the default's (mcng.stages.REPLAYABLE: a reward variant under the
-exploration policy), given as the input ``replay`` -- replayed from the default's record under
+learning as it goes (see mcng.learning.sensorimotor): in the simulator, or -- for a sensitivity
+variant whose online path is the default's (mcng.pipeline.stages.REPLAYABLE: a reward variant under
+the exploration policy), given as the input ``replay`` -- replayed from the default's record under
 this job's reward.
 """
 
-from mcng.gas import NeuralGas
-from mcng.intermediates import GAS, RANDOM_WALK, SENSORIMOTOR, load_intermediate
-from mcng.io import save_npz
-from mcng.progress import Progress
-from mcng.reward import RewardConfig
-from mcng.seeding import stream_int
-from mcng.sensorimotor import (
+from mcng.common.io import save_npz
+from mcng.common.progress import Progress
+from mcng.common.seeding import stream_int
+from mcng.learning.gas import NeuralGas
+from mcng.learning.sensorimotor import (
     SensorimotorArchitecture,
     classifier_from_gas,
     learn_random_walk,
@@ -22,7 +20,9 @@ from mcng.sensorimotor import (
     replay_online,
     train_online,
 )
-from mcng.stagelog import stage_log
+from mcng.pipeline.intermediates import GAS, RANDOM_WALK, SENSORIMOTOR, load_intermediate
+from mcng.pipeline.stagelog import stage_log
+from mcng.world.reward import RewardConfig
 
 seed = int(snakemake.wildcards.seed)
 net = snakemake.wildcards.net
@@ -52,7 +52,7 @@ with stage_log(snakemake.log[0]) as log:
     else:
         # Imported here: a replay needs no simulator (OpenCV's, pymunk's and Gymnasium's
         # imports are 0.25-0.35 CPU s, a third of a replaying job).
-        from mcng.env import KheperaEnv
+        from mcng.world.env import KheperaEnv
 
         env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                          **snakemake.params.world)

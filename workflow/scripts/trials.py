@@ -1,20 +1,20 @@
 """Stage trials: every net's trials of one seed from the left and right starts, from jittered
 starts and from the scenario's safe starts, through frames shared between trials that choose
-the same commands from the same start (mcng.shared_frames): the frames this job meets, and in
-a sensitivity variant also the default's (input shared_frames)."""
+the same commands from the same start (mcng.experiment.shared_frames): the frames this job meets,
+and in a sensitivity variant also the default's (input shared_frames)."""
 
 import numpy as np
 
-from mcng.env import KheperaEnv
-from mcng.gas import NeuralGas
-from mcng.intermediates import GAS, SENSORIMOTOR, TRIAL_FRAMES, load_intermediate
-from mcng.io import save_npz, write_columns_csv
-from mcng.progress import Progress
-from mcng.seeding import stream_int, stream_rng
-from mcng.sensorimotor import SensorimotorArchitecture, classifier_from_gas
-from mcng.shared_frames import FrameTree, SharedFrames
-from mcng.stagelog import stage_log
-from mcng.trials import trial_outcomes, trial_set_columns, trial_starts
+from mcng.common.io import save_npz, write_columns_csv
+from mcng.common.progress import Progress
+from mcng.common.seeding import stream_int, stream_rng
+from mcng.experiment.shared_frames import FrameTree, SharedFrames
+from mcng.experiment.trials import trial_outcomes, trial_set_columns, trial_starts
+from mcng.learning.gas import NeuralGas
+from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas
+from mcng.pipeline.intermediates import GAS, SENSORIMOTOR, TRIAL_FRAMES, load_intermediate
+from mcng.pipeline.stagelog import stage_log
+from mcng.world.env import KheperaEnv
 
 seed = int(snakemake.wildcards.seed)
 settings = snakemake.params.settings

@@ -1,9 +1,9 @@
 """Stage world_figures: the scenario from above and the camera pipeline at the right start."""
 
-from mcng.figures.world import figure_camera_pipeline, figure_scenario
-from mcng.io import save_figure
-from mcng.scenario import load_scenario
-from mcng.stagelog import stage_log
+from mcng.common.io import save_figure
+from mcng.pipeline.stagelog import stage_log
+from mcng.report.figures.world import figure_camera_pipeline, figure_scenario
+from mcng.world.scenario import load_scenario
 
 with stage_log(snakemake.log[0]) as log:
     scenario = load_scenario(snakemake.input.scenario)

@@ -1,0 +1,1 @@
+"""Utilities every layer uses: atomic output files, progress, seeds, YAML."""

@@ -1,0 +1,2 @@
+"""The experiments: behaviour trials and metrics, seed-aware statistics, claims and verdicts,
+sweeps."""

@@ -1,0 +1,92 @@
+"""The paper's claims as data: loading and checking ``data/paper/behaviour_claims.yaml``.
+
+Light on purpose (PyYAML only): the workflow checks the file when it loads, before any job is
+planned, so a claim that cannot be tested stops the run with its id named.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from mcng.common.yaml_files import load_yaml
+from mcng.experiment.seedstats import DIRECTIONS
+from mcng.experiment.verdicts import STATUSES
+
+# The trials' sides: the nominal runs with their jittered starts, and the safe starts.
+SIDE_ORDER = ("left", "right", "safe")
+BINARY_QUANTITIES = {"collided": "collision", "reached_goal": "goal"}
+NUMERIC_QUANTITIES = ("first_avoidance_step", "first_turn_step", "n_turns", "turn_fraction",
+                      "curvature", "cumulative_evaluation", "near_free_space_share")
+FIGURE3_OUTCOMES = ("collision", "pass")
+
+
+KINDS = ("rate", "compare")
+_COMMON_KEYS = {"id", "section", "status", "text", "kind", "quantity", "nets", "sides",
+                "direction", "paper"}
+_KIND_KEYS = {"rate": {"threshold"}, "compare": {"reference", "margin"}}
+_REQUIRED = {"rate": {"id", "kind", "quantity", "nets", "sides", "direction"},
+             "compare": {"id", "kind", "quantity", "nets", "sides", "direction", "reference"}}
+
+
+def load_claims(path: str | Path, sides: Sequence[str] = SIDE_ORDER) -> list[dict[str, Any]]:
+    """The ``claims`` list of a behaviour-claims YAML file, each checked by
+    :func:`check_claim` (trials exist for ``sides``)."""
+    with open(path, encoding="utf-8") as handle:
+        claims = list(load_yaml(handle)["claims"])
+    for claim in claims:
+        check_claim(claim, sides)
+    ids = [c["id"] for c in claims]
+    if len(set(ids)) != len(ids):
+        raise ValueError(f"{path}: claim ids must be unique, got {ids}")
+    return claims
+
+
+def load_figure3(path: str | Path) -> dict[str, dict[str, str]]:
+    """The ``figure3`` mapping of the claims file: net -> side -> 'collision' or 'pass'."""
+    with open(path, encoding="utf-8") as handle:
+        figure3 = load_yaml(handle).get("figure3", {})
+    for net, sides in figure3.items():
+        for side, outcome in sides.items():
+            if outcome not in ("collision", "pass"):
+                raise ValueError(f"figure3.{net}.{side}: outcome must be 'collision' or "
+                                 f"'pass', got {outcome!r}")
+    return figure3
+
+
+def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER) -> None:
+    """Refuse a claim that cannot be tested, naming its id and the offending key and value."""
+    where = f"claim {claim.get('id')!r}"
+    kind = claim.get("kind")
+    if kind not in KINDS:
+        raise ValueError(f"{where}: kind must be one of {KINDS}, got {kind!r}")
+    missing = sorted(_REQUIRED[kind] - set(claim))
+    if missing:
+        raise ValueError(f"{where}: missing key {missing[0]!r}")
+    unknown = sorted(set(claim) - _COMMON_KEYS - _KIND_KEYS[kind])
+    if unknown:
+        raise ValueError(f"{where}: unknown key {unknown[0]!r} for kind {kind!r}")
+    if claim["direction"] not in DIRECTIONS:
+        raise ValueError(f"{where}: direction must be one of {DIRECTIONS}, "
+                         f"got {claim['direction']!r}")
+    quantities = tuple(BINARY_QUANTITIES) + (NUMERIC_QUANTITIES if kind == "compare" else ())
+    if claim["quantity"] not in quantities:
+        raise ValueError(f"{where}: quantity must be one of {quantities}, "
+                         f"got {claim['quantity']!r}")
+    if claim.get("status", "stated") not in STATUSES:
+        raise ValueError(f"{where}: status must be one of {STATUSES}, got {claim['status']!r}")
+    for key in ("nets", "sides") + (("reference",) if kind == "compare" else ()):
+        value = claim[key]
+        if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+            raise ValueError(f"{where}: {key} must be a non-empty list of names, got {value!r}")
+    bad_sides = [s for s in claim["sides"] if s not in sides]
+    if bad_sides:
+        raise ValueError(f"{where}: unknown side {bad_sides[0]!r} (expected one of "
+                         f"{tuple(sides)})")
+    threshold = claim.get("threshold", 0.5)
+    if kind == "rate" and not (isinstance(threshold, int | float) and 0 < threshold < 1):
+        raise ValueError(f"{where}: threshold must be a number in (0, 1), got {threshold!r}")
+    margin = claim.get("margin", 0.1)
+    if kind == "compare" and not (isinstance(margin, int | float) and margin >= 0):
+        raise ValueError(f"{where}: margin must be a non-negative number, got {margin!r}")

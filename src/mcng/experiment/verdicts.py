@@ -1,0 +1,76 @@
+"""The one table of verdicts: every stage's claims in one schema, merged into ``claims.csv``.
+
+A stage that judges one of the paper's claims (entropy, magnification, behaviour, the sweep)
+writes its rows with :func:`verdict_frame`; the ``claims`` stage concatenates the stages'
+files with :func:`merge_verdicts`.  The report only renders the merged table.  A new source of
+verdicts is one more file in the ``claims`` rule's input.
+
+The words of a verdict and of a claim's status are defined here and nowhere else.  pandas is
+imported where a frame is built, so that :mod:`mcng.experiment.claims` (read when the workflow
+loads)
+stays light.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+SUPPORTED = "supported"
+NOT_SUPPORTED = "not supported"
+UNDECIDABLE = "not decidable at this sample size"
+# Every verdict a claim can get (mcng.report.checks refuses a claims table with any other).
+VERDICTS = (SUPPORTED, NOT_SUPPORTED, UNDECIDABLE)
+# stated: the paper says it; implied: it follows from what the paper says.
+STATUSES = ("stated", "implied")
+
+VERDICT_COLUMNS = (
+    "source",      # the stage that judged it: entropy, magnification, behaviour, sweep, ...
+    "id",          # short name, unique over all sources
+    "section",     # where the paper says it
+    "status",      # stated (the paper says it) or implied (follows from what it says)
+    "claim",       # the claim in words
+    "paper",       # what the paper reports
+    "test",        # how it was judged
+    "unit",        # the unit of replication of the test (seed, case, ...)
+    "unit_count",  # how many units the test had
+    "group",
+    "reference",
+    "observed",    # the numbers behind the verdict, in words
+    "effect",
+    "effect_low",
+    "effect_high",
+    "p_value",
+    "verdict",
+)
+
+
+def verdict_frame(source: str, rows: Iterable[Mapping[str, Any]]) -> pd.DataFrame:
+    """Rows of one source in the common column order; unknown keys are an error."""
+    import pandas as pd
+
+    records = []
+    for row in rows:
+        unknown = sorted(set(row) - set(VERDICT_COLUMNS))
+        if unknown:
+            raise ValueError(f"verdict row {row.get('id')!r}: unknown column {unknown[0]!r}")
+        if row.get("status", "stated") not in STATUSES:
+            raise ValueError(f"verdict row {row.get('id')!r}: status must be one of "
+                             f"{STATUSES}, got {row['status']!r}")
+        records.append({"status": "stated", **row, "source": source})
+    return pd.DataFrame(records, columns=list(VERDICT_COLUMNS))
+
+
+def merge_verdicts(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
+    """The sources' verdicts in the given order; an id used twice is an error."""
+    import pandas as pd
+
+    merged = pd.concat([f.reindex(columns=list(VERDICT_COLUMNS)) for f in frames],
+                       ignore_index=True)
+    twice = merged["id"][merged["id"].duplicated()].tolist()
+    if twice:
+        raise ValueError(f"claim id {twice[0]!r} appears in more than one verdict row")
+    return merged

@@ -1,0 +1,2 @@
+"""The learners: Neural Gas and its magnification control, correlation dimension, sensorimotor
+architecture."""

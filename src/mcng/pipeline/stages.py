@@ -1,0 +1,155 @@
+"""What each stage reads of the configuration, and which stages' results it reads.
+
+Every rule takes its slice of the config through ``params:`` (Snakemake reruns a job whose
+params changed: the "an edit reruns only what depends on it" guarantee).  Those slices are
+defined here, once: the rules' ``params:`` are :func:`stage_params`, and
+:mod:`mcng.pipeline.sensitivity` compares the same slices of a variant and of the default config to
+decide which of the default's results a variant can reuse, and (:func:`path_reads`, less what
+a stage's recorded path does not read: :data:`REPLAYABLE`) which it can replay, learning the
+default's recorded path again under its own config instead of simulating it.
+:data:`UPSTREAM` is the part of the stage graph that decision follows.
+
+Light on purpose (no NumPy or pandas): the workflow imports it when it loads.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from mcng.learning.nets import needs_dimension
+from mcng.pipeline.config import (
+    net_settings,
+    online_learning_settings,
+    plain_counterparts,
+    sweep_nets,
+    theory_check_gas_settings,
+)
+
+Config = Mapping[str, Any]
+# A stage's job within a seed: the net of a per-net stage, the control rule of a theory-check
+# job, None for a stage that runs once per seed or once per run.
+Part = str | None
+
+
+def world_params(config: Config) -> dict[str, Any]:
+    """The simulator's settings, as plain values."""
+    return {key: config[key] for key in ("robot", "camera", "reward")}
+
+
+def frame_reads(config: Config) -> dict[str, Any]:
+    """What a frame of the simulator depends on besides the pose, the noise generator's state
+    and the command: the world's file, the robot and the camera (not the reward: a step is
+    evaluated after it is made).  Trials under two configs that read the same go through the
+    same frames wherever they choose the same commands from the same start
+    (:mod:`mcng.experiment.shared_frames`)."""
+    return {key: config[key] for key in ("scenario", "robot", "camera")}
+
+
+def _seeds_and_nets(config: Config) -> dict[str, Any]:
+    return {"seeds": [int(seed) for seed in config["seeds"]], "nets": list(sweep_nets(config))}
+
+
+# The rules' params: each stage's slice of the config, for one part (see Part).
+STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
+    "collect": lambda config, _: {"world": world_params(config),
+                                  "settings": config["collect"]},
+    "dimension": lambda config, _: {"settings": config["dimension"]},
+    "train_gas": lambda config, net: {"settings": net_settings(config, net)},
+    "train_sensorimotor": lambda config, _: {"world": world_params(config),
+                                             "settings": online_learning_settings(config)},
+    "trials": lambda config, _: {"nets": list(sweep_nets(config)), "world": world_params(config),
+                                 "settings": config["trials"],
+                                 "depth": config["sensorimotor"]["depth"]},
+    "entropy_table": lambda config, _: _seeds_and_nets(config),
+    "behaviour_table": lambda config, _: {**_seeds_and_nets(config), "robot": config["robot"],
+                                          "fields": config["camera"]["receptive_fields"],
+                                          "behaviour": config["behaviour"]},
+    "sensory_statistics": lambda config, _: {
+        "seeds": [int(seed) for seed in config["seeds"]],
+        "references": plain_counterparts(config), "figure_nets": list(config["nets"]),
+        "settings": config["situations"], "body_diameter": config["robot"]["body_diameter"]},
+    "magnification_cases": lambda config, control: {
+        "cases": config["magnification"]["cases"],
+        "replicates": config["magnification"]["replicates"],
+        # The robot nets' schedule (the gas: section), ending at the job's lambda_final.
+        "gas": theory_check_gas_settings(config, control)},
+    "claims": lambda _config, _: {},
+}
+
+# Config keys that name a file a stage reads (an input:, not a param: Snakemake tracks a file
+# by its modification time, and two configs naming different files read different worlds).
+STAGE_FILES: dict[str, tuple[str, ...]] = {
+    "collect": ("scenario",),
+    "train_sensorimotor": ("scenario",),
+    "trials": ("scenario",),
+    "behaviour_table": ("scenario",),
+    "sensory_statistics": ("scenario",),
+}
+
+# Params a stage only records, which no stage downstream reads: the random walk keeps each
+# step's evaluation, but train_sensorimotor evaluates the walk's commands and collisions under
+# its own reward: section (the path does not depend on the reward), so a reward variant reuses
+# the default's walks.
+RECORD_ONLY: dict[str, tuple[tuple[str, str], ...]] = {"collect": (("world", "reward"),)}
+
+# Params a stage's *path* does not read, given the stage's reads (its slice of the config): a
+# stage that records a path through the simulator and learns along it can take another config's
+# recorded path where the two differ only here, and learn it again under its own values instead
+# of simulating it.  Under the exploration policy train_sensorimotor's online steps (the poses,
+# views, situations, commands, collisions and resets) do not depend on the reward: the policy
+# picks the least-tried command, drawing its seeded generator only on ties of the visit counts,
+# and the visit counts follow from the path alone (mcng.learning.sensorimotor.replay_online).  The
+# reactive policy picks by the learned evaluation, so its path reads the reward.
+REPLAYABLE: dict[str, Callable[[Mapping[str, Any]], tuple[tuple[str, str], ...]]] = {
+    "train_sensorimotor": lambda reads: (
+        (("world", "reward"),) if reads["settings"]["policy"] == "exploration" else ()),
+}
+
+
+def stage_params(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
+    """The ``params:`` of ``stage``'s job for ``part``."""
+    return STAGE_PARAMS[stage](config, part)
+
+
+def stage_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
+    """Everything of ``config`` that ``stage``'s result for ``part`` depends on: its params
+    (less what it only records) and the files the config names for it."""
+    reads = {key: dict(value) if isinstance(value, Mapping) else value
+             for key, value in stage_params(config, stage, part).items()}
+    for param, key in RECORD_ONLY.get(stage, ()):
+        reads[param].pop(key)
+    reads.update({key: config[key] for key in STAGE_FILES.get(stage, ())})
+    return reads
+
+
+def path_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
+    """What the path ``stage``'s result records depends on: :func:`stage_reads` less what the
+    path does not read (:data:`REPLAYABLE`; all of it for a stage without a replayable path)."""
+    reads = stage_reads(config, stage, part)
+    for param, key in REPLAYABLE.get(stage, lambda _: ())(reads):
+        reads[param].pop(key)
+    return reads
+
+
+def _per_net(config: Config, *stages: str) -> list[tuple[str, Part]]:
+    return [(stage, net) for net in sweep_nets(config) for stage in stages]
+
+
+# The stages whose results a stage reads, for one part (of the same seed, or of every seed).
+UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
+    "collect": lambda config, _: [],
+    "dimension": lambda config, _: [("collect", None)],
+    # Only controlled nets read d_GP.
+    "train_gas": lambda config, net: [("collect", None)] + (
+        [("dimension", None)] if needs_dimension(net_settings(config, net)) else []),
+    "train_sensorimotor": lambda config, net: [("collect", None), ("train_gas", net)],
+    "trials": lambda config, _: _per_net(config, "train_gas", "train_sensorimotor"),
+    "entropy_table": lambda config, _: _per_net(config, "train_gas"),
+    "behaviour_table": lambda config, _: [("trials", None), *_per_net(config, "train_gas")],
+    "sensory_statistics": lambda config, _: [("collect", None), *_per_net(config, "train_gas")],
+    "magnification_cases": lambda config, _: [],
+    "claims": lambda config, _: [("entropy_table", None), ("behaviour_table", None),
+                                 ("sensory_statistics", None)] + [
+        ("magnification_cases", control) for control in config["magnification"]["controls"]],
+}

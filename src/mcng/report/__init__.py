@@ -1,0 +1,1 @@
+"""The report: the section list, figures, tables' checks and the HTML page."""

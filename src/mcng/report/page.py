@@ -1,0 +1,313 @@
+"""The replication report: one self-contained HTML page, rendered from the section list.
+
+The page is :data:`mcng.report.sections.SECTIONS` rendered through the Jinja2 templates and the
+style sheet in ``templates/report/``.  Figures are embedded as base64 data URIs and the style
+sheet is inline, so the page makes no request outside itself and looks the same opened from
+disk or served.  Every table is the verbatim content of one CSV file under ``reports/tables/``
+(its ``data-source`` attribute names the file), so the page and the tables cannot disagree.
+
+The report decides nothing: every verdict on the page is a row of ``claims.csv`` as the
+judging stages wrote it.  Here the files are read and put into the shapes the templates show.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+from jinja2 import Environment, FileSystemLoader, StrictUndefined
+from markupsafe import Markup
+
+from mcng.experiment.magnification import THEORY_TOLERANCE
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED
+from mcng.pipeline import provenance
+from mcng.report.sections import (
+    SECTIONS,
+    Animations,
+    Figure,
+    Heading,
+    Item,
+    Section,
+    Table,
+    Text,
+    View,
+    page_values,
+    shown_sections,
+)
+
+TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
+# The verdicts' colours (the style sheet's classes); any other verdict is "undecided".
+VERDICT_CSS = {SUPPORTED: "supported", NOT_SUPPORTED: "not-supported"}
+
+
+@dataclass
+class ReportInputs:
+    """Everything the report shows besides the section list's files: the config, each seed's
+    dimension (``dimension.json``, in the config's seed order), and the provenance's sources."""
+
+    config: Mapping[str, Any]
+    dimensions: Sequence[Mapping[str, Any]] = ()
+    root: Path = Path(".")
+    benchmarks: Path | None = None
+    repository: Path | None = None
+    scenario_description: str = ""
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of ``claims.csv`` as the summary shows it."""
+
+    claim: str
+    verdict: str
+    evidence: str
+
+    @property
+    def css(self) -> str:
+        return VERDICT_CSS.get(self.verdict, "undecided")
+
+
+@dataclass(frozen=True)
+class ClaimDetail:
+    """One row of ``claims.csv`` as the detail view shows it: the file's strings, and of its
+    other columns the non-empty ones, each with a label."""
+
+    id: str
+    heading: tuple[str, ...]  # where the claim comes from: source, section, status
+    claim: str
+    verdict: str
+    fields: tuple[tuple[str, str], ...]
+
+    @property
+    def css(self) -> str:
+        return VERDICT_CSS.get(self.verdict, "undecided")
+
+
+def render_report(inputs: ReportInputs, sections: Sequence[Section] = SECTIONS) -> str:
+    """The whole report page as an HTML string."""
+    environment = _environment()
+    values = {**page_values(inputs.config), "theory_tolerance": f"{THEORY_TOLERANCE:g}"}
+    # Titles and headings are the section list's own HTML, like its paragraphs.
+    resolved = [{"title": Markup(section.title),
+                 "blocks": [_block(item, inputs, values, environment) for item in section.items]}
+                for section in shown_sections(inputs.config, sections)]
+    return environment.get_template("page.html.j2").render(**values, sections=resolved)
+
+
+def _environment() -> Environment:
+    return Environment(loader=FileSystemLoader(TEMPLATE_DIR), autoescape=True,
+                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True,
+                       keep_trailing_newline=True)
+
+
+def _block(item: Item, inputs: ReportInputs, values: Mapping[str, Any],
+           environment: Environment) -> dict[str, Any]:
+    if isinstance(item, Heading):
+        return {"kind": "heading", "text": Markup(item.text)}
+    if isinstance(item, Text):
+        return {"kind": "html", "html": Markup(environment.from_string(item.html).render(values))}
+    if isinstance(item, Table):
+        return {"kind": "table", **csv_table(inputs.root / item.path)}
+    if isinstance(item, Figure):
+        return {"kind": "figure", "src": data_uri(inputs.root / item.path(values)),
+                "caption": caption_text(item.caption, values)}
+    if isinstance(item, Animations):
+        return {"kind": "animations",
+                "animations": [{"net": net, "src": data_uri(inputs.root / path)}
+                               for net, path in zip(values["figure_nets"], item.paths(values),
+                                                    strict=True)]}
+    if isinstance(item, View):
+        template = environment.get_template(f"views/{item.name}.html.j2")
+        return {"kind": "html",
+                "html": Markup(template.render({**values, **VIEWS[item.name](inputs, values)}))}
+    raise TypeError(f"not a report item: {item!r}")
+
+
+def caption_text(caption: str, values: Mapping[str, Any]) -> str:
+    """A caption template formatted with the page values, as plain text (escaped where used)."""
+    return Environment(undefined=StrictUndefined).from_string(caption).render(values)
+
+
+def data_uri(path: Path) -> str:
+    """The PNG or GIF at ``path`` as a ``data:`` URI."""
+    kind = {".png": "image/png", ".gif": "image/gif"}[Path(path).suffix.lower()]
+    return f"data:{kind};base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
+
+
+def csv_table(path: Path) -> dict[str, Any]:
+    """The CSV file at ``path`` as the table macro shows it: its own strings, each cell marked
+    text unless it is a number or empty."""
+    with open(path, encoding="utf-8", newline="") as handle:
+        rows = list(csv.reader(handle))
+    body = [[{"value": value, "text": not (value == "" or _is_number(value))} for value in row]
+            for row in rows[1:]]
+    return {"source": Path(path).name, "caption": f"reports/tables/{Path(path).name}",
+            "header": rows[0], "rows": body}
+
+
+def _is_number(value: str) -> bool:
+    try:
+        float(value)
+    except ValueError:
+        return False
+    return True
+
+
+def _fmt(value: Any, digits: int = 4) -> str:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    return "n/a" if math.isnan(number) else f"{number:.{digits}f}"
+
+
+def _read(inputs: ReportInputs, name: str) -> pd.DataFrame:
+    return pd.read_csv(inputs.root / Table(name).path)
+
+
+# -- the views: the values each template of templates/report/views/ shows ----------------------
+
+
+def _units(count: Any, unit: Any) -> str:
+    """``10 seeds`` from a claim's unit and count (empty without a count)."""
+    return f"{int(float(count))} {unit}s" if str(count) != "" else ""
+
+
+def claims_from_table(claims: pd.DataFrame) -> list[Claim]:
+    """The rows of ``claims.csv`` (every stage's verdicts, :mod:`mcng.experiment.verdicts`) as
+    shown in the summary; the verdicts are the stages', the report decides nothing."""
+    out = []
+    for row in claims.astype(object).where(claims.notna(), "").to_dict("records"):
+        status = f" [{row['status']}]" if row.get("status") == "implied" else ""
+        unit = _units(row.get("unit_count", ""), row.get("unit", ""))
+        evidence = "; ".join(part for part in (str(row.get("observed", "")), unit,
+                                              str(row.get("test", ""))) if part)
+        out.append(Claim(claim=f"{row.get('claim') or row['id']}{status}",
+                         verdict=str(row["verdict"]), evidence=evidence))
+    return out
+
+
+def _claims_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    return {"claims": claims_from_table(_read(inputs, "claims"))}
+
+
+def claim_details(rows: Sequence[Mapping[str, str]]) -> list[ClaimDetail]:
+    """The rows of ``claims.csv``, read as strings, as the detail view shows them."""
+    out = []
+    for row in rows:
+        def cell(name: str, row: Mapping[str, str] = row) -> str:
+            return row.get(name) or ""
+
+        effect = cell("effect")
+        if effect and (cell("effect_low") or cell("effect_high")):
+            effect += f" [{cell('effect_low')}, {cell('effect_high')}]"
+        fields = (("the paper", cell("paper")), ("test", cell("test")),
+                  ("unit", _units(cell("unit_count"), cell("unit"))),
+                  ("compared", " against ".join(name for name in (cell("group"),
+                                                                  cell("reference")) if name)),
+                  ("observed", cell("observed")), ("effect [interval]", effect),
+                  ("p-value", cell("p_value")))
+        out.append(ClaimDetail(
+            id=row["id"], heading=tuple(part for part in (cell("source"), cell("section"),
+                                                          cell("status")) if part),
+            claim=cell("claim") or row["id"], verdict=row["verdict"],
+            fields=tuple((label, value) for label, value in fields if value)))
+    return out
+
+
+def _claims_detail(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    path = inputs.root / Table("claims").path
+    with open(path, encoding="utf-8", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    return {"claims": claim_details(rows), "table": csv_table(path)}
+
+
+def table1_rows(entropy: pd.DataFrame) -> list[list[str]]:
+    """Table 1's cells in the paper's layout, from ``entropy.csv``."""
+
+    def ours(mean: Any, sd: Any) -> str:
+        return "" if pd.isna(mean) else f"{_fmt(mean)} ± {_fmt(sd)}"
+
+    def theirs(paper: Any) -> str:
+        return "" if pd.isna(paper) else f"{float(paper):.4f}"
+
+    return [[str(row.n_units), str(row.steps),
+             ours(row.entropy_ng_mean, row.entropy_ng_sd), theirs(row.paper_entropy_ng),
+             str(row.net_controlled), str(row.control), f"{row.lambda_final:g}",
+             ours(row.entropy_controlled_mean, row.entropy_controlled_sd),
+             theirs(row.paper_entropy_controlled), _fmt(100 * row.capped_fraction_mean, 2),
+             _fmt(row.h_max), f"{row.seeds_controlled_above} / {row.n_seeds}"]
+            for row in entropy.itertuples(index=False)]
+
+
+def _table1(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    return {"rows": table1_rows(_read(inputs, "entropy"))}
+
+
+def _dimensions(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[str, Any]:
+    return {"rows": [[str(seed), _fmt(d["dimension"], 3), _fmt(2.0 / d["dimension"], 3),
+                      str(d["n_points"]), f"{_fmt(d['fit_range'][0])} – {_fmt(d['fit_range'][1])}"]
+                     for seed, d in zip(values["seeds"], inputs.dimensions, strict=True)]}
+
+
+def _sensory_summary(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[str, Any]:
+    sensory = _read(inputs, "sensory")
+    return {"near": _fmt(values["near"], 3),
+            **{key: _fmt(sensory[key].mean(), 3)
+               for key in ("near_share", "far_share", "collision_share")},
+            "description": inputs.scenario_description}
+
+
+def _sweep_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    sweep, claims = _read(inputs, "sweep"), _read(inputs, "claims")
+    return {"sizes": ", ".join(str(n) for n in sorted(sweep["n_units"].unique())),
+            "answer": " ".join(claims.loc[claims["source"] == "sweep", "observed"].astype(str))}
+
+
+def _sensitivity_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    summary = _read(inputs, "sensitivity_summary")
+    return {"claims": [{"claim": row.claim, "summary": row.summary}
+                       for row in summary.itertuples(index=False)]}
+
+
+def _optional(value: float, spec: str) -> str:
+    return "" if pd.isna(value) else format(value, spec)
+
+
+def _provenance(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {
+        "code_version": provenance.code_version(inputs.repository),
+        "platform": provenance.platform_name(),
+        "versions": provenance.package_versions(),
+        "jobs": None,
+        "config_text": yaml.safe_dump(dict(inputs.config), sort_keys=False,
+                                      default_flow_style=None),
+    }
+    if inputs.benchmarks is not None and Path(inputs.benchmarks).is_dir():
+        frame = provenance.benchmark_frame(Path(inputs.benchmarks))
+        out["jobs"] = [{"job": row.job, "seconds": f"{row.seconds:.2f}",
+                        "cpu_seconds": _optional(row.cpu_seconds, ".2f"),
+                        "max_rss_mb": _optional(row.max_rss_mb, ".1f")}
+                       for row in frame.itertuples(index=False)]
+        out["total_seconds"] = f"{frame['seconds'].sum():.1f}"
+        out["total_cpu_seconds"] = f"{frame['cpu_seconds'].sum():.1f}"
+        out["largest_mb"] = f"{frame['max_rss_mb'].max():.0f}"
+    return out
+
+
+VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = {
+    "claims_summary": _claims_summary,
+    "claims_detail": _claims_detail,
+    "table1": _table1,
+    "dimensions": _dimensions,
+    "sensory_summary": _sensory_summary,
+    "sweep_summary": _sweep_summary,
+    "sensitivity_summary": _sensitivity_summary,
+    "provenance": _provenance,
+}

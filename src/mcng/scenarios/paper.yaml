@@ -1,1 +1,0 @@
-../../../data/scenarios/paper.yaml
