@@ -5,9 +5,8 @@ All train N = 30 units on the same 8-D data (19 535 robot-like vectors); the com
 run the smoothed magnification control (m = 2/3, d_eff = 3) over the whole schedule
 λ 15 → 0.01.  Measured:
 
-- the training kernel (``mcng.learning.gas._train_kernel``) beside main's kernel as it was before
-the
-  optimisation, kept in ``tests/unit/gas_baseline.py``: the two run the same steps in
+- the training kernel (``mcng.learning.gas._train_kernel``) beside main's kernel as it was
+  before the optimisation, kept in ``tests/unit/gas_baseline.py``: the two run the same steps in
   alternation, ``reps`` times each; steps/s from the fastest and the median run, wall and
   CPU time, and the ratio of the two kernels measured in this run (the machine's load
   changes between runs, the ratio much less);
@@ -52,16 +51,24 @@ SCHEDULE = {"lambda_initial": 15.0, "lambda_final": 0.01, "eps_initial": 0.5, "e
 WINNERS = "winners" if hasattr(gas, "winners") else "_winners"
 
 
+def baseline_train(X: np.ndarray, sample_idx: np.ndarray, W: np.ndarray, t_start: int,
+                   t_stop: int, schedule: gas.Schedule, control: gas.ControlRule,
+                   state: gas.ControlState) -> tuple[int, float]:
+    """The frozen kernel behind the current kernel's arguments."""
+    return gas_baseline._train_kernel(X, sample_idx, W, t_start, t_stop, *schedule, *control,
+                                      *state)
+
+
 def train(kernel: Callable, X: np.ndarray, steps: int) -> tuple[np.ndarray, tuple]:
     """One smoothed-control run of ``kernel`` over all ``steps``, from a fresh state."""
     init_idx, sample_idx = draw_indices(len(X), N_UNITS, steps, 0)
     W = X[init_idx].copy()
-    state = (np.full(N_UNITS, -1, dtype=np.int64), np.zeros(N_UNITS, dtype=np.int64),
-             np.zeros(N_UNITS), np.zeros(N_UNITS), np.zeros(N_UNITS))
-    sums = kernel(X, sample_idx, W, 0, steps, float(max(steps - 1, 1)),
-                  SCHEDULE["lambda_initial"], SCHEDULE["lambda_final"],
-                  SCHEDULE["eps_initial"], SCHEDULE["eps_final"],
-                  gas._MODE["smoothed"], M, D_EFF, 0.9, 0.05, 0.0, *state)
+    state = gas.ControlState.start(N_UNITS)
+    schedule = gas.Schedule(float(max(steps - 1, 1)), SCHEDULE["lambda_initial"],
+                            SCHEDULE["lambda_final"], SCHEDULE["eps_initial"],
+                            SCHEDULE["eps_final"])
+    rule = gas.ControlRule(gas._MODE["smoothed"], M, D_EFF, 0.9, 0.05, 0.0)
+    sums = kernel(X, sample_idx, W, 0, steps, schedule, rule, state)
     return W, (sums, *state)
 
 
@@ -120,7 +127,7 @@ def cpu_name() -> str:
 def baseline_kernels() -> Iterator[None]:
     """``mcng.learning.gas`` with main's frozen kernels in place of the current ones."""
     saved = gas._train_kernel, getattr(gas, WINNERS)
-    gas._train_kernel = gas_baseline._train_kernel
+    gas._train_kernel = baseline_train
     setattr(gas, WINNERS, gas_baseline._winners)
     try:
         yield
@@ -143,10 +150,10 @@ def main() -> None:
     print(f"data: {X.shape[0]} x {X.shape[1]}, N = {N_UNITS} units, smoothed control "
           f"(m = 2/3, d_eff = 3), lambda 15 -> 0.01, eps 0.5 -> 0.005")
 
-    for kernel in (gas._train_kernel, gas_baseline._train_kernel):
+    for kernel in (gas._train_kernel, baseline_train):
         train(kernel, X, 1000)  # compile (or load the cache) outside the timing
     runs = alternate({"mcng kernel": lambda: train(gas._train_kernel, X, kernel_steps),
-                      "main's kernel (frozen)": lambda: train(gas_baseline._train_kernel, X,
+                      "main's kernel (frozen)": lambda: train(baseline_train, X,
                                                               kernel_steps)}, reps)
     table = print_rates(f"\nNG training kernel, {kernel_steps} steps, {reps} runs each, "
                         "alternating:", runs, kernel_steps, "steps/s")

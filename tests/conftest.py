@@ -28,8 +28,8 @@ from slurm_run import skip_reason, start_slurm_run
 from snakemake_runs import snakemake
 from workspace import REPO, make_workspace
 
-# numba's cache and the kernels' ahead-of-time libraries (mcng.common.aot) in one place for this
-# session's own tests and the workspaces' runs (tests/workspace.py): the libraries are built once.
+# numba's cache in one place for this session's own tests and the workspaces' runs
+# (tests/workspace.py): each kernel is compiled once.
 os.environ.setdefault("NUMBA_CACHE_DIR", str(REPO / ".numba_cache"))
 
 # Whether this session runs the SLURM test (selected, and SLURM can be brought up here).

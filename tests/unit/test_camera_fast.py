@@ -86,9 +86,8 @@ def test_normal_quantile_equals_scipy_bit_for_bit():
 
 
 def test_env_jobs_import_no_statistics_or_plotting():
-    """The simulator's jobs start without scipy.special/stats/linalg, pandas or matplotlib
-    (numba's first kernel would import all of scipy.linalg but for mcng.common.jit; the bare
-    ``scipy`` package is a fraction of the cost)."""
+    """The simulator's jobs start without scipy.special/stats, pandas or matplotlib.  (numba's
+    first kernel imports scipy.linalg, to check for BLAS.)"""
     import subprocess
     import sys
 
@@ -100,9 +99,34 @@ def test_env_jobs_import_no_statistics_or_plotting():
             "from mcng.common.io import write_columns_csv\n"
             "from mcng.experiment.shared_frames import SharedFrames\n"
             "from mcng.pipeline.intermediates import load_intermediate\n"
-            "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'scipy.linalg',\n"
-            "                        'pandas', 'matplotlib')\n"
+            "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'pandas', 'matplotlib')\n"
             "              if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_noise_is_the_generators_own_public_draws():
+    """A frame's noise indexes the noise table with ``rng.integers(0, 2**16, 3 * pixels,
+    dtype=uint16)``, drawn right after the lighting gain, and leaves the generator where that
+    call leaves it: the stream is NumPy's public one.  With the table replaced by the low or
+    the high byte of its index, the pixels outside the mirror (black at any gain) show the
+    draws themselves."""
+    env = KheperaEnv()
+    env.reset(seed=3)
+    cam = env.camera
+    outside = cam._az_idx < 0
+    assert outside.sum() > 1000
+    draws_of = {"low": lambda d: d & 0xFF, "high": lambda d: d >> 8}
+    for seed, (name, part) in enumerate(draws_of.items()):
+        cam._noise_table[:] = part(np.arange(2 ** 16))  # in place: the kernels read this array
+        rng, copy = np.random.default_rng(seed), np.random.default_rng(seed)
+        image = cam.render(env.pose, rng).reshape(-1, 3)
+        copy.random()  # the lighting gain
+        draws = copy.integers(0, 2 ** 16, size=image.size, dtype=np.uint16).reshape(-1, 3)
+        np.testing.assert_array_equal(image[outside], part(draws[outside]), err_msg=name)
+        assert rng.bit_generator.state == copy.bit_generator.state
+        cam.observe(env.pose, rng)  # the fast path draws the same
+        copy.random()
+        copy.integers(0, 2 ** 16, size=image.size, dtype=np.uint16)
+        assert rng.bit_generator.state == copy.bit_generator.state

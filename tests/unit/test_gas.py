@@ -280,11 +280,17 @@ def test_from_prototypes_classifies_like_the_fitted_gas():
 _WINNERS = "winners" if hasattr(gas_module, "winners") else "_winners"
 
 
+def _baseline_train(X, sample_idx, W, t_start, t_stop, schedule, control, state):
+    """The frozen baseline's kernel behind the current kernel's arguments."""
+    return gas_baseline._train_kernel(X, sample_idx, W, t_start, t_stop, *schedule, *control,
+                                      *state)
+
+
 def _fit(X, *, baseline, monkeypatch, **params):
     """A fit with the current kernels, or with the frozen baseline's in their place."""
     with monkeypatch.context() as patch:
         if baseline:
-            patch.setattr(gas_module, "_train_kernel", gas_baseline._train_kernel)
+            patch.setattr(gas_module, "_train_kernel", _baseline_train)
             patch.setattr(gas_module, _WINNERS, gas_baseline._winners)
         return NeuralGas(**params).fit(X)
 
@@ -372,13 +378,13 @@ def test_kernel_state_is_bit_identical_in_segments(mode, robot):
     n_units, steps = 30, 5000
     init_idx, sample_idx = draw_indices(len(X), n_units, steps, 9)
     results = []
-    for kernel in (gas_module._train_kernel, gas_baseline._train_kernel):
+    schedule = gas_module.Schedule(steps - 1.0, 15.0, 0.01, 0.5, 0.005)
+    rule = gas_module.ControlRule(mode, 2 / 3 if mode else 0.0, 3.0, 0.9, 0.05, -0.3)
+    for kernel in (gas_module._train_kernel, _baseline_train):
         W = X[init_idx].copy()
-        state = [np.full(n_units, -n_units if mode == 2 else -1, dtype=np.int64),
-                 np.zeros(n_units, dtype=np.int64), np.zeros(n_units), np.zeros(n_units),
-                 np.zeros(n_units)]
-        sums = [kernel(X, sample_idx, W, t0, t1, steps - 1.0, 15.0, 0.01, 0.5, 0.005, mode,
-                       2 / 3 if mode else 0.0, 3.0, 0.9, 0.05, -0.3, *state)
+        state = gas_module.ControlState.start(n_units)
+        state.last_win[:] = -n_units if mode == 2 else -1
+        sums = [kernel(X, sample_idx, W, t0, t1, schedule, rule, state)
                 for t0, t1 in ((0, 2300), (2300, steps))]
         results.append((W, state, sums))
     (W_new, state_new, sums_new), (W_old, state_old, sums_old) = results

@@ -318,24 +318,6 @@ def test_classifier_of_a_neural_gas_is_its_predict():
     assert classify(prototypes[7].astype(np.float32)) == gas.predict(prototypes[7:8])[0]
 
 
-def test_the_classifier_checks_the_kernels_types_once(monkeypatch):
-    """Its kernel call is resolved when the classifier is made, not checked at every step."""
-    import mcng.common.jit
-    from mcng.learning.gas import NeuralGas
-
-    rng = np.random.default_rng(1)
-    gas = NeuralGas.from_prototypes(rng.random((30, 8)))
-    classify = classifier_from_gas(gas)
-    checks = []
-    exact_types = mcng.common.jit._exact_types
-    monkeypatch.setattr(mcng.common.jit, "_exact_types",
-                        lambda *args: checks.append(1) or exact_types(*args))
-    observations = rng.random((50, 8)).astype(np.float32)
-    labels = [classify(observation) for observation in observations]
-    assert checks == []
-    np.testing.assert_array_equal(labels, gas.predict(observations))
-
-
 # ---------------------------------------------------------------------- online training
 
 

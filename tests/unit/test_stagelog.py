@@ -49,28 +49,3 @@ def test_the_peak_memory_is_this_processs_not_its_parents():
     child_peak = float(subprocess.run([sys.executable, "-c", code], capture_output=True,
                                       text=True, check=True).stdout)
     assert 0 < child_peak < 200
-
-
-def test_a_stage_that_called_kernels_says_where_they_ran(tmp_path, monkeypatch):
-    from mcng.common import jit
-
-    def twice(x):  # pragma: no cover - never called
-        return 2 * x
-
-    kernel = jit.Kernel(twice, {}, ())
-    try:
-        for kernel_ in jit.KERNELS:
-            monkeypatch.setattr(kernel_, "used", set())
-        log_path = tmp_path / "stage.log"
-        with stage_log(log_path):
-            pass
-        assert "kernels:" not in log_path.read_text()  # none called: nothing to say
-        kernel.used = {"jit"}
-        monkeypatch.setenv(jit.AOT_SWITCH, "0")
-        with stage_log(log_path):
-            pass
-        kernels_line = log_path.read_text().splitlines()[-2]
-        assert kernels_line == ("kernels: 1 through numba's JIT (the ahead-of-time libraries are "
-                                f"switched off: MCNG_AOT=0): {kernel.name}")
-    finally:
-        jit.KERNELS.remove(kernel)

@@ -69,14 +69,13 @@ result here can see.
 The kernel keeps the prototypes transposed, one lane per unit (padded to a multiple of 8
 lanes that sit at +inf), so that the loops over the units vectorise.  No sum is reordered:
 every distance, rank, rate and update is the one a scalar loop computes, bit for bit (the
-tests compare with main's kernel as it was, kept in ``tests/unit/gas_baseline.py``).  The
+tests compare with the scalar kernel kept in ``tests/unit/gas_baseline.py``).  The
 winner is the lowest index of the smallest distance, found branch-free.  When 8 or more
 units move, all are ranked by counting (rank_i = #{j: d_j < d_i} + #{j < i: d_j = d_i}, the
 ranks of the stable sort: N² comparisons without a branch) and every lane is updated under a
 mask; with fewer, a partial insertion sort finds them.  :func:`winners` (the nearest
 prototype of many rows: the entropy checkpoints, ``predict``) runs the same lane loops per
-row.  The figures are measured by ``benchmarks/bench_gas.py`` against that baseline
-(README, "Tests, checks and benchmarks").
+row.  ``benchmarks/bench_gas.py`` measures the speed against that baseline.
 """
 
 from __future__ import annotations
@@ -84,11 +83,11 @@ from __future__ import annotations
 import inspect
 import itertools
 import math
-from typing import Any, ClassVar, Literal, get_args
+from typing import Any, ClassVar, Literal, NamedTuple, get_args
 
 import numpy as np
+from numba import njit
 
-from mcng.common.jit import njit
 from mcng.common.progress import ProgressLike
 from mcng.learning.entropy import winner_entropy
 from mcng.learning.param_constraints import Constraint, Interval, OneOf, RandomState, check_params
@@ -114,40 +113,77 @@ CONTROLS: tuple[str, ...] = get_args(Control)
 _MODE = {"none": 0, "smoothed": 1, "literal": 2}
 
 
-@njit(cache=True, exports=(
-    "Tuple((i8, f8))(f8[:, ::1], i8[::1], f8[:, ::1], i8, i8, f8, f8, f8, f8, f8, i8, f8, f8, f8,"
-    " f8, f8, i8[::1], i8[::1], f8[::1], f8[::1], f8[::1])",))
+class Schedule(NamedTuple):
+    """The schedules λ(t) and ε(t) of a training of ``t_last + 1`` steps (as a float)."""
+
+    t_last: float
+    lambda_initial: float
+    lambda_final: float
+    eps_initial: float
+    eps_final: float
+
+
+class ControlRule(NamedTuple):
+    """The magnification control as the kernel reads it.
+
+    ``mode`` is 0 (no control), 1 (smoothed) or 2 (literal); ``log_eps0_scale`` is
+    log(ε₀(t) / ε(t)) of the literal rule (0 for the others).
+    """
+
+    mode: int
+    m: float
+    d_eff: float
+    eps_max: float
+    smoothing: float
+    log_eps0_scale: float
+
+
+class ControlState(NamedTuple):
+    """Per-neuron state of the magnification control, carried between kernel segments."""
+
+    last_win: np.ndarray
+    wins: np.ndarray
+    mean_dt: np.ndarray
+    mean_dist: np.ndarray
+    log_p: np.ndarray
+
+    @classmethod
+    def start(cls, n_units: int) -> ControlState:
+        """The state before the first step: no unit has won."""
+        return cls(np.full(n_units, -1, dtype=np.int64), np.zeros(n_units, dtype=np.int64),
+                   np.zeros(n_units), np.zeros(n_units), np.zeros(n_units))
+
+    def relative_log_density(self) -> np.ndarray:
+        """Each unit's log density estimate relative to the mean over the units that have one
+        (NaN for the others)."""
+        out = np.full(self.log_p.shape, np.nan)
+        known = self.wins >= 2
+        if known.any():
+            out[known] = self.log_p[known] - self.log_p[known].mean()
+        return out
+
+
+@njit(cache=True)
 def _train_kernel(
     X: np.ndarray,
     sample_idx: np.ndarray,
     W: np.ndarray,
     t_start: int,
     t_stop: int,
-    t_last: float,
-    lambda_initial: float,
-    lambda_final: float,
-    eps_initial: float,
-    eps_final: float,
-    mode: int,
-    m: float,
-    d_eff: float,
-    eps_max: float,
-    smoothing: float,
-    log_eps0_scale: float,
-    last_win: np.ndarray,
-    wins: np.ndarray,
-    mean_dt: np.ndarray,
-    mean_dist: np.ndarray,
-    log_p: np.ndarray,
+    schedule: Schedule,
+    control: ControlRule,
+    state: ControlState,
 ) -> tuple[int, float]:
     """Train ``W`` in place on steps ``t_start … t_stop−1``.
 
     Returns how many steps were capped and the sum over the steps of log(ε_s(t) / ε(t)).
-    ``mode`` is 0 (no control), 1 (smoothed) or 2 (literal); ``log_eps0_scale`` is
-    log(ε₀(t) / ε(t)) of the literal rule.  The per-neuron arrays carry the control state
-    between calls, so training in segments gives the same result as training in one call.
-    (``log_p`` of a unit without an estimate is set to 0 on entry; it is not read otherwise.)
+    ``state`` carries the control's per-neuron arrays between calls, so training in segments
+    gives the same result as training in one call.  (``log_p`` of a unit without an estimate
+    is set to 0 on entry; it is not read otherwise.)
     """
+    t_last, lambda_initial, lambda_final, eps_initial, eps_final = schedule
+    mode, m, d_eff, eps_max, smoothing, log_eps0_scale = control
+    last_win, wins, mean_dt, mean_dist, log_p = state
     n_units, dim = W.shape
     n_lanes = _lanes(n_units)
     half_d = 0.5 * d_eff
@@ -428,7 +464,7 @@ def _literal_rate(
     return math.exp(log_rate), 0
 
 
-@njit(cache=True, exports=("i8[::1](f8[:, ::1], f8[:, ::1])",))
+@njit(cache=True)
 def winners(X: np.ndarray, W: np.ndarray) -> np.ndarray:
     """Index of the nearest prototype for every row of ``X`` (lowest index on ties).
 
@@ -619,7 +655,7 @@ class NeuralGas:
             X.shape[0], self.n_units, self.steps, self.random_state
         )
         W = X[init_idx].copy()
-        state = _ControlState(self.n_units)
+        state = ControlState.start(self.n_units)
         t_last = float(max(self.steps - 1, 1))
         m = float(self.m)
         d_eff = float(self.d_eff) if self.d_eff is not None else 0.0
@@ -630,18 +666,17 @@ class NeuralGas:
             log_b0 = literal_reference_bracket(X[sample_idx[:_CALIBRATION_INPUTS]], W, d_eff)
             log_eps0_scale = math.log(self.eps0) - m * log_b0
 
+        schedule = Schedule(t_last, float(self.lambda_initial), float(self.lambda_final),
+                            float(self.eps_initial), float(self.eps_final))
+        rule = ControlRule(_MODE[self.control], m, d_eff, float(self.eps_max),
+                           float(self.smoothing),
+                           0.0 if np.isnan(log_eps0_scale) else float(log_eps0_scale))
         trace = []
         capped = 0
         sum_log_ratio = 0.0
         for t0, t1, record in _segments(self.steps, self.entropy_checkpoints):
-            seg_capped, seg_log_ratio = _train_kernel(
-                X, sample_idx, W, t0, t1, t_last,
-                float(self.lambda_initial), float(self.lambda_final),
-                float(self.eps_initial), float(self.eps_final),
-                _MODE[self.control], m, d_eff, float(self.eps_max), float(self.smoothing),
-                0.0 if np.isnan(log_eps0_scale) else float(log_eps0_scale),
-                state.last_win, state.wins, state.mean_dt, state.mean_dist, state.log_p,
-            )
+            seg_capped, seg_log_ratio = _train_kernel(X, sample_idx, W, t0, t1, schedule, rule,
+                                                      state)
             capped += seg_capped
             sum_log_ratio += seg_log_ratio
             if record:
@@ -690,24 +725,6 @@ class NeuralGas:
     def _check_fitted(self) -> None:
         if not hasattr(self, "prototypes_"):
             raise RuntimeError("this NeuralGas is not fitted yet; call fit(X) first")
-
-
-class _ControlState:
-    """Per-neuron state of the magnification control, shared by all kernel segments."""
-
-    def __init__(self, n_units: int) -> None:
-        self.last_win = np.full(n_units, -1, dtype=np.int64)
-        self.wins = np.zeros(n_units, dtype=np.int64)
-        self.mean_dt = np.zeros(n_units)
-        self.mean_dist = np.zeros(n_units)
-        self.log_p = np.zeros(n_units)
-
-    def relative_log_density(self) -> np.ndarray:
-        out = np.full(self.log_p.shape, np.nan)
-        known = self.wins >= 2
-        if known.any():
-            out[known] = self.log_p[known] - self.log_p[known].mean()
-        return out
 
 
 def literal_reference_bracket(inputs: np.ndarray, prototypes: np.ndarray, d_eff: float) -> float:

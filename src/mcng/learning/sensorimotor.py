@@ -62,8 +62,8 @@ from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numba import njit
 
-from mcng.common.jit import njit
 from mcng.common.progress import ProgressLike
 from mcng.learning.gas import NeuralGas, winners
 from mcng.world.commands import N_COMMANDS
@@ -77,9 +77,7 @@ ONLINE_PREFIX = "online_"
 _TIE_TOLERANCE = 1e-12
 
 
-@njit(cache=True, exports=(
-    "void(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[:, :, ::1], i8[:, ::1], i8, i8, i8, f8,"
-    " f8, f8)",))
+@njit(cache=True)
 def _learn_step(competence, evaluation, termination, transition_counts, visits, i, a, j, r,
                 terminal, eta_min):  # pragma: no cover - compiled
     """The learning rules of the module docstring for one transition, in place."""
@@ -95,9 +93,7 @@ def _learn_step(competence, evaluation, termination, transition_counts, visits, 
     termination[i, a, j] += eta_r * (terminal - termination[i, a, j])
 
 
-@njit(cache=True, exports=(
-    "void(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[:, :, ::1], i8[:, ::1], i8[::1], i8[::1],"
-    " i8[::1], f8[::1], f8[::1], f8)",))
+@njit(cache=True)
 def _learn_transitions(competence, evaluation, termination, transition_counts, visits,
                        situations, commands, next_situations, rewards, terminals,
                        eta_min):  # pragma: no cover - compiled
@@ -349,17 +345,15 @@ def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
 
     For a :class:`~mcng.learning.gas.NeuralGas` the winner is taken straight from its compiled
     kernel (the same nearest prototype, lowest index on ties, as ``predict``), without ``predict``'s
-    checks of a whole data set: a trial calls this at every step.  The kernel's call is
-    resolved once (:meth:`mcng.common.jit.Kernel.resolve`): it always gets the two arrays made here.
+    checks of a whole data set: a trial calls this at every step.
     """
     if isinstance(gas, NeuralGas):
         prototypes = np.ascontiguousarray(gas.prototypes_, dtype=np.float64)
         row = np.empty((1, prototypes.shape[1]))
-        nearest = winners.resolve(row, prototypes)
 
         def classify_with_kernel(observation: np.ndarray) -> int:
             row[0] = observation
-            return int(nearest(row, prototypes)[0])
+            return int(winners(row, prototypes)[0])
 
         return classify_with_kernel
 

@@ -4,14 +4,13 @@ Snakemake shows a failed script's traceback on its own terminal only; the stage'
 ``logs/`` would stay empty, and on a cluster the terminal output is in yet another file.
 Every workflow script therefore opens its log with :func:`stage_log`, right after its imports.
 
-A stage that succeeds ends its log with where its kernel calls went (the ahead-of-time library
-or numba's JIT, :func:`mcng.common.aot.usage_line`) and what its process used
-(:func:`resources_line`): its CPU time, split at the moment the log was opened into the
-*start-up* before it (Python, the stage's runner, the imports) and the stage's *work*, and
-its peak memory. These are the operating system's account of the process. Snakemake's
-``benchmark:`` files sample a job once a second at first, so they miss up to a second of CPU
-time and any shorter peak of memory in every job, and most of this workflow's jobs take a few
-seconds.  :func:`read_resources` reads the line back.
+A stage that succeeds ends its log with what its process used (:func:`resources_line`): its
+CPU time, split at the moment the log was opened into the *start-up* before it (Python, the
+stage's runner, the imports) and the stage's *work*, and its peak memory. These are the
+operating system's account of the process. Snakemake's ``benchmark:`` files sample a job once a
+second at first, so they miss up to a second of CPU time and any shorter peak of memory in
+every job, and most of this workflow's jobs take a few seconds.  :func:`read_resources` reads
+the line back.
 """
 
 from __future__ import annotations
@@ -20,7 +19,6 @@ import contextlib
 import os
 import re
 import resource
-import sys
 import traceback
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -84,16 +82,6 @@ def read_resources(path: str | os.PathLike[str]) -> StageResources | None:
     return StageResources(float(found["cpu"]), float(found["startup"]), float(found["peak"]))
 
 
-def _kernel_usage() -> str:
-    # Only a process that called a kernel has anything to say (and needs mcng.common.aot).
-    jit = sys.modules.get("mcng.common.jit")
-    if jit is None or not any(kernel.used for kernel in jit.KERNELS):
-        return ""
-    from mcng.common.aot import usage_line
-
-    return usage_line()
-
-
 @contextlib.contextmanager
 def stage_log(path: str | os.PathLike[str]) -> Iterator[TextIO]:
     """Open ``path`` for writing; an exception leaving the block is logged, then re-raised.
@@ -108,6 +96,5 @@ def stage_log(path: str | os.PathLike[str]) -> Iterator[TextIO]:
             log.write(f"\nstage failed:\n{traceback.format_exc()}")
             log.flush()
             raise
-        log.write(_kernel_usage())
         log.write(resources_line(StageResources(process_cpu_seconds(), startup,
                                                 peak_memory_mb())))

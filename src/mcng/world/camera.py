@@ -35,17 +35,16 @@ the field at nominal lighting.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import cv2
 import numpy as np
+from numba import njit
 
-from mcng.common.jit import Kernel, njit
 from mcng.world.config_sections import ConfigSection, config_from_dict
 from mcng.world.normal_quantile import ndtri
-from mcng.world.pcg64 import uniform_uint16
 from mcng.world.raycast import RayCaster, _cast_fan
 from mcng.world.scenario import Scenario
 
@@ -175,17 +174,50 @@ def field_weights(config: CameraConfig) -> np.ndarray:
     return weights / weights.sum(axis=1, keepdims=True)
 
 
-@njit(cache=True)
-def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, heights, ray_rgb,
-            cam_height, palette, gain, noise_idx, noise_table, noise, out):  # pragma: no cover
-    """Render the pixels listed into ``out`` (flat RGB or RGBA); the others stay as they are.
+class _PixelSet(NamedTuple):
+    """Pixels to render, as the kernel reads them: per pixel its ray (−1: outside the mirror),
+    elevation tangent, offset in the image of ``channels`` channels (3 or 4) and offset among
+    the RGB image's noise draws."""
 
-    Pixel ``k`` is seen along ray ``pixel_rays[k]`` (−1: outside the mirror) at elevation
-    tangent ``pixel_tans[k]`` and its R, G, B are stored at ``out[pixel_offsets[k]:+3]``; its
-    noise is ``noise_table[noise_idx[pixel_noise_offsets[k] + channel]]`` (the draws of the
-    whole RGB image, whatever the layout of ``out``), gathered into ``noise[3 k + channel]``
-    (scratch, three per pixel listed) first.
+    rays: np.ndarray
+    tans: np.ndarray
+    offsets: np.ndarray
+    noise_offsets: np.ndarray
+
+    @classmethod
+    def of(cls, indices: np.ndarray, az_idx: np.ndarray, tan_el: np.ndarray,
+           channels: int = 3) -> _PixelSet:
+        noise_offsets = (3 * indices).astype(np.int64)
+        offsets = noise_offsets if channels == 3 else (channels * indices).astype(np.int64)
+        return cls(np.ascontiguousarray(az_idx[indices]),
+                   np.ascontiguousarray(tan_el[indices]), offsets, noise_offsets)
+
+
+class _Shading(NamedTuple):
+    """What colours a pixel, fixed per camera: the colours of outside the mirror, the floor and
+    the room (``palette``, 3 x RGB), per ray the colour of the shape it hit (``ray_rgb``), the
+    camera's height, the noise table, and scratch for a frame's noise (three per pixel)."""
+
+    palette: np.ndarray
+    ray_rgb: np.ndarray
+    camera_height: float
+    noise_table: np.ndarray
+    noise: np.ndarray
+
+
+@njit(cache=True)
+def _render(pixels, dist, heights, shading, gain, noise_draws, out):  # pragma: no cover
+    """Render ``pixels`` (a :class:`_PixelSet`) into ``out`` (flat RGB or RGBA); the others
+    stay as they are.
+
+    Pixel ``k`` is seen along ray ``pixels.rays[k]`` at elevation tangent ``pixels.tans[k]``,
+    the ray's hit at ``dist`` with height ``heights``; its R, G, B are the ``shading``'s colours
+    times ``gain``, stored at ``out[pixels.offsets[k]:+3]``.  Its noise is
+    ``noise_table[noise_draws[pixels.noise_offsets[k] + channel]]`` (the draws of the whole RGB
+    image, whatever the layout of ``out``); no draws, no noise.
     """
+    rays, tans, offsets, noise_offsets = pixels
+    palette, ray_rgb, cam_height, noise_table, noise = shading
     n_rays = dist.size
     lo = np.empty(n_rays)
     hi = np.empty(n_rays)
@@ -206,23 +238,23 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, he
     for a in range(n_rays):
         for ch in range(3):
             shade[a, ch] = ray_rgb[a, ch] * gain
-    with_noise = noise_idx.size > 0
+    with_noise = noise_draws.size > 0
     if with_noise:
         # The table lookups apart from the rendering: each is independent of the others, so
         # in a loop of their own they overlap in memory (the table is 512 kB), where below
-        # they would wait on each pixel's colour; the render took 0.85x the time (2026-12-22).
-        for k in range(pixel_rays.size):
-            n = pixel_noise_offsets[k]
-            noise[3 * k] = noise_table[noise_idx[n]]
-            noise[3 * k + 1] = noise_table[noise_idx[n + 1]]
-            noise[3 * k + 2] = noise_table[noise_idx[n + 2]]
-    for k in range(pixel_rays.size):
-        a = pixel_rays[k]
-        # Scalars, not row views: taking a row view per pixel measured twice as slow.
+        # they would wait on each pixel's colour.
+        for k in range(rays.size):
+            n = noise_offsets[k]
+            noise[3 * k] = noise_table[noise_draws[n]]
+            noise[3 * k + 1] = noise_table[noise_draws[n + 1]]
+            noise[3 * k + 2] = noise_table[noise_draws[n + 2]]
+    for k in range(rays.size):
+        a = rays[k]
+        # Scalars, not row views: a row view per pixel is slower.
         if a < 0:
             c = 0
         else:
-            t = pixel_tans[k]
+            t = tans[k]
             if lo[a] <= t <= hi[a]:
                 c = -1  # the shape this ray hit, in its colour
             elif t < 0.0:
@@ -233,7 +265,7 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, he
             r, g, b = shade[a, 0], shade[a, 1], shade[a, 2]
         else:
             r, g, b = base[c, 0], base[c, 1], base[c, 2]
-        q = pixel_offsets[k]
+        q = offsets[k]
         if with_noise:
             r += noise[3 * k]
             g += noise[3 * k + 1]
@@ -243,23 +275,15 @@ def _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, he
         out[q + 2] = np.uint8(min(max(b + 0.5, 0.0), 255.0))
 
 
-@njit(cache=True, exports=(
-    "void(f8, f8, f8, f8[::1], f8[:, ::1], f8[::1], f8[:, ::1], f8[::1], f8, f8[::1], f8[::1],"
-    " f8[::1], i4[::1], f8[::1], i8[::1], i8[::1], f8[:, ::1], f8, f8[:, ::1], f8, u2[::1],"
-    " f8[::1], f8[::1], u1[::1])",))
-def _cast_and_render(x, y, heading, relative_azimuths, segments, segment_heights, circles,
-                     circle_heights, max_distance, angles, dist, heights, pixel_rays,
-                     pixel_tans, pixel_offsets, pixel_noise_offsets, ray_rgb, cam_height,
-                     palette, gain, noise_idx, noise_table, noise, out
+@njit(cache=True)
+def _cast_and_render(x, y, heading, geometry, fan, pixels, shading, gain, noise_draws, out
                      ):  # pragma: no cover - compiled
     """The ray cast of :mod:`mcng.world.raycast` and :func:`_render` in one compiled call."""
-    _cast_fan(x, y, heading, relative_azimuths, segments, segment_heights, circles,
-              circle_heights, max_distance, angles, dist, heights)
-    _render(pixel_rays, pixel_tans, pixel_offsets, pixel_noise_offsets, dist, heights, ray_rgb,
-            cam_height, palette, gain, noise_idx, noise_table, noise, out)
+    _cast_fan(x, y, heading, geometry, fan)
+    _render(pixels, fan.dist, fan.height, shading, gain, noise_draws, out)
 
 
-@njit(cache=True, exports=("void(f4[:, ::1], f8[::1])",))
+@njit(cache=True)
 def _column_means(blue_yellow, out):  # pragma: no cover - compiled
     """``blue_yellow.mean(axis=0, dtype=float64)`` into ``out``, bit for bit.
 
@@ -276,7 +300,7 @@ def _column_means(blue_yellow, out):  # pragma: no cover - compiled
         out[j] = out[j] / n_rows
 
 
-@njit(cache=True, exports=("f4[::1](f8[::1])",))
+@njit(cache=True)
 def _sensory_values(weighted_by):  # pragma: no cover - compiled
     """``clip(weighted_by / BY_YELLOW, 0, 1)`` as float32; grey's −0.0 becomes 0.0."""
     out = np.empty(weighted_by.size, dtype=np.float32)
@@ -284,30 +308,6 @@ def _sensory_values(weighted_by):  # pragma: no cover - compiled
         value = min(max(weighted_by[k] / BY_YELLOW, 0.0), 1.0) + 0.0
         out[k] = np.float32(value)
     return out
-
-
-def _checked_call(kernel: Kernel, *args: Any) -> Any:
-    """``kernel(*args)``, routed as any call is (the arguments' types checked)."""
-    return kernel(*args)
-
-
-@dataclass(frozen=True)
-class _PixelSet:
-    """Pixels to render, as the kernel reads them: ray, elevation tangent, offset in the image
-    of ``channels`` channels (3 or 4), offset among the RGB image's noise draws."""
-
-    rays: np.ndarray
-    tans: np.ndarray
-    offsets: np.ndarray
-    noise_offsets: np.ndarray
-
-    @classmethod
-    def of(cls, indices: np.ndarray, az_idx: np.ndarray, tan_el: np.ndarray,
-           channels: int = 3) -> _PixelSet:
-        noise_offsets = (3 * indices).astype(np.int64)
-        offsets = noise_offsets if channels == 3 else (channels * indices).astype(np.int64)
-        return cls(np.ascontiguousarray(az_idx[indices]),
-                   np.ascontiguousarray(tan_el[indices]), offsets, noise_offsets)
 
 
 class OmniCamera:
@@ -323,11 +323,6 @@ class OmniCamera:
         self.azimuths = column_azimuths(cfg.n_azimuth)
         self.caster = RayCaster(scenario, self.azimuths, cfg.max_range)
         self.weights = field_weights(cfg)
-        # Outside the mirror, floor, room.  A shape's colour comes from ``_ray_rgb``: per ray,
-        # the colour of the shape that ray hit (one colour for every shape today; a per-shape
-        # colour table would fill it from the ray caster's hit).
-        self._palette = np.array([OUTSIDE_RGB, FLOOR_RGB, BACKGROUND_RGB], dtype=np.float64)
-        self._ray_rgb = np.tile(np.array(OBSTACLE_RGB, dtype=np.float64), (cfg.n_azimuth, 1))
         size = cfg.image_size
         # One pixel of rim at the top elevation keeps the bilinear unwrap inside the mirror.
         self._rim = size / 2.0 - 1.0
@@ -336,19 +331,22 @@ class OmniCamera:
         self._unwrapped_pixels = self._pixels_read_by_unwrap()
         self._all = _PixelSet.of(np.arange(size * size), self._az_idx, self._tan_el)
         # The fast path renders into an RGBA image whose alpha stays 0: OpenCV's remap of four
-        # channels took 0.6x the time of three here (2026-12-18), and dropping the fourth
-        # with cvtColor costs less than that saves; the R, G and B are the same bit for bit.
+        # channels is faster than of three, and dropping the fourth with cvtColor costs less
+        # than that saves; the R, G and B are the same bit for bit.
         self._unwrapped = _PixelSet.of(self._unwrapped_pixels, self._az_idx, self._tan_el,
                                        channels=4)
         self._noise_table = (ndtri((np.arange(2 ** _NOISE_TABLE_BITS) + 0.5)
                                    / 2 ** _NOISE_TABLE_BITS) * cfg.noise_std)
         self._no_noise = np.empty(0, dtype=np.uint16)
         self._image = np.empty((size, size, 3), dtype=np.uint8)
-        # The render's scratch: the listed pixels' noise, three values each (the whole image's
-        # pixels at most).
-        self._pixel_noise = np.empty(self._image.size)
-        # The frame's noise draws, as the 64-bit outputs they come from (mcng.world.pcg64).
-        self._noise_words = np.empty(self._image.size // 4, dtype=np.uint64)
+        # Outside the mirror, floor, room; then per ray the colour of the shape that ray hit
+        # (one colour for every shape; a per-shape colour table would fill it from the ray
+        # caster's hit).  The noise scratch holds three values per pixel rendered.
+        self._shading = _Shading(
+            palette=np.array([OUTSIDE_RGB, FLOOR_RGB, BACKGROUND_RGB], dtype=np.float64),
+            ray_rgb=np.tile(np.array(OBSTACLE_RGB, dtype=np.float64), (cfg.n_azimuth, 1)),
+            camera_height=float(cfg.height), noise_table=self._noise_table,
+            noise=np.empty(self._image.size))
         # The fast path's buffers, written at every observation instead of allocated.
         self._image_rgba = np.zeros((size, size, 4), dtype=np.uint8)
         self._panorama_rgba = np.empty((cfg.n_radius, cfg.n_azimuth, 4), dtype=np.uint8)
@@ -357,10 +355,6 @@ class OmniCamera:
         self._blue_yellow_map = np.empty((cfg.n_radius, cfg.n_azimuth), dtype=np.float32)
         self._column_means = np.empty(cfg.n_azimuth)
         self._weighted = np.empty(len(cfg.receptive_fields))
-        # Per kernel, the function its calls from here go to (Kernel.resolve), found at the
-        # first: every call passes the camera's own arrays and per-frame values it builds
-        # with the same types (floats, a uint16 noise array), so the types are checked once.
-        self._resolved: dict[Kernel, Callable[..., Any]] = {}
 
     @property
     def mirror_radius(self) -> float:
@@ -430,35 +424,22 @@ class OmniCamera:
         are those of the whole RGB image."""
         cfg = self.config
         x, y, heading = pose
-        gain, noise_idx = 1.0, self._no_noise
+        gain, noise_draws = 1.0, self._no_noise
         if rng is not None:
             if cfg.lighting_jitter > 0:
                 gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
             if cfg.noise_std > 0:
-                noise_idx = uniform_uint16(rng, self._image.size, self._noise_words)
+                noise_draws = rng.integers(0, 1 << _NOISE_TABLE_BITS, size=self._image.size,
+                                           dtype=np.uint16)
         out = image.reshape(-1)
         caster = self.caster
         if isinstance(caster, RayCaster):  # cast and render in one compiled call
-            g = caster.geometry
-            self._call(_cast_and_render, float(x), float(y), float(heading),
-                       caster.relative_azimuths, g.segments, g.segment_heights, g.circles,
-                       g.circle_heights, caster.max_distance, caster.angles, caster.dist,
-                       caster.height, pixels.rays, pixels.tans, pixels.offsets,
-                       pixels.noise_offsets, self._ray_rgb, cfg.height, self._palette, gain,
-                       noise_idx, self._noise_table, self._pixel_noise, out)
+            _cast_and_render(float(x), float(y), float(heading), caster.geometry, caster.fan,
+                             pixels, self._shading, gain, noise_draws, out)
         else:  # another caster (the pymunk baseline of bench_frames.py)
             dist, heights = caster.cast(pose)
-            _render(pixels.rays, pixels.tans, pixels.offsets, pixels.noise_offsets, dist,
-                    heights, self._ray_rgb, cfg.height, self._palette, gain, noise_idx,
-                    self._noise_table, self._pixel_noise, out)
+            _render(pixels, dist, heights, self._shading, gain, noise_draws, out)
         return image
-
-    def _call(self, kernel: Kernel, *args: Any) -> Any:
-        """``kernel(*args)`` through the function resolved for it at its first call here."""
-        function = self._resolved.get(kernel)
-        if function is None:
-            function = self._resolved[kernel] = kernel.resolve(*args)
-        return function(*args)
 
     def unwrap(self, image: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """Polar transformation: the panorama (n_radius, n_azimuth, 3) uint8, into ``out``
@@ -494,13 +475,10 @@ class OmniCamera:
         one matrix product, which stays NumPy's (BLAS), so the values are those of the
         straightforward expression bit for bit.
         """
-        # A caller's map goes through the kernels' routed calls, which check its type.
-        return self._fields(np.ascontiguousarray(blue_yellow), _checked_call)
-
-    def _fields(self, blue_yellow: np.ndarray, call: Callable[..., Any]) -> np.ndarray:
-        call(_column_means, blue_yellow, self._column_means)
+        # C-contiguous, as the camera's own maps are: one compiled form serves every call.
+        _column_means(np.ascontiguousarray(blue_yellow), self._column_means)
         np.matmul(self.weights, self._column_means, out=self._weighted)
-        return call(_sensory_values, self._weighted)
+        return _sensory_values(self._weighted)
 
     def observe(self, pose: np.ndarray | tuple[float, float, float],
                 rng: np.random.Generator | None = None, return_images: bool = False
@@ -516,7 +494,7 @@ class OmniCamera:
                                     dst=self._panorama)
             blue_yellow = self._blue_yellow(panorama, self._panorama_f32,
                                             self._blue_yellow_map)
-            return self._fields(blue_yellow, self._call)
+            return self.fields(blue_yellow)
         image = self.render(pose, rng)
         panorama = self.unwrap(image)
         blue_yellow, intensity = self.opponent(panorama)

@@ -13,8 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from mcng.common.jit import njit
+from numba import njit
 
 # Central region |y - 1/2| <= 1/2 - exp(-2): x / sqrt(2 pi) = w + w^3 P0(w^2) / Q0(w^2).
 _P0 = np.array([-5.99633501014107895267e1, 9.80010754185999661536e1,
@@ -64,8 +63,7 @@ def _p1evl(x, coef):  # pragma: no cover - compiled; leading coefficient 1
     return ans
 
 
-@njit(cache=True, exports=("void(f8[::1], f8[::1], f8[::1], f8[::1], f8[::1], f8[::1], f8[::1],"
-                             " f8[::1])",))
+@njit(cache=True)
 def _ndtri(p, p0, q0, p1, q1, p2, q2, out):  # pragma: no cover - compiled
     for k in range(p.size):
         y0 = p[k]

@@ -11,19 +11,21 @@ A ray that hits nothing within ``max_distance`` has distance ``inf`` and height 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pymunk
+from numba import njit
 
-from mcng.common.jit import njit
 from mcng.world.robot import ROBOT_GROUP
 from mcng.world.scenario import Scenario
 
 
-@dataclass(frozen=True)
-class RayGeometry:
-    """The arena as arrays: segments (M, 4) x0 y0 x1 y1 and circles (K, 3) cx cy r, with heights."""
+class RayGeometry(NamedTuple):
+    """The arena as arrays: segments (M, 4) x0 y0 x1 y1 and circles (K, 3) cx cy r, with heights.
+
+    A named tuple, so that the kernels take it as one argument.
+    """
 
     segments: np.ndarray
     segment_heights: np.ndarray
@@ -93,13 +95,13 @@ def _shapes_in_reach(ox, oy, segments, circles, max_distance):  # pragma: no cov
     return near_segments[:n_segments], near_circles[:n_circles]
 
 
-@njit(cache=True, fastmath=False)
-def _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_distance,
-          dist_out, height_out):  # pragma: no cover - compiled
+@njit(cache=True)
+def _cast(ox, oy, angles, geometry, max_distance, dist_out, height_out
+          ):  # pragma: no cover - compiled
     # Only the shapes within range are tested, in their order, so a tie between two shapes
     # goes to the same one as over all shapes: the result is that of testing every shape, bit
-    # for bit, in two thirds of the time in the default arena (the walls and most obstacles
-    # are beyond the camera's range from most poses).
+    # for bit (the walls and most obstacles are beyond the camera's range from most poses).
+    segments, seg_heights, circles, circle_heights = geometry
     near_segments, near_circles = _shapes_in_reach(ox, oy, segments, circles, max_distance)
     for i in range(angles.size):
         dx = np.cos(angles[i])
@@ -144,18 +146,25 @@ def _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_di
             height_out[i] = best_h
 
 
-@njit(cache=True)
-def _cast_fan(ox, oy, heading, relative_azimuths, segments, seg_heights, circles,
-              circle_heights, max_distance, angles, dist_out, height_out
-              ):  # pragma: no cover - compiled
-    """:func:`_cast` for the fan ``relative_azimuths + heading`` (``angles`` is scratch).
+class RayFan(NamedTuple):
+    """A fan of rays at fixed azimuths relative to the heading, and the arrays it casts into:
+    ``angles`` (the world angles, scratch), then per ray the distance and the hit height."""
 
-    Callable from other kernels, so that the camera casts and renders in one compiled call.
-    """
-    for i in range(relative_azimuths.size):
-        angles[i] = relative_azimuths[i] + heading
-    _cast(ox, oy, angles, segments, seg_heights, circles, circle_heights, max_distance,
-          dist_out, height_out)
+    relative_azimuths: np.ndarray
+    max_distance: float
+    angles: np.ndarray
+    dist: np.ndarray
+    height: np.ndarray
+
+
+@njit(cache=True)
+def _cast_fan(ox, oy, heading, geometry, fan):  # pragma: no cover - compiled
+    """:func:`_cast` of ``fan`` (a :class:`RayFan`) from (ox, oy) at ``heading``, into its
+    ``dist`` and ``height``.  Callable from other kernels, so that the camera casts and renders
+    in one compiled call."""
+    for i in range(fan.relative_azimuths.size):
+        fan.angles[i] = fan.relative_azimuths[i] + heading
+    _cast(ox, oy, fan.angles, geometry, fan.max_distance, fan.dist, fan.height)
 
 
 def cast_rays(geometry: RayGeometry, x: float, y: float, angles: np.ndarray,
@@ -164,8 +173,7 @@ def cast_rays(geometry: RayGeometry, x: float, y: float, angles: np.ndarray,
     angles = np.ascontiguousarray(angles, dtype=np.float64)
     dist = np.empty_like(angles)
     height = np.empty_like(angles)
-    _cast(float(x), float(y), angles, geometry.segments, geometry.segment_heights,
-          geometry.circles, geometry.circle_heights, float(max_distance), dist, height)
+    _cast(float(x), float(y), angles, geometry, float(max_distance), dist, height)
     return dist, height
 
 
@@ -175,20 +183,25 @@ class RayCaster:
     def __init__(self, scenario: Scenario, relative_azimuths: np.ndarray,
                  max_distance: float = np.inf):
         self.geometry = RayGeometry.from_scenario(scenario)
-        self.relative_azimuths = np.asarray(relative_azimuths, dtype=np.float64)
-        self.max_distance = float(max_distance)
-        self.angles = np.empty_like(self.relative_azimuths)
-        self.dist = np.empty_like(self.relative_azimuths)
-        self.height = np.empty_like(self.relative_azimuths)
+        azimuths = np.ascontiguousarray(relative_azimuths, dtype=np.float64)
+        self.fan = RayFan(azimuths, float(max_distance), np.empty_like(azimuths),
+                          np.empty_like(azimuths), np.empty_like(azimuths))
+
+    @property
+    def relative_azimuths(self) -> np.ndarray:
+        """The rays' azimuths relative to the heading (radians)."""
+        return self.fan.relative_azimuths
+
+    @property
+    def max_distance(self) -> float:
+        """How far a ray sees; beyond it, no hit."""
+        return self.fan.max_distance
 
     def cast(self, pose: np.ndarray | tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
         """Distances and hit heights of the fan at ``pose``; the arrays are reused per call."""
         x, y, heading = pose
-        g = self.geometry
-        _cast_fan(float(x), float(y), float(heading), self.relative_azimuths, g.segments,
-                  g.segment_heights, g.circles, g.circle_heights, self.max_distance,
-                  self.angles, self.dist, self.height)
-        return self.dist, self.height
+        _cast_fan(float(x), float(y), float(heading), self.geometry, self.fan)
+        return self.fan.dist, self.fan.height
 
 
 class PymunkRayCaster:
