@@ -73,21 +73,10 @@ def test_env_steps_equal_the_straightforward_camera():
     assert collisions > 10
 
 
-def test_normal_quantile_equals_scipy_bit_for_bit():
-    from scipy.special import ndtri as scipy_ndtri
-
-    from mcng.world.normal_quantile import ndtri
-
-    table = (np.arange(2 ** 16) + 0.5) / 2 ** 16  # the camera's noise table
-    np.testing.assert_array_equal(ndtri(table), scipy_ndtri(table))
-    u = np.random.default_rng(0).random(100_000)
-    points = np.r_[u, u ** 40, 1 - u ** 40, 0.0, 1.0, 0.5, 1e-300, -0.1, 1.1]
-    np.testing.assert_array_equal(ndtri(points), scipy_ndtri(points))  # nan == nan here
-
-
 def test_env_jobs_import_no_statistics_or_plotting():
-    """The simulator's jobs start without scipy.special/stats, pandas or matplotlib.  (numba's
-    first kernel imports scipy.linalg, to check for BLAS.)"""
+    """The simulator's jobs start without scipy.stats, pandas or matplotlib.  (numba's first
+    kernel imports scipy.linalg, to check for BLAS, and with it SciPy's array-API layer; so the
+    camera's noise table takes ``scipy.special.ndtri`` for little more.)"""
     import subprocess
     import sys
 
@@ -99,7 +88,7 @@ def test_env_jobs_import_no_statistics_or_plotting():
             "from mcng.common.io import write_columns_csv\n"
             "from mcng.experiment.shared_frames import SharedFrames\n"
             "from mcng.pipeline.intermediates import load_intermediate\n"
-            "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'pandas', 'matplotlib')\n"
+            "print(sorted(m for m in ('scipy.stats', 'pandas', 'matplotlib')\n"
             "              if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)

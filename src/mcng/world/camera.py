@@ -42,9 +42,9 @@ from typing import Any, ClassVar, NamedTuple
 import cv2
 import numpy as np
 from numba import njit
+from scipy.special import ndtri
 
 from mcng.world.config_sections import ConfigSection, config_from_dict
-from mcng.world.normal_quantile import ndtri
 from mcng.world.raycast import RayCaster, _cast_fan
 from mcng.world.scenario import Scenario
 
