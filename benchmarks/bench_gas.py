@@ -35,7 +35,11 @@ from pathlib import Path
 
 import numba
 import numpy as np
-from minisom import MiniSom
+
+try:
+    from minisom import MiniSom  # the ``bench`` extra
+except ImportError:
+    MiniSom = None
 
 from mcng.learning import gas
 from mcng.learning.gas import NeuralGas, draw_indices
@@ -206,7 +210,12 @@ def main() -> None:
 
     ours = table["mcng kernel"]["wall median"]
     print(f"\nslower implementations, {slow_steps} steps once each (wall):")
-    for name, fn in (("numpy reference", reference), ("MiniSom 5x6 train", minisom)):
+    slower = [("numpy reference", reference)]
+    if MiniSom is None:
+        print("  MiniSom is not installed (pip install -e '.[bench]'): left out")
+    else:
+        slower.append(("MiniSom 5x6 train", minisom))
+    for name, fn in slower:
         rate = slow_steps / timed(fn)[0]
         print(f"  {name:26s}{rate:15,.0f} steps/s  -> the mcng kernel (median) is "
               f"{ours / rate:,.0f}x faster")
