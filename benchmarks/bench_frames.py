@@ -29,8 +29,7 @@ import time
 from pathlib import Path
 
 # As in the workflow's jobs (workflow/rules/common.smk): OpenCV's second thread only competes
-# on frames this small (2026-12-18: 1 614 frames per wall second and 810 per CPU second with
-# OpenCV's default threads, 2 109 and 2 109 with one).  Set before cv2 is first imported.
+# on frames this small.  Set before cv2 is first imported.
 os.environ.setdefault("OPENCV_FOR_THREADS_NUM", "1")
 
 import numpy as np
