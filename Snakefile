@@ -15,9 +15,11 @@ include: "workflow/rules/trials.smk"
 include: "workflow/rules/situations.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/summary.smk"
 
 
 rule all:
     input:
         "reports/report.html",
+        "reports/summary.md",
     default_target: True

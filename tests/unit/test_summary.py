@@ -1,0 +1,162 @@
+"""reports/summary.md and the README's results block, rendered from the headline tables: what
+they show, that a run and its fixture render the same text, the block's replacement between
+its markers, and that README.md's block is the rendering of tests/regression/default."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from headline_data import write_run_tables
+
+from mcng.report.headline import fixture_headline, headline_tables, write_fixture
+from mcng.report.summary import (
+    BEGIN,
+    END,
+    BlockError,
+    has_block,
+    main,
+    readme_text,
+    render_readme_block,
+    render_summary,
+    replace_block,
+)
+
+REPO = Path(__file__).resolve().parents[2]
+DEFAULT_FIXTURE = REPO / "tests" / "regression" / "default"
+# Whether README.md must have the results block; until it has one the test below skips.
+README_BLOCK_REQUIRED = False
+
+
+@pytest.fixture()
+def tables(tmp_path: Path) -> Path:
+    return write_run_tables(tmp_path / "tables")
+
+
+def test_summary_shows_table1_verdicts_and_collision_rates(tables: Path) -> None:
+    text = render_summary(headline_tables(tables))
+    lines = text.splitlines()
+    assert lines[0] == "# Summary of the run"
+    # Table 1 beside the paper's values; the paper has none for the smoothed rule.
+    assert "| ng | plain NG | 117210 | 3.1178 ± 0.0179 | 3.1550 | — | — |" in lines
+    assert ("| mcng1 | literal, λ_f = 0.01 | 117210 | 3.3649 ± 0.0067 | 3.3733 | 0.482 | 6.83 % |"
+            in lines)
+    smoothed = "| mcng1_smoothed | smoothed, λ_f = 1 | 117210 | 3.3675 ± 0.0044 | — |"
+    assert any(line.startswith(smoothed) for line in lines)
+    # The verdict counts, and each claim's verdict in one line.
+    assert ("## Claims: 1 supported, 1 not supported, 1 not decidable at this sample size "
+            "(3 in all)") in lines
+    assert "- `entropy_mcng1_above_ng` (entropy): **supported**, effect 0.247" in lines
+    assert ("- `ng_collides_right` (behaviour): **not decidable at this sample size**, "
+            "effect 0.448") in lines
+    # Collision rates per net and start, a start a net has no trials from shown as such.
+    assert "| net | left start | right start |" in lines
+    assert "| ng | 0.714 [0.609, 0.819], 150/210 | 0.448 [0.281, 0.624], 94/210 |" in lines
+    assert "| mcng1 | — | 0.133 [0.067, 0.243], 28/210 |" in lines
+
+
+def test_a_run_and_its_fixture_render_the_same(tables: Path, tmp_path: Path) -> None:
+    write_fixture(headline_tables(tables), tmp_path / "fixture")
+    from_fixture = fixture_headline(tmp_path / "fixture")
+    assert render_summary(from_fixture) == render_summary(headline_tables(tables))
+    assert (render_readme_block(from_fixture, "x")
+            == render_readme_block(headline_tables(tables), "x"))
+
+
+def test_one_seed_has_no_sd(tables: Path) -> None:
+    path = tables / "entropy.csv"
+    rows = path.read_text(encoding="utf-8").splitlines()
+    # Blank the sds (a one-seed run writes them empty).
+    header = rows[0].split(",")
+    sd_columns = [header.index("entropy_ng_sd"), header.index("entropy_controlled_sd")]
+    edited = [rows[0]]
+    for row in rows[1:]:
+        fields = row.split(",")
+        for column in sd_columns:
+            fields[column] = ""
+        edited.append(",".join(fields))
+    path.write_text("\n".join(edited) + "\n", encoding="utf-8")
+    text = render_summary(headline_tables(tables))
+    assert "| ng | plain NG | 117210 | 3.1178 | 3.1550 | — | — |" in text.splitlines()
+
+
+def test_readme_block_has_table1_and_headline_lines(tables: Path) -> None:
+    block = render_readme_block(headline_tables(tables), "tests/regression/default")
+    assert block.startswith("<!-- Rendered from tests/regression/default by ")
+    lines = block.splitlines()
+    assert "| mcng2 | literal, λ_f = 0.01 | 390700 | 3.3747 ± 0.0081 | 3.3881 |" in lines
+    assert ("- Verdicts on the 3 claims checked: 1 supported, 1 not supported, "
+            "1 not decidable at this sample size.") in lines
+    assert "- Collision rate from the right start: ng 0.448, mcng1 0.133." in lines
+    assert BEGIN not in block and END not in block
+
+
+def test_replace_block_rewrites_only_between_the_markers() -> None:
+    text = f"# Title\n\nintro\n{BEGIN}\nold\nlines\n{END}\nafter\n"
+    new = replace_block(text, "new block\n")
+    assert new == f"# Title\n\nintro\n{BEGIN}\nnew block\n{END}\nafter\n"
+    assert replace_block(new, "new block\n") == new
+    assert replace_block(text, "no newline") == replace_block(text, "no newline\n")
+
+
+@pytest.mark.parametrize("text", [
+    "no markers\n",
+    f"{BEGIN}\nonly the start\n",
+    f"{END}\n{BEGIN}\nreversed\n",
+    f"{BEGIN}\n{END}\n{BEGIN}\n{END}\n",
+])
+def test_replace_block_refuses_malformed_markers(text: str) -> None:
+    assert not has_block(text)
+    with pytest.raises(BlockError):
+        replace_block(text, "x\n")
+
+
+def test_readme_command_rewrites_and_checks(tables: Path, tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    fixture = tmp_path / "fixture"
+    write_fixture(headline_tables(tables), fixture)
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# mcng\n\n{BEGIN}\nstale\n{END}\n\nmore\n", encoding="utf-8")
+    assert main(["readme", str(readme), str(fixture), "--check"]) == 1
+    assert "-stale" in capsys.readouterr().out
+    assert main(["readme", str(readme), str(fixture)]) == 0
+    text = readme.read_text(encoding="utf-8")
+    assert text.startswith(f"# mcng\n\n{BEGIN}\n<!-- Rendered from fixture by ")
+    assert text.endswith(f"{END}\n\nmore\n")
+    assert main(["readme", str(readme), str(fixture), "--check"]) == 0
+    # An edit inside the block is caught.
+    readme.write_text(text.replace("3.3649", "3.3650"), encoding="utf-8")
+    assert main(["readme", str(readme), str(fixture), "--check"]) == 1
+
+
+def test_readme_command_errors(tables: Path, tmp_path: Path,
+                               capsys: pytest.CaptureFixture[str]) -> None:
+    fixture = tmp_path / "fixture"
+    write_fixture(headline_tables(tables), fixture)
+    readme = tmp_path / "README.md"
+    readme.write_text("# no block\n", encoding="utf-8")
+    assert main(["readme", str(readme), str(fixture), "--check"]) == 2
+    assert "README.md: needs one line <!-- results:begin -->" in capsys.readouterr().err
+    assert main(["readme", str(tmp_path / "missing.md"), str(fixture)]) == 2
+    assert main(["readme", str(readme), str(tmp_path / "no-fixture")]) == 2
+
+
+def test_run_command_writes_the_summary(tables: Path, tmp_path: Path) -> None:
+    output = tmp_path / "out" / "summary.md"
+    assert main(["run", str(tables), str(output)]) == 0
+    assert output.read_text(encoding="utf-8").startswith("# Summary of the run\n")
+
+
+def test_readme_block_is_the_default_fixture() -> None:
+    readme = REPO / "README.md"
+    text = readme.read_text(encoding="utf-8")
+    if not has_block(text):
+        message = (f"README.md has no results block ({BEGIN} ... {END}) to compare with "
+                   "tests/regression/default")
+        if README_BLOCK_REQUIRED:
+            pytest.fail(message)
+        pytest.skip(message)
+    old, new = readme_text(readme, DEFAULT_FIXTURE)
+    assert old == new, ("README.md's results block is not the rendering of "
+                        "tests/regression/default: run `python -m mcng.report.summary readme "
+                        "README.md tests/regression/default`")
