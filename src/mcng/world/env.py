@@ -26,6 +26,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from mcng import register_envs
 from mcng.world.camera import CameraConfig, OmniCamera
 from mcng.world.commands import N_COMMANDS
 from mcng.world.config_sections import config_from_dict
@@ -61,8 +62,9 @@ def resolve_scenario(scenario: Scenario | str | Path | None) -> Scenario:
 class KheperaEnv(gym.Env):
     """A Khepera I with an omnidirectional camera among yellow obstacles.
 
-    Registered as ``mcng/Khepera-v0``: after ``import mcng.world.env``,
-    ``gymnasium.make("mcng/Khepera-v0", scenario=..., render_mode="rgb_array")`` builds one
+    Registered as ``mcng/Khepera-v0`` (:func:`mcng.register_envs`): after ``import gymnasium``
+    and ``import mcng``, ``gymnasium.make("mcng/Khepera-v0", scenario=...,
+    render_mode="rgb_array")`` builds one
     (keyword arguments as below; ``max_episode_steps=`` adds gymnasium's time limit).
 
     **Action space** ``Discrete(3)``: the paper's motor commands, each a turn on the spot
@@ -222,6 +224,5 @@ class KheperaEnv(gym.Env):
         raise RuntimeError(f"no collision-free pose found in {_MAX_POSE_DRAWS} draws")
 
 
-ENV_ID = "mcng/Khepera-v0"
-if ENV_ID not in gym.registry:  # importing the module twice (e.g. reloads) must not warn
-    gym.register(id=ENV_ID, entry_point=KheperaEnv)
+# Whoever imports the environment can make it by its id (mcng.register_envs: its docstring).
+register_envs()
