@@ -196,7 +196,7 @@ def edit_overlay(workspace: Path, edit: dict) -> str:
 
 PER_NET_STAGES = ["train_gas", "train_sensorimotor"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
-                "sensory_statistics", "claims", "report", "all"]
+                "sensory_statistics", "claims", "summary", "report", "all"]
 # The section list's figures drawn from a table (the table_figure rule), one job each.
 BEHAVIOUR_FIGURE = ("table_figure", "figure=behaviour_stats")
 MAGNIFICATION_FIGURE = ("table_figure", "figure=magnification")
@@ -234,18 +234,20 @@ RERUNS = {
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "report", "all")]
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "summary", "report",
+                              "all")]
         + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     "the anticipation depth (the exploration policy's learning does not read it)": (
         {"sensorimotor": {"depth": 3}},
         jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "report", "all")]
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "summary", "report",
+                              "all")]
         + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     "the magnification check": (
         {"magnification": {"replicates": 2}},
         MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
-        + [("magnification_check", ""), MAGNIFICATION_FIGURE, ("claims", ""), ("report", ""),
-           ("all", "")]),
+        + [("magnification_check", ""), MAGNIFICATION_FIGURE, ("claims", ""), ("summary", ""),
+           ("report", ""), ("all", "")]),
     "the smoothed nets' schedule": (
         {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
         [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)] + jobs("trials")
