@@ -160,3 +160,13 @@ def test_readme_block_is_the_default_fixture() -> None:
     assert old == new, ("README.md's results block is not the rendering of "
                         "tests/regression/default: run `python -m mcng.report.summary readme "
                         "README.md tests/regression/default`")
+
+
+@pytest.mark.parametrize("name", ["default", "single-seed"])
+def test_committed_fixtures_render(name: str) -> None:
+    headline = fixture_headline(REPO / "tests" / "regression" / name)
+    text = render_summary(headline)
+    claims = [line for line in text.splitlines() if line.startswith("- `")]
+    assert len(claims) == len(headline["claims.csv"]) > 0
+    block = render_readme_block(headline, f"tests/regression/{name}")
+    assert block.count("| ng | plain NG |") == 1
