@@ -59,8 +59,7 @@ def test_a_run_and_its_fixture_render_the_same(tables: Path, tmp_path: Path) -> 
     write_fixture(headline_tables(tables), tmp_path / "fixture")
     from_fixture = fixture_headline(tmp_path / "fixture")
     assert render_summary(from_fixture) == render_summary(headline_tables(tables))
-    assert (render_readme_block(from_fixture, "x")
-            == render_readme_block(headline_tables(tables), "x"))
+    assert render_readme_block(from_fixture) == render_readme_block(headline_tables(tables))
 
 
 def test_one_seed_has_no_sd(tables: Path) -> None:
@@ -81,13 +80,14 @@ def test_one_seed_has_no_sd(tables: Path) -> None:
 
 
 def test_readme_block_has_table1_and_headline_lines(tables: Path) -> None:
-    block = render_readme_block(headline_tables(tables), "tests/regression/default")
-    assert block.startswith("<!-- Rendered from tests/regression/default by ")
+    block = render_readme_block(headline_tables(tables))
     lines = block.splitlines()
+    assert lines[0] == "| net | rule | steps | winner entropy (10 seeds; H_max 3.4012) | paper |"
     assert "| mcng2 | literal, λ_f = 0.01 | 390700 | 3.3747 ± 0.0081 | 3.3881 |" in lines
-    assert ("- Verdicts on the 3 claims checked: 1 supported, 1 not supported, "
-            "1 not decidable at this sample size.") in lines
-    assert "- Collision rate from the right start: ng 0.448, mcng1 0.133." in lines
+    assert lines[-2:] == [
+        "- Verdicts on the 3 claims checked: 1 supported, 1 not supported, "
+        "1 not decidable at this sample size.",
+        "- Collision rate from the left / right start: ng 0.714 / 0.448; mcng1 — / 0.133."]
     assert BEGIN not in block and END not in block
 
 
@@ -121,7 +121,7 @@ def test_readme_command_rewrites_and_checks(tables: Path, tmp_path: Path,
     assert "-stale" in capsys.readouterr().out
     assert main(["readme", str(readme), str(fixture)]) == 0
     text = readme.read_text(encoding="utf-8")
-    assert text.startswith(f"# mcng\n\n{BEGIN}\n<!-- Rendered from fixture by ")
+    assert text.startswith(f"# mcng\n\n{BEGIN}\n| net | rule |")
     assert text.endswith(f"{END}\n\nmore\n")
     assert main(["readme", str(readme), str(fixture), "--check"]) == 0
     # An edit inside the block is caught.
@@ -168,5 +168,5 @@ def test_committed_fixtures_render(name: str) -> None:
     text = render_summary(headline)
     claims = [line for line in text.splitlines() if line.startswith("- `")]
     assert len(claims) == len(headline["claims.csv"]) > 0
-    block = render_readme_block(headline, f"tests/regression/{name}")
+    block = render_readme_block(headline)
     assert block.count("| ng | plain NG |") == 1

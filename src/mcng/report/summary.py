@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import difflib
-import os
 import sys
 from collections import Counter
 from collections.abc import Iterable, Sequence
@@ -94,10 +93,13 @@ def _seeds_text(headline: Headline) -> str:
     return "1 seed" if n == 1 else f"{n} seeds"
 
 
-def table1(headline: Headline, *, details: bool = True) -> str:
+def table1(headline: Headline, *, details: bool = True, h_max: bool = False) -> str:
     """Table 1 as a Markdown table: per net the winner entropy beside the paper's value; with
-    ``details``, also the magnification exponent m and the share of steps at the cap."""
-    header = ["net", "rule", "steps", f"winner entropy ({_seeds_text(headline)})", "paper"]
+    ``details``, also the magnification exponent m and the share of steps at the cap; with
+    ``h_max``, the entropy's maximum in the header."""
+    entropy = f"winner entropy ({_seeds_text(headline)}"
+    entropy += f"; H_max {_h_max(headline)})" if h_max else ")"
+    header = ["net", "rule", "steps", entropy, "paper"]
     align = ["l", "l", "r", "r", "r"]
     if details:
         header += ["m", "steps at the cap"]
@@ -192,23 +194,20 @@ def render_summary(headline: Headline, source: str = "reports/tables") -> str:
     return "\n".join(lines)
 
 
-def render_readme_block(headline: Headline, source: str) -> str:
-    """The README's results block: Table 1 and a few lines, from the fixture at ``source``."""
+def render_readme_block(headline: Headline) -> str:
+    """The README's results block, short enough for the README: Table 1 (H_max in its header),
+    the verdict counts, and the collision rate of every net from every start."""
     claims = headline[CLAIMS.name]
-    lines = [
-        f"<!-- Rendered from {source} by `python -m mcng.report.summary readme`: "
-        "edit the fixture, not this block. -->",
-        "",
-        table1(headline, details=False),
-        f"- H_max = ln N = {_h_max(headline)}.",
-        f"- Verdicts on the {len(claims)} claims checked: {verdict_counts(headline)}.",
-    ]
+    sides = _sides(headline)
     rates = {(str(r["net"]), str(r["side"])): r for r in headline[BEHAVIOUR.name]}
-    for side in _sides(headline):
-        parts = [f"{net} {_value(BEHAVIOUR, rates[(net, side)], 'collision_rate')}"
-                 for net in _nets(headline) if (net, side) in rates]
-        lines.append(f"- Collision rate from the {side} start: {', '.join(parts)}.")
-    return "\n".join(lines) + "\n"
+    per_net = []
+    for net in _nets(headline):
+        values = [_value(BEHAVIOUR, rates[(net, side)], "collision_rate")
+                  if (net, side) in rates else _NONE for side in sides]
+        per_net.append(f"{net} {' / '.join(values)}")
+    return (table1(headline, details=False, h_max=True) + "\n"
+            + f"- Verdicts on the {len(claims)} claims checked: {verdict_counts(headline)}.\n"
+            + f"- Collision rate from the {' / '.join(sides)} start: {'; '.join(per_net)}.\n")
 
 
 def replace_block(text: str, block: str) -> str:
@@ -235,14 +234,6 @@ def has_block(text: str) -> bool:
     return True
 
 
-def _source_label(readme: Path, fixture: Path) -> str:
-    """The fixture as the README names it: relative to the README's folder if inside it."""
-    try:
-        return Path(os.path.relpath(fixture.resolve(), readme.resolve().parent)).as_posix()
-    except ValueError:  # another drive
-        return fixture.as_posix()
-
-
 def readme_text(readme: str | Path, fixture: str | Path) -> tuple[str, str]:
     """The README's text now, and with its block rendered from ``fixture``."""
     readme, fixture = Path(readme), Path(fixture)
@@ -250,7 +241,7 @@ def readme_text(readme: str | Path, fixture: str | Path) -> tuple[str, str]:
         text = readme.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise BlockError(f"{readme}: no such file") from None
-    block = render_readme_block(fixture_headline(fixture), _source_label(readme, fixture))
+    block = render_readme_block(fixture_headline(fixture))
     try:
         return text, replace_block(text, block)
     except BlockError as error:
