@@ -11,14 +11,9 @@ The simulator is also a Gymnasium environment, ``mcng/Khepera-v0``::
 or, without importing mcng, Gymnasium's ``module:id`` form ``gym.make("mcng:mcng/Khepera-v0")``.
 
 Gymnasium 1.0 removed its plugin discovery (the ``gymnasium.envs`` entry points), so a package
-registers its environments when it is imported, as ``ale_py`` and ``minigrid`` do.  But
-importing Gymnasium adds tens of milliseconds to a process's start, and most of the workflow's
-jobs import mcng without ever using it; so ``import mcng`` registers only when Gymnasium is
-loaded already, which costs nothing.  Imported the other way round, call
-:func:`register_envs`; importing :mod:`mcng.world.env` registers too.
+registers its environments when it is imported, as ``ale_py`` and ``minigrid`` do.  Registering
+names the environment by a string, so it imports neither the simulator nor numba.
 """
-
-import sys
 
 __version__ = "0.1.0"
 
@@ -35,5 +30,4 @@ def register_envs() -> None:
         gymnasium.register(id=ENV_ID, entry_point=ENTRY_POINT)
 
 
-if "gymnasium" in sys.modules:
-    register_envs()
+register_envs()

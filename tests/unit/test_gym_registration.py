@@ -1,5 +1,5 @@
-"""Gymnasium finds ``mcng/Khepera-v0`` the way its users expect, while ``import mcng`` stays
-light: it loads neither Gymnasium nor the simulator, and registering loads no simulator."""
+"""Gymnasium finds ``mcng/Khepera-v0`` the way its users expect (after ``import mcng``, or by
+Gymnasium's ``module:id`` form), and registering loads neither the simulator nor numba."""
 
 from __future__ import annotations
 
@@ -22,18 +22,19 @@ def _python(code: str) -> subprocess.CompletedProcess[str]:
                           env={**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, sys.path))})
 
 
-def test_import_mcng_loads_neither_gymnasium_nor_the_simulator() -> None:
+def test_import_mcng_registers_without_the_simulator() -> None:
     result = _python("""
         import sys
         import mcng
-        import mcng.pipeline.stagelog
+        import gymnasium as gym
+        spec = gym.spec("mcng/Khepera-v0")
         loaded = sorted(name for name in sys.modules
-                        if name.split(".")[0] in ("gymnasium", "numba", "pymunk", "cv2")
+                        if name.split(".")[0] in ("numba", "pymunk", "cv2")
                         or name.startswith("mcng.world"))
-        print(loaded)
+        print(spec.entry_point, loaded)
     """)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == "[]"
+    assert result.stdout.strip() == "mcng.world.env:KheperaEnv []"
 
 
 def test_gymnasium_then_mcng_registers_without_the_simulator() -> None:

@@ -25,7 +25,7 @@ from mcng.report.summary import (
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_FIXTURE = REPO / "tests" / "regression" / "default"
 # Whether README.md must have the results block; until it has one the test below skips.
-README_BLOCK_REQUIRED = False
+README_BLOCK_REQUIRED = True
 
 
 @pytest.fixture()
