@@ -7,8 +7,8 @@ that import the library from their own src/, so the tests never touch the develo
 or reports/ and what runs is the code under test.
 
 The SLURM test's run mostly waits, so it runs beside the workflow tests: it starts with the
-first test that uses the small run, and the SLURM test, moved to the end, collects it.  On this
-2-core machine that took about 3 minutes off the session (2026-12-18).
+first test that uses the small run, and the SLURM test, moved to the end, collects it: the
+suite then takes roughly the SLURM run's time less.
 """
 
 from __future__ import annotations
