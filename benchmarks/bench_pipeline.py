@@ -21,14 +21,17 @@ that rises or falls through the session would bias every pair the same way; with
 drift cancels over every two pairs.  Use at least two pairs; the medians and the ratio are
 only as good as the load was even.
 
-Per run it prints the wall time, Snakemake's job count, and the sums over the jobs' ``benchmark:``
-files (``logs/benchmarks/**.tsv``): job wall time ``s`` and ``cpu_time`` (Snakemake samples a
-job's processes, so a job of a second or two is undercounted; the sum is for comparing where the
-time went, the wall time is the measurement).  Then per rule, for each revision, the median over
-its runs of the jobs' summed time, side by side, and whether the headline tables
-(``reports/tables/entropy.csv``, ``claims.csv``) are byte-identical across all runs: a ratio
-means most when both revisions did the same work, and a table that differs says they did not
-(or that a change altered a random stream, which the regression fixture has to record).
+Per run it prints the wall time; the CPU time (user + system) of Snakemake and everything it
+ran, which waiting for a core busy with other work does not inflate, so its ratio is a check on a
+wall-time ratio taken under uneven load; Snakemake's job count; and the sums over the jobs'
+``benchmark:`` files (``logs/benchmarks/**.tsv``): job wall time ``s`` and ``cpu_time``
+(Snakemake samples a job's processes, so a job of a second or two is undercounted; the sums
+show where the time went, the wall time is the measurement).  Then per rule, for each
+revision, the median over its runs of the jobs' summed time, side by side, and whether the
+headline tables (``reports/tables/entropy.csv``, ``claims.csv``) are byte-identical across all
+runs: a ratio means most when both revisions did the same work, and a table that differs
+says they did not (or that a change altered a random stream, which the regression fixture has
+to record).
 
 ``--fresh-venv`` runs each revision in a new virtual environment without setuptools (created
 with ``venv``, setuptools removed if the interpreter's ``ensurepip`` put it there, then ``pip
@@ -45,6 +48,7 @@ import csv
 import difflib
 import os
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -60,8 +64,8 @@ PRESETS = {"single": ["config/single-seed.yaml"], "full": [],
            "sensitivity": ["config/sensitivity.yaml"]}
 TABLES = ("reports/tables/entropy.csv", "reports/tables/claims.csv")
 # Imported once before the first run, so the first run does not alone pay for reading the
-# environment's libraries from disk into the page cache.
-WARM_UP = "import numba, numpy, pandas, scipy, cv2, matplotlib, snakemake"
+# environment's libraries from disk into the page cache (or for matplotlib's font cache).
+WARM_UP = "import numba, numpy, pandas, scipy, cv2, matplotlib.pyplot, snakemake"
 
 
 @dataclass
@@ -69,6 +73,7 @@ class Run:
     label: str  # "baseline" or "candidate"
     revision: str  # the commit, abbreviated
     wall_s: float
+    cpu_s: float  # user + system of Snakemake and everything it ran
     jobs: int  # Snakemake's count of the steps it ran
     rules: dict[str, list[float]] = field(default_factory=dict)  # rule: [jobs, s, cpu_time]
     tables: dict[str, bytes | None] = field(default_factory=dict)
@@ -100,8 +105,10 @@ def fresh_venv(python: str, commit: str, folder: Path) -> str:
         subprocess.run([venv_python, "-m", "pip", "uninstall", "-q", "-y", "setuptools"],
                        check=True)
     start = time.perf_counter()
-    subprocess.run([venv_python, "-m", "pip", "install", "-q", "-e", f"{source}[workflow]"],
-                   check=True)
+    install = [venv_python, "-m", "pip", "install", "-q", "-e", f"{source}[workflow]"]
+    installed = subprocess.run(install, capture_output=True, text=True)
+    if installed.returncode != 0:
+        sys.exit(f"{' '.join(install)} failed:\n{installed.stderr[-3000:]}")
     present = subprocess.run(has_setuptools).returncode == 0
     print(f"  venv for {commit[:7]}: installed in {time.perf_counter() - start:.0f} s; "
           f"setuptools {'PRESENT (a dependency installed it)' if present else 'absent'}")
@@ -147,11 +154,14 @@ def run_once(label: str, commit: str, python: str, configfiles: list[str],
     if configfiles:  # one --configfile with every file: a repeated flag keeps only the last
         command += ["--configfile", *configfiles]
     log = workspace / "bench-snakemake.log"
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     with log.open("w") as handle:
         finished = subprocess.run(command, cwd=workspace, env=environment(python, workspace),
                                   stdout=handle, stderr=subprocess.STDOUT)
     wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
     text = log.read_text(errors="replace")
     if finished.returncode != 0:
         sys.exit(f"{label} {commit[:7]}: {' '.join(command)} failed in {workspace}:\n"
@@ -159,7 +169,7 @@ def run_once(label: str, commit: str, python: str, configfiles: list[str],
     steps = re.findall(r"(\d+) of \d+ steps", text)
     tables = {name: (workspace / name).read_bytes() if (workspace / name).is_file() else None
               for name in TABLES}
-    return Run(label, commit[:7], wall, int(steps[-1]) if steps else 0,
+    return Run(label, commit[:7], wall, cpu, int(steps[-1]) if steps else 0,
                rule_sums(workspace), tables)
 
 
@@ -263,20 +273,25 @@ def main() -> None:
             job_s = sum(entry[1] for entry in run.rules.values())
             cpu_s = sum(entry[2] for entry in run.rules.values())
             print(f"run {index}/{len(order)}  {label:<9} {run.revision}  wall {run.wall_s:7.1f} s"
-                  f"  jobs {run.jobs:4d}  job time {job_s:7.1f} s  job CPU {cpu_s:7.1f} s"
-                  f"  (load before {load:.1f})", flush=True)
+                  f"  CPU {run.cpu_s:7.1f} s  jobs {run.jobs:4d}"
+                  f"  job time {job_s:7.1f} s  job CPU {cpu_s:7.1f} s"
+                  f"  (load before {load:.1f}, after {os.getloadavg()[0]:.1f})", flush=True)
     finally:
         if not args.keep:
             shutil.rmtree(root, ignore_errors=True)
 
-    walls = {label: [run.wall_s for run in runs if run.label == label] for label in commits}
-    median = {label: statistics.median(values) for label, values in walls.items()}
+    median = {label: statistics.median(run.wall_s for run in runs if run.label == label)
+              for label in commits}
+    cpu = {label: statistics.median(run.cpu_s for run in runs if run.label == label)
+           for label in commits}
     pair_ratios = [b.wall_s / a.wall_s if a.label == "baseline" else a.wall_s / b.wall_s
                    for a, b in zip(runs[::2], runs[1::2], strict=True)]
     print(f"\nmedian wall: baseline {median['baseline']:.1f} s, "
           f"candidate {median['candidate']:.1f} s")
     print(f"ratio candidate/baseline: {median['candidate'] / median['baseline']:.3f}"
           f"  (per pair: {', '.join(f'{ratio:.3f}' for ratio in pair_ratios)})")
+    print(f"median CPU: baseline {cpu['baseline']:.1f} s, candidate {cpu['candidate']:.1f} s,"
+          f" ratio {cpu['candidate'] / cpu['baseline']:.3f} (less swayed by other load)")
     print_rules(runs)
     print_tables(runs)
 
