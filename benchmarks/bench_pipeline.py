@@ -5,8 +5,9 @@
     python benchmarks/bench_pipeline.py --baseline 6fb9600 --run full --fresh-venv
 
 What it measures: the wall time a user waits for ``snakemake -j2`` to go from a fresh ``git
-clone`` to the report, for a baseline and a candidate revision of this repository, with the same
-Python environment, and the ratio candidate/baseline of the two revisions' median wall times.
+clone`` to the report, for a baseline and a candidate revision of this repository (committed
+revisions: uncommitted edits are not measured), with the same Python environment, and the
+ratio candidate/baseline of the two revisions' median wall times.
 This is the figure a speed budget is stated in (issue 30: the default run at most 1.25 times
 the baseline), so it is measured the way a user meets it: nothing carried over between runs.
 Every run clones the revision into a new folder and points ``NUMBA_CACHE_DIR`` inside it, so
