@@ -57,7 +57,7 @@ slurm-keep-successful-logs: true
 #   collect               15-26    220          900     10
 #   dimension             1.5-2.3  132          700      5
 #   train_gas             2.7-4    169          800      5
-#   train_sensorimotor    6-11     206          900      5
+#   train_sensorimotor    6-11     206          900     10   (s per net; one job learns all)
 #   trials                10-15    224          900     10
 #   magnification_cases   26-34    247         1000     10
 #   world_figures         6-12     259         1000      5
@@ -88,7 +88,7 @@ set-resources:
   collect:             {mem_mb: 900, runtime: 10}
   dimension:           {mem_mb: 700, runtime: 5}
   train_gas:           {mem_mb: 800, runtime: 5}
-  train_sensorimotor:  {mem_mb: 900, runtime: 5}
+  train_sensorimotor:  {mem_mb: 900, runtime: 10}
   trials:              {mem_mb: 900, runtime: 10}
   dimension_figure:    {mem_mb: 900, runtime: 5}
   world_figures:       {mem_mb: 1000, runtime: 5}
@@ -107,7 +107,7 @@ set-resources:
   sensitivity_collect:             {mem_mb: 900, runtime: 10}
   sensitivity_dimension:           {mem_mb: 700, runtime: 5}
   sensitivity_train_gas:           {mem_mb: 800, runtime: 5}
-  sensitivity_train_sensorimotor:  {mem_mb: 900, runtime: 5}
+  sensitivity_train_sensorimotor:  {mem_mb: 900, runtime: 10}
   sensitivity_trials:              {mem_mb: 900, runtime: 10}
   sensitivity_entropy_table:       {mem_mb: 900, runtime: 5}
   sensitivity_behaviour_table:     {mem_mb: 900, runtime: 5}

@@ -98,7 +98,6 @@ def test_env_jobs_import_no_statistics_or_plotting():
             # The trials stage's modules too: it writes its tables without pandas.
             "from mcng.experiment.trials import trial_set_columns\n"
             "from mcng.common.io import write_columns_csv\n"
-            "from mcng.experiment.shared_frames import SharedFrames\n"
             "from mcng.pipeline.intermediates import load_intermediate\n"
             "print(sorted(m for m in ('scipy.special', 'scipy.stats', 'scipy.linalg',\n"
             "                        'pandas', 'matplotlib')\n"

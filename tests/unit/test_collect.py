@@ -12,7 +12,7 @@ from mcng.world.robot import RobotConfig
 
 DTYPES = {
     "observations": (np.float32, (8,)), "next_observations": (np.float32, (8,)),
-    "actions": (np.int8, ()), "rewards": (np.float32, ()), "collisions": (np.bool_, ()),
+    "actions": (np.int8, ()), "collisions": (np.bool_, ()),
     "poses": (np.float64, (3,)), "next_poses": (np.float64, (3,)),
 }
 REWARD = {"straight": 1.0, "turn": 0.5, "collision": -1.0}
@@ -21,7 +21,7 @@ N = 300
 
 @pytest.fixture(scope="module")
 def walk() -> dict[str, np.ndarray]:
-    return collect_random_walk(N, seed=4, reward=REWARD)
+    return collect_random_walk(N, seed=4)
 
 
 def test_keys_shapes_dtypes(walk):
@@ -39,20 +39,18 @@ def test_ranges(walk):
 
 
 def test_transitions_are_consistent(walk):
-    """Each transition continues the last; rewards and motion match the command."""
+    """Each transition continues the last; the motion matches the command."""
     np.testing.assert_array_equal(walk["poses"][1:], walk["next_poses"][:-1])
     np.testing.assert_array_equal(walk["observations"][1:], walk["next_observations"][:-1])
     hit = walk["collisions"]
     assert 0 < hit.sum() < N  # the walk meets walls and moves freely
-    expected = np.where(hit, -1.0, np.where(walk["actions"] == STRAIGHT, 1.0, 0.5))
-    np.testing.assert_array_equal(walk["rewards"], expected)
     moved = np.hypot(*(walk["next_poses"][:, :2] - walk["poses"][:, :2]).T)
     np.testing.assert_allclose(moved[~hit], RobotConfig().step_length, rtol=1e-9)
     np.testing.assert_array_equal(moved[hit], 0.0)
 
 
 def test_same_seed_same_bytes(walk):
-    again = collect_random_walk(N, seed=4, reward=REWARD)
+    again = collect_random_walk(N, seed=4)
     for key in DTYPES:
         assert walk[key].tobytes() == again[key].tobytes(), key
     other = collect_random_walk(50, seed=5)
@@ -91,15 +89,17 @@ def test_progress_is_reported():
     assert progress.updates[-1] == 20 and progress.closed
 
 
-def test_the_walk_does_not_depend_on_the_reward_and_its_rewards_follow_from_it(walk):
-    """Why a reward variant reuses the default's walks (mcng.pipeline.stages.RECORD_ONLY): the path,
-    the views and the collisions are the same under another reward, and train_sensorimotor
-    evaluates them under its own (RewardConfig.of_steps, the numbers the walk records)."""
-    other = collect_random_walk(N, seed=4, reward={"straight": 1.0, "turn": 0.8,
-                                                   "collision": -5.0})
-    for key in set(DTYPES) - {"rewards"}:
-        assert walk[key].tobytes() == other[key].tobytes(), key
-    for reward, recorded in ((REWARD, walk), ({"turn": 0.8, "collision": -5.0}, other)):
-        evaluated = RewardConfig.from_dict(reward).of_steps(walk["actions"], walk["collisions"])
-        assert evaluated.dtype == np.float32
-        assert evaluated.tobytes() == recorded["rewards"].tobytes()
+def test_the_walk_records_no_rewards_and_its_evaluation_follows_from_it(walk):
+    """Why a reward edit does not collect the walks again (the collect stage takes no reward):
+    train_sensorimotor evaluates the walk's commands and collisions under its own reward, the
+    numbers the environment would have given each step."""
+    assert "rewards" not in walk
+    hit = walk["collisions"]
+    expected = np.where(hit, -1.0, np.where(walk["actions"] == STRAIGHT, 1.0, 0.5))
+    evaluated = RewardConfig.from_dict(REWARD).of_steps(walk["actions"], hit,
+                                                          dtype=np.float64)
+    np.testing.assert_array_equal(evaluated, expected)
+    other = RewardConfig.from_dict({"turn": 0.8, "collision": -5.0}).of_steps(
+        walk["actions"], hit, dtype=np.float64)
+    np.testing.assert_array_equal(
+        other, np.where(hit, -5.0, np.where(walk["actions"] == STRAIGHT, 1.0, 0.8)))

@@ -74,7 +74,7 @@ def test_net_settings_override_shared_gas_settings(config):
     settings = net_settings(config, "mcng2")
     assert settings["eps_max"] == 0.5
     assert settings["lambda_initial"] == config["gas"]["lambda_initial"]
-    assert net_settings(config, "ng")["eps_max"] == config["gas"]["eps_max"]
+    assert settings["lambda_initial"] == net_settings(config, "ng")["lambda_initial"]
     with pytest.raises(ConfigError, match=r"nets\.nope"):
         net_settings(config, "nope")
 
@@ -84,6 +84,10 @@ def test_a_rule_setting_reaches_only_that_rules_nets(config):
     assert net_settings(config, "mcng1")["eps0"] == config["gas"]["eps0"]
     for net in ("ng", "mcng1_smoothed"):
         assert "eps0" not in net_settings(config, net)
+    # eps_max bounds a controlled rate: a plain Neural Gas does not read it (nor rerun on it).
+    for net in ("mcng1", "mcng1_smoothed"):
+        assert net_settings(config, net)["eps_max"] == config["gas"]["eps_max"]
+    assert "eps_max" not in net_settings(config, "ng")
     assert net_settings(config, "mcng2_smoothed")["lambda_final"] == 1.0
     assert net_settings(config, "mcng2")["lambda_final"] == config["gas"]["lambda_final"]
 

@@ -31,7 +31,6 @@ def walk() -> dict[str, np.ndarray]:
         "observations": rng.random((T, 8), dtype=np.float32),
         "next_observations": rng.random((T, 8), dtype=np.float32),
         "actions": rng.integers(0, 3, T).astype(np.int8),
-        "rewards": np.ones(T, np.float32),
         "collisions": np.zeros(T, bool),
         "poses": rng.random((T, 3)),
         "next_poses": rng.random((T, 3)),
@@ -94,8 +93,8 @@ def test_unreadable_files_name_the_file_and_what_to_do(tmp_path, damage):
      r"'observations' has shape \(40, 7\), expected \(T, F\) with F = 8"),
     (lambda w: w.update(actions=w["actions"].astype(float)),
      "'actions' has dtype float64, expected int8"),
-    (lambda w: w.update(rewards=w["rewards"][:-1]),
-     r"'rewards' has shape \(39,\), expected \(T,\) with T = 40"),
+    (lambda w: w.update(collisions=w["collisions"][:-1]),
+     r"'collisions' has shape \(39,\), expected \(T,\) with T = 40"),
     (lambda w: w.update(poses=w["poses"][:, None]), r"'poses' has shape \(40, 1, 3\)"),
     (lambda w: w["poses"].__setitem__((0, 0), np.inf), "'poses' holds infinite values"),
 ])

@@ -8,8 +8,8 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
-from mcng.pipeline import sensitivity as sens
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.pipeline import sensitivity as sens
 from mcng.pipeline.config import ConfigError, load_config, load_schema, merge
 from mcng.report.figures.sensitivity import figure_sensitivity
 
@@ -75,16 +75,16 @@ def test_a_depth_variant_runs_only_its_trials_and_what_reads_them(config):
                                      {"sensorimotor": {"policy": "reactive"}}],
                          ids=["turn reward", "collision reward", "reactive policy"])
 def test_a_reward_or_policy_variant_reuses_the_walks_and_the_gases(config, overlay):
-    assert rerun(plan(config, overlay)) == (
-        {("train_sensorimotor", net) for net in NETS}
-        | {("trials", None), ("behaviour_table", None), ("claims", None)})
+    # The walk records no rewards and a plain gas no control constant: neither is recollected.
+    assert rerun(plan(config, overlay)) == {("train_sensorimotor", None), ("trials", None),
+                                            ("behaviour_table", None), ("claims", None)}
 
 
 @pytest.mark.parametrize("overlay", [{"reward": {"turn": 0.8}}, {"reward": {"collision": -5.0}}],
                          ids=["turn reward", "collision reward"])
 def test_a_reward_variant_replays_the_defaults_online_path_under_exploration(config, overlay):
     # The path does not read the reward; what learns along it does, and so does all downstream.
-    assert replayed(plan(config, overlay)) == {("train_sensorimotor", net) for net in NETS}
+    assert replayed(plan(config, overlay)) == {("train_sensorimotor", None)}
 
 
 def test_the_reactive_policy_and_another_world_replay_nothing(config):
@@ -98,12 +98,12 @@ def test_the_reactive_policy_and_another_world_replay_nothing(config):
     assert replayed(plan(config, {"scenario": "data/scenarios/cramped.yaml"})) == set()
 
 
-def test_a_reward_variant_with_one_net_retrained_replays_the_other_nets_only(config):
-    # A net's replay reads the default's gas of that net: retrained, it has another path.
+def test_a_reward_variant_with_one_net_retrained_relearns_the_seeds_nets_in_full(config):
+    # A net's replay reads the default's gas of that net: retrained, it has another path; and
+    # one job learns every net of a seed, so that job learns them all in the simulator.
     variant = {"reward": {"turn": 0.8}, "nets": {"mcng2": {"lambda_final": 0.1}}}
-    assert replayed(plan(config, variant)) == {("train_sensorimotor", net)
-                                               for net in NETS if net != "mcng2"}
-    assert ("train_sensorimotor", "mcng2") in rerun(plan(config, variant))
+    assert replayed(plan(config, variant)) == set()
+    assert ("train_sensorimotor", None) in rerun(plan(config, variant))
 
 
 def test_a_reward_variant_with_more_online_steps_reruns(config):
@@ -112,14 +112,14 @@ def test_a_reward_variant_with_more_online_steps_reruns(config):
 
 
 def test_a_plan_state_is_not_a_boolean(config):
-    # The plan's values were "reused" booleans once: a caller testing them so must fail loudly.
+    # Every state is a non-empty string: a caller testing one as a boolean must fail loudly.
     with pytest.raises(TypeError, match=r"Reuse\.REUSE"):
         bool(plan(config, {})[("collect", None)])
 
 
 def test_under_the_reactive_policy_the_online_learning_reads_the_depth(config):
     reactive = merge(config, {"sensorimotor": {"policy": "reactive"}})
-    assert ("train_sensorimotor", "ng") in rerun(plan(reactive, {"sensorimotor": {"depth": 3}}))
+    assert ("train_sensorimotor", None) in rerun(plan(reactive, {"sensorimotor": {"depth": 3}}))
 
 
 def test_another_world_recollects_everything_but_the_theory_check(config):
@@ -130,7 +130,7 @@ def test_another_world_recollects_everything_but_the_theory_check(config):
 
 def test_one_nets_schedule_retrains_that_net_only(config):
     rerun_ = rerun(plan(config, {"nets": {"mcng2": {"lambda_final": 0.1}}}))
-    assert rerun_ == {("train_gas", "mcng2"), ("train_sensorimotor", "mcng2"), ("trials", None),
+    assert rerun_ == {("train_gas", "mcng2"), ("train_sensorimotor", None), ("trials", None),
                       ("entropy_table", None), ("behaviour_table", None),
                       ("sensory_statistics", None), ("claims", None)}
 
@@ -141,18 +141,11 @@ def test_the_dimension_reruns_the_controlled_nets_only(config):
     assert ("train_gas", "ng") not in rerun_ and ("train_gas", "mcng1") in rerun_
 
 
-@pytest.mark.parametrize(("overlay", "shares"), [
-    ({"sensorimotor": {"depth": 1}}, True),
-    ({"reward": {"turn": 0.8}}, True),
-    ({"sensorimotor": {"policy": "reactive"}}, True),
-    ({"trials": {"jitter": {"per_side": 5}}}, True),  # other starts: other roots, no clash
-    ({"scenario": "data/scenarios/cramped.yaml"}, False),
-    ({"camera": {"noise_std": 2.0}}, False),
-    ({"robot": {"turn_deg": 10.0}}, False),
-])
-def test_a_variants_trials_share_the_defaults_frames_in_the_same_world_only(config, overlay,
-                                                                             shares):
-    assert sens.shares_trial_frames(config, merge(config, overlay)) is shares
+def test_the_control_bound_retrains_the_controlled_nets_only(config):
+    # A plain Neural Gas does not read eps_max: its gases and everything of it are reused.
+    rerun_ = rerun(plan(config, {"gas": {"eps_max": 0.8}}))
+    assert {net for stage, net in rerun_ if stage == "train_gas"} == set(NETS) - {"ng"}
+    assert ("collect", None) not in rerun_ and ("dimension", None) not in rerun_
 
 
 def test_a_variant_equal_to_the_default_reuses_everything(config):

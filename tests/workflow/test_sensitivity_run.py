@@ -4,13 +4,13 @@ without variants plans what it always did.
 The overlay has two axes of one variant each beside the default (the anticipation depth 3 and
 the turn reward 0.8), so that the run on top of the finished small run stays short: the depth
 variant runs only its trials, the reward variant its sensorimotor learning (replaying the
-default's online steps rather than simulating them) and trials.
+default's online steps rather than simulating them) and trials: the walks, dimensions and gases
+take no reward, so every variant reuses the default's.
 """
 
 from __future__ import annotations
 
 import csv
-import re
 from pathlib import Path
 
 import pytest
@@ -56,7 +56,7 @@ def test_each_variant_plans_only_the_jobs_it_does_not_share_with_the_default(
               for rule in ("behaviour_table", "claims")
               for job in variant_jobs(rule, variant, seeds=None)]
     expected = (variant_jobs("trials", "depth3")
-                + variant_jobs("train_sensorimotor", "turn0.8", NETS)
+                + variant_jobs("train_sensorimotor", "turn0.8")
                 + variant_jobs("trials", "turn0.8") + tables
                 + [("sensitivity_table", ""), ("table_figure", "figure=sensitivity"),
                    # The report shows the config it ran with, and the new section.
@@ -106,24 +106,12 @@ def test_a_sensitivity_run_gives_every_claims_verdict_per_variant_and_a_report_s
     # The reward variant learned along the default's recorded online steps (the exploration
     # policy's path does not depend on the reward) instead of simulating them.
     for seed in SEEDS:
+        log = (workspace / f"logs/sensitivity/turn0.8/train_sensorimotor/seed{seed}.log"
+               ).read_text(encoding="utf-8")
         for net in NETS:
             default = f"data/interim/seed{seed}/sensorimotor_{net}.npz"
-            log = (workspace / f"logs/sensitivity/turn0.8/train_sensorimotor/seed{seed}/{net}.log"
-                   ).read_text(encoding="utf-8")
-            assert f"online: replayed 600 transitions from {default}" in log, log
+            assert f"{net} online: replayed 600 transitions from {default}" in log, log
             assert (workspace / "data/sensitivity/turn0.8" / default.split("/", 1)[1]).is_file()
-    # Both variants' trials simulate the default's world, so they took the default's trial
-    # frames and simulated only where their commands left them.
-    for variant in ("depth3", "turn0.8"):
-        for seed in SEEDS:
-            log = (workspace / f"logs/sensitivity/{variant}/trials/seed{seed}.log"
-                   ).read_text(encoding="utf-8")
-            found = re.search(r"frames: (\d+) resets and steps, (\d+) of them simulated, the "
-                              r"others shared; (\d+) frames from (\S+)", log)
-            assert found, log
-            answered, simulated, inherited = map(int, found.groups()[:3])
-            assert found[4] == f"data/processed/seed{seed}/trial_frames.npz"
-            assert inherited > 0 and simulated < answered
     summary = read_csv(tables / "sensitivity_summary.csv")
     assert [row["id"] for row in summary] == claims
     page = (workspace / "reports/report.html").read_text(encoding="utf-8")

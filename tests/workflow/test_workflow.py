@@ -7,7 +7,6 @@ on private copies of it.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import os
 import signal
 import subprocess
@@ -51,7 +50,7 @@ def test_random_walk_has_the_documented_shapes_and_ranges(small_run):
     for seed in config["seeds"]:
         walk = load_npz(small_run / f"data/raw/seed{seed}/random_walk.npz")
         expected = {"observations": ((n, 8), np.float32), "next_observations": ((n, 8),
-                    np.float32), "actions": ((n,), np.int8), "rewards": ((n,), np.float32),
+                    np.float32), "actions": ((n,), np.int8),
                     "collisions": ((n,), np.bool_), "poses": ((n, 3), np.float64),
                     "next_poses": ((n, 3), np.float64)}
         assert {k: (v.shape, v.dtype) for k, v in walk.items()} == expected
@@ -163,38 +162,12 @@ def test_a_finished_run_has_nothing_to_do(copy_of_small_run):
     assert planned_jobs(copy_of_small_run) == []
 
 
-KERNEL_STAGE_LOGS = ["collect/seed0.log", "train_gas/seed0/mcng1.log",
-                     "train_sensorimotor/seed0/mcng1.log", "trials/seed0.log"]
-
-
-def test_the_kernel_stages_ran_from_the_ahead_of_time_libraries(small_run):
-    """The run built the kernels' libraries before its first job (onstart), and every stage that
-    calls a kernel ran it from there: none imported numba."""
-    for name in KERNEL_STAGE_LOGS:
-        lines = (small_run / "logs" / name).read_text().splitlines()
-        kernels = [line for line in lines if line.startswith("kernels: ")]
-        assert len(kernels) == 1, name
-        assert "from the ahead-of-time librar" in kernels[0], (name, kernels[0])
-        assert "JIT" not in kernels[0], (name, kernels[0])
-
-
-def test_a_dry_run_builds_no_kernel_library(tmp_path):
-    """Building takes seconds: a dry run (which plans, and runs no job) does not."""
-    workspace = make_workspace(tmp_path / "workspace")
-    cache = tmp_path / "numba_cache"
-    env = {"NUMBA_CACHE_DIR": str(cache)}
-    result = snakemake(workspace, "-n", "-j2", env=env)
-    assert "Compiling the kernels" not in result.stdout + result.stderr
-    assert not (cache / "mcng_aot").exists()
-
-
 def edit_overlay(workspace: Path, edit: dict) -> str:
     path = workspace / "config" / "edit.yaml"
     path.write_text(yaml.safe_dump(edit))
     return str(path.relative_to(workspace))
 
 
-PER_NET_STAGES = ["train_gas", "train_sensorimotor"]
 TABLE_STAGES = ["entropy_table", "gas_figures", "behaviour_table", "behaviour_figures",
                 "sensory_statistics", "claims", "report", "all"]
 # The section list's figures drawn from a table (the table_figure rule), one job each.
@@ -206,6 +179,9 @@ ANIMATIONS = [("animation", f"net={net}") for net in ("ng", "mcng1", "mcng2", "m
                                                       "mcng2_smoothed")]
 TABLE_JOBS = [(r, "") for r in TABLE_STAGES] + [BEHAVIOUR_FIGURE] + ANIMATIONS
 SEEDS = (0, 1)
+# One train_sensorimotor job per seed learns every net's architecture: an edit that retrains a
+# net reruns it for the seed.
+SENSORIMOTOR = [("train_sensorimotor", f"seed={seed}") for seed in SEEDS]
 LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
 CONTROLLED_NETS = LITERAL_NETS + SMOOTHED_NETS
@@ -224,13 +200,12 @@ def jobs(rule: str, nets=None, seeds=SEEDS) -> list[tuple[str, str]]:
 RERUNS = {
     "mcNG2's steps": (
         {"nets": {"mcng2": {"steps": 30000}}},
-        [j for r in PER_NET_STAGES for j in jobs(r, ["mcng2"])] + jobs("trials")
+        jobs("train_gas", ["mcng2"]) + SENSORIMOTOR + jobs("trials")
         + TABLE_JOBS),
     "the dimension's radii": (
         {"dimension": {"n_radii": 30}},
         jobs("dimension") + jobs("dimension_figure", seeds=SEEDS[:1])
-        + [j for r in PER_NET_STAGES for j in jobs(r, CONTROLLED_NETS)]
-        + jobs("trials") + TABLE_JOBS),
+        + jobs("train_gas", CONTROLLED_NETS) + SENSORIMOTOR + jobs("trials") + TABLE_JOBS),
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials")
@@ -248,17 +223,30 @@ RERUNS = {
            ("all", "")]),
     "the smoothed nets' schedule": (
         {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
-        [j for r in PER_NET_STAGES for j in jobs(r, SMOOTHED_NETS)] + jobs("trials")
+        jobs("train_gas", SMOOTHED_NETS) + SENSORIMOTOR + jobs("trials")
         + TABLE_JOBS),
     "the literal nets' schedule": (
         {"nets": {net: {"lambda_final": 0.02} for net in LITERAL_NETS}},
-        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)] + jobs("trials")
-        + TABLE_JOBS),
+        jobs("train_gas", LITERAL_NETS) + SENSORIMOTOR + jobs("trials") + TABLE_JOBS),
     "the literal rule's eps0": (
         {"gas": {"eps0": 0.5}},
-        [j for r in PER_NET_STAGES for j in jobs(r, LITERAL_NETS)] + jobs("trials")
+        jobs("train_gas", LITERAL_NETS) + SENSORIMOTOR + jobs("trials")
         + MAGNIFICATION_CASES["literal"] + [("magnification_check", ""), MAGNIFICATION_FIGURE]
         + TABLE_JOBS),
+    # The walk records no rewards, and the gases do not read them: the learning and the trials
+    # rerun, and what reads the trials; the walks, dimensions and gases do not.
+    "the collision reward": (
+        {"reward": {"collision": -2.0}},
+        SENSORIMOTOR + jobs("trials")
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "report", "all")]
+        + [BEHAVIOUR_FIGURE] + ANIMATIONS),
+    # eps_max bounds a controlled local rate: the plain NG's gases are not retrained (the
+    # theory check runs under both rules and reads it).
+    "the control's rate bound": (
+        {"gas": {"eps_max": 0.8}},
+        jobs("train_gas", CONTROLLED_NETS) + SENSORIMOTOR + jobs("trials")
+        + MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
+        + [("magnification_check", ""), MAGNIFICATION_FIGURE] + TABLE_JOBS),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
 }
 
@@ -298,7 +286,7 @@ def test_a_damaged_intermediate_is_named_in_the_log_of_the_stage_that_reads_it(
     target = "data/interim/seed0/sensorimotor_ng.npz"
     result = snakemake(workspace, "-j1", target, check=False, timeout=300)
     assert result.returncode != 0
-    log = (workspace / "logs/train_sensorimotor/seed0/ng.log").read_text()
+    log = (workspace / "logs/train_sensorimotor/seed0.log").read_text()
     assert "Traceback" in log and "IntermediateError" in log, log
     assert f"{gas.relative_to(workspace)}: damaged trained gas" in log
     assert "delete data/interim/seed0/gas_ng.npz and run the workflow again" in log
@@ -354,20 +342,26 @@ def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_
 
     Ctrl-C while a gas trains and SIGTERM while the sensorimotor learning runs: each run stops
     with an error and leaves at every output path a complete file or nothing.  Then a power cut
-    while the trials run: frozen (SIGSTOP), the run is alive and a second run must refuse and
-    keep its locks; killed with its jobs (SIGKILL), it leaves the locks behind; a plain rerun
-    removes them, says so, and finishes.  (One job at a time and a resumed run are checked in
-    one go.  The targets are the tables: the figures, animations and report only draw them,
-    and one at a time they would add a minute.)
+    while the trials run: frozen (SIGSTOP), the run is alive and a second run is refused by
+    Snakemake's lock; killed with its jobs (SIGKILL), it leaves the locks behind, so a plain
+    rerun is refused too, until ``snakemake --unlock``; then a rerun finishes.  (One job at a
+    time and a resumed run are checked in one go.  The targets are the tables: the figures,
+    animations and report only draw them, and one at a time they would add a minute.)
     """
     workspace = make_workspace(tmp_path / "stopped")
     finished = output_files(small_run)
     targets = [f"reports/tables/{name}" for name in TABLES]
-    for signum, stage in ((signal.SIGINT, "train_gas"), (signal.SIGTERM, "train_sensorimotor")):
+    # A Ctrl-C at a terminal reaches the run and its job (the terminal's process group); a
+    # SIGTERM (a scheduler stopping it) reaches Snakemake alone.
+    for signum, stage, group in ((signal.SIGINT, "train_gas", True),
+                                 (signal.SIGTERM, "train_sensorimotor", False)):
         since = time.time()
-        process = snakemake_popen(workspace, "-j1", *targets)
+        process = snakemake_popen(workspace, "-j1", *targets, new_session=True)
         wait_until_stage_runs(workspace, process, stage, since)
-        process.send_signal(signum)
+        if group:
+            os.killpg(process.pid, signum)
+        else:
+            process.send_signal(signum)
         output, _ = process.communicate(timeout=120)
         assert process.returncode != 0, output[-3000:]
         assert_only_complete_outputs(workspace, finished)
@@ -380,10 +374,7 @@ def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_
         os.killpg(process.pid, signal.SIGSTOP)
         locks = sorted(lock_dir.iterdir())
         assert locks
-        refused = snakemake(workspace, "-j2", *targets, check=False)
-        assert refused.returncode != 0
-        assert "held by a live run" in refused.stderr
-        assert "LockException" in refused.stderr
+        assert_refused_by_the_lock(snakemake(workspace, "-j2", *targets, check=False))
         assert sorted(lock_dir.iterdir()) == locks
     finally:
         # Like a power cut: the run and its jobs die at once, with no chance to clean up.
@@ -391,19 +382,29 @@ def test_a_run_one_job_at_a_time_stopped_thrice_resumes_to_the_tables_of_the_j2_
         process.communicate(timeout=60)
     assert sorted(lock_dir.iterdir()) == locks, "SIGKILL leaves Snakemake's locks behind"
     assert_only_complete_outputs(workspace, finished)
+    assert_refused_by_the_lock(snakemake(workspace, "-j1", *targets, check=False))
 
-    rerun = snakemake(workspace, "-j1", *targets)
-    assert "Removed Snakemake's locks, left by a run that was killed" in rerun.stderr
+    snakemake(workspace, "--unlock")
+    assert not lock_dir.exists() or not any(lock_dir.iterdir())
+    snakemake(workspace, "-j1", *targets)
     assert table_bytes(workspace) == table_bytes(small_run)
+
+
+def assert_refused_by_the_lock(result: subprocess.CompletedProcess[str]) -> None:
+    """A run that Snakemake refused because another run holds (or held) the directory."""
+    message = result.stdout + result.stderr
+    assert result.returncode != 0, message[-3000:]
+    assert "Directory cannot be locked" in message and "--unlock" in message, message[-3000:]
 
 
 def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
     planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
                            "config/sweep-neurons.yaml")
     new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
-    # One trials job per seed runs every net: it reruns for the new nets' trials, and with it
+    # One sensorimotor and one trials job per seed runs every net: they rerun for the new nets,
+    # and with them
     # every stage that reads a trials file (Figure 3 and its animations too).
-    expected = [j for r in PER_NET_STAGES for j in jobs(r, new_nets)] + jobs("trials")
+    expected = jobs("train_gas", new_nets) + SENSORIMOTOR + jobs("trials")
     expected += [*TABLE_JOBS, ("sweep_table", ""), ("table_figure", "figure=sweep")]
     assert planned == sorted(expected)
 
@@ -428,23 +429,3 @@ def test_a_sweep_run_puts_its_table_figure_and_answer_in_the_report(copy_of_smal
     assert parser.tables["sweep.csv"] == sweep
     assert "Sweep: the number of neurons" in page and "<strong>Answer.</strong>" in page
     assert (workspace / "reports/figures/sweep.png").stat().st_size > 0
-
-
-@pytest.mark.parametrize("dont_write_bytecode", ["1", None])
-def test_the_run_compiles_the_library_once_where_python_keeps_no_bytecode(
-        tmp_path, monkeypatch, dont_write_bytecode):
-    # With PYTHONDONTWRITEBYTECODE no job would keep the bytecode of what it imports, so the
-    # workflow's main process compiles the library once; without it Python keeps it anyway.
-    if dont_write_bytecode is None:
-        monkeypatch.delenv("PYTHONDONTWRITEBYTECODE", raising=False)
-    else:
-        monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", dont_write_bytecode)
-    workspace = make_workspace(tmp_path / "fresh")
-    library = sorted((workspace / "src" / "mcng").rglob("*.py"))
-    snakemake(workspace, "-n")
-    compiled = [module for module in library
-                if Path(importlib.util.cache_from_source(str(module))).is_file()]
-    if dont_write_bytecode:
-        assert compiled == library
-    else:  # only what Snakemake's main process imported, as Python does
-        assert 0 < len(compiled) < len(library)

@@ -7,8 +7,6 @@ rule collect:
         code=code("collect"),
     output:
         RANDOM_WALK,
-    params:
-        **with_job(stage_params(config, "collect")),
     log:
         "logs/collect/seed{seed}.log",
     benchmark:
@@ -16,8 +14,10 @@ rule collect:
     resources:
         mem_mb=1000,
         runtime=30,
-    shell:
-        stage_command("collect")
+    params:
+        **stage_params(config, "collect"),
+    script:
+        "../scripts/collect.py"
 
 
 rule world_figures:
@@ -27,11 +27,6 @@ rule world_figures:
     output:
         scenario="reports/figures/scenario.png",
         camera="reports/figures/camera_pipeline.png",
-    params:
-        **with_job(
-            world=world_params(config),
-            seed=FIGURE_SEED,
-        ),
     log:
         "logs/world_figures.log",
     benchmark:
@@ -39,5 +34,8 @@ rule world_figures:
     resources:
         mem_mb=1000,
         runtime=10,
-    shell:
-        stage_command("world_figures")
+    params:
+        camera=config["camera"],
+        seed=FIGURE_SEED,
+    script:
+        "../scripts/world_figures.py"

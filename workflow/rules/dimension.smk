@@ -7,8 +7,6 @@ rule dimension:
         code=code("dimension"),
     output:
         result=DIMENSION,
-    params:
-        **with_job(stage_params(config, "dimension")),
     log:
         "logs/dimension/seed{seed}.log",
     benchmark:
@@ -16,8 +14,10 @@ rule dimension:
     resources:
         mem_mb=1000,
         runtime=10,
-    shell:
-        stage_command("dimension")
+    params:
+        **stage_params(config, "dimension"),
+    script:
+        "../scripts/dimension.py"
 
 
 # A figure apart from the estimate: plotting costs a job more than the estimate, and the report
@@ -28,11 +28,9 @@ rule dimension_figure:
         code=code("dimension_figure"),
     output:
         "reports/figures/seed{seed}/correlation_sum.png",
-    params:
-        **with_job(),
     log:
         "logs/dimension_figure/seed{seed}.log",
     benchmark:
         "logs/benchmarks/dimension_figure/seed{seed}.tsv"
-    shell:
-        stage_command("dimension_figure")
+    script:
+        "../scripts/dimension_figure.py"

@@ -1,4 +1,6 @@
-# The three clusterers: a Neural Gas and two magnification-controlled ones.
+# The three clusterers: a Neural Gas and two magnification-controlled ones. One job per net:
+# a net trains for long, and its params are its own settings only (a plain NG does not read
+# the control's constants, so an edit of one does not rerun it).
 
 
 rule train_gas:
@@ -8,8 +10,6 @@ rule train_gas:
         code=code("train_gas"),
     output:
         GAS,
-    params:
-        **with_job(stage_param_functions("train_gas", part_of=lambda wildcards: wildcards.net)),
     log:
         "logs/train_gas/seed{seed}/{net}.log",
     benchmark:
@@ -17,5 +17,7 @@ rule train_gas:
     resources:
         mem_mb=1000,
         runtime=30,
-    shell:
-        stage_command("train_gas")
+    params:
+        **stage_param_functions("train_gas", part_of=lambda wildcards: wildcards.net),
+    script:
+        "../scripts/train_gas.py"

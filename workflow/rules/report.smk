@@ -6,9 +6,6 @@ rule magnification_cases:
         code=code("magnification_cases"),
     output:
         MAGNIFICATION_CASES,
-    params:
-        **with_job(stage_param_functions("magnification_cases",
-                                         part_of=lambda wildcards: wildcards.control)),
     log:
         "logs/magnification_cases/{control}_lambda{lambda_final}.log",
     benchmark:
@@ -16,26 +13,31 @@ rule magnification_cases:
     resources:
         mem_mb=500,
         runtime=30,
-    shell:
-        stage_command("magnification_cases")
+    params:
+        **stage_param_functions(
+            "magnification_cases", part_of=lambda wildcards: wildcards.control
+        ),
+    script:
+        "../scripts/magnification_cases.py"
 
 
 rule magnification_check:
     input:
-        cases=expand(MAGNIFICATION_CASES, control=config["magnification"]["controls"],
-                     lambda_final=config["magnification"]["lambda_finals"]),
+        cases=expand(
+            MAGNIFICATION_CASES,
+            control=config["magnification"]["controls"],
+            lambda_final=config["magnification"]["lambda_finals"],
+        ),
         code=code("magnification_check"),
     output:
         table="reports/tables/magnification.csv",
         verdicts=VERDICTS.format(source="magnification"),
-    params:
-        **with_job(),
     log:
         "logs/magnification_check.log",
     benchmark:
         "logs/benchmarks/magnification_check.tsv"
-    shell:
-        stage_command("magnification_check")
+    script:
+        "../scripts/magnification_check.py"
 
 
 rule entropy_table:
@@ -47,14 +49,14 @@ rule entropy_table:
         table="reports/tables/entropy.csv",
         by_seed="reports/tables/entropy_by_seed.csv",
         verdicts=VERDICTS.format(source="entropy"),
-    params:
-        **with_job(stage_params(config, "entropy_table")),
     log:
         "logs/entropy_table.log",
     benchmark:
         "logs/benchmarks/entropy_table.tsv"
-    shell:
-        stage_command("entropy_table")
+    params:
+        **stage_params(config, "entropy_table"),
+    script:
+        "../scripts/entropy_table.py"
 
 
 rule gas_figures:
@@ -66,18 +68,16 @@ rule gas_figures:
     output:
         prototypes="reports/figures/prototypes.png",
         entropy="reports/figures/entropy_traces.png",
-    params:
-        **with_job(
-            nets=FIGURE_NETS,
-            seed=FIGURE_SEED,
-            fields=config["camera"]["receptive_fields"],
-        ),
     log:
         "logs/gas_figures.log",
     benchmark:
         "logs/benchmarks/gas_figures.tsv"
-    shell:
-        stage_command("gas_figures")
+    params:
+        nets=FIGURE_NETS,
+        seed=FIGURE_SEED,
+        fields=config["camera"]["receptive_fields"],
+    script:
+        "../scripts/gas_figures.py"
 
 
 rule behaviour_table:
@@ -93,14 +93,14 @@ rule behaviour_table:
         by_seed="reports/tables/behaviour_by_seed.csv",
         figure3="reports/tables/figure3_counts.csv",
         verdicts=VERDICTS.format(source="behaviour"),
-    params:
-        **with_job(stage_params(config, "behaviour_table")),
     log:
         "logs/behaviour_table.log",
     benchmark:
         "logs/benchmarks/behaviour_table.tsv"
-    shell:
-        stage_command("behaviour_table")
+    params:
+        **stage_params(config, "behaviour_table"),
+    script:
+        "../scripts/behaviour_table.py"
 
 
 rule behaviour_figures:
@@ -110,18 +110,16 @@ rule behaviour_figures:
         code=code("behaviour_figures"),
     output:
         trials="reports/figures/trials.png",
-    params:
-        **with_job(
-            nets=FIGURE_NETS,
-            seed=FIGURE_SEED,
-            body_diameter=config["robot"]["body_diameter"],
-        ),
     log:
         "logs/behaviour_figures.log",
     benchmark:
         "logs/benchmarks/behaviour_figures.tsv"
-    shell:
-        stage_command("behaviour_figures")
+    params:
+        nets=FIGURE_NETS,
+        seed=FIGURE_SEED,
+        body_diameter=config["robot"]["body_diameter"],
+    script:
+        "../scripts/behaviour_figures.py"
 
 
 # One job per net: a GIF takes longer than most stages, and the report waits for all of them.
@@ -133,19 +131,17 @@ rule animation:
         code=code("animation"),
     output:
         "reports/figures/trial_{net}.gif",
-    params:
-        **with_job(
-            seed=FIGURE_SEED,
-            fields=config["camera"]["receptive_fields"],
-            behaviour=config["behaviour"],
-            body_diameter=config["robot"]["body_diameter"],
-        ),
     log:
         "logs/animation/{net}.log",
     benchmark:
         "logs/benchmarks/animation/{net}.tsv"
-    shell:
-        stage_command("animation")
+    params:
+        seed=FIGURE_SEED,
+        fields=config["camera"]["receptive_fields"],
+        behaviour=config["behaviour"],
+        body_diameter=config["robot"]["body_diameter"],
+    script:
+        "../scripts/animation.py"
 
 
 rule sweep_table:
@@ -156,17 +152,18 @@ rule sweep_table:
     output:
         table="reports/tables/sweep.csv",
         verdicts=VERDICTS.format(source="sweep"),
-    params:
-        **with_job(
-            base_nets={net: base_net(config, net) for net in NETS
-                       if base_net(config, net) in swept_nets(config)},
-        ),
     log:
         "logs/sweep_table.log",
     benchmark:
         "logs/benchmarks/sweep_table.tsv"
-    shell:
-        stage_command("sweep_table")
+    params:
+        base_nets={
+            net: base_net(config, net)
+            for net in NETS
+            if base_net(config, net) in swept_nets(config)
+        },
+    script:
+        "../scripts/sweep_table.py"
 
 
 rule claims:
@@ -176,14 +173,12 @@ rule claims:
         code=code("claims"),
     output:
         "reports/tables/claims.csv",
-    params:
-        **with_job(),
     log:
         "logs/claims.log",
     benchmark:
         "logs/benchmarks/claims.tsv"
-    shell:
-        stage_command("claims")
+    script:
+        "../scripts/claims.py"
 
 
 rule table_figure:
@@ -193,23 +188,16 @@ rule table_figure:
         code=table_figure_code,
     output:
         "reports/figures/{figure}.png",
-    wildcard_constraints:
-        figure="|".join(TABLE_FIGURES),
-    params:
-        **with_job(
-            draw=lambda wildcards: TABLE_FIGURES[wildcards.figure].draw,
-        ),
     log:
         "logs/table_figure/{figure}.log",
     benchmark:
         "logs/benchmarks/table_figure/{figure}.tsv"
-    shell:
-        stage_command("table_figure")
-
-
-def report_files(wildcards):
-    """Every table, figure and animation the page embeds, from the section list."""
-    return report_inputs(config)
+    wildcard_constraints:
+        figure="|".join(TABLE_FIGURES),
+    params:
+        draw=lambda wildcards: TABLE_FIGURES[wildcards.figure].draw,
+    script:
+        "../scripts/table_figure.py"
 
 
 rule report:
@@ -221,14 +209,12 @@ rule report:
         code=code("report"),
     output:
         "reports/report.html",
-    params:
-        **with_job(
-            config=config,
-            benchmarks="logs/benchmarks",
-        ),
     log:
         "logs/report.log",
     benchmark:
         "logs/benchmarks/report.tsv"
-    shell:
-        stage_command("report")
+    params:
+        config=config,
+        benchmarks="logs/benchmarks",
+    script:
+        "../scripts/report.py"

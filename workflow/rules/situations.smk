@@ -15,11 +15,11 @@ rule sensory_statistics:
         table="reports/tables/representation.csv",
         verdicts=VERDICTS.format(source="representation"),
         figure="reports/figures/sensory_statistics.png",
-    params:
-        **with_job(stage_params(config, "sensory_statistics")),
     log:
         "logs/sensory_statistics.log",
     benchmark:
         "logs/benchmarks/sensory_statistics.tsv"
-    shell:
-        stage_command("sensory_statistics")
+    params:
+        **stage_params(config, "sensory_statistics"),
+    script:
+        "../scripts/sensory_statistics.py"

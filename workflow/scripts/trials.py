@@ -1,18 +1,15 @@
 """Stage trials: every net's trials of one seed from the left and right starts, from jittered
-starts and from the scenario's safe starts, through frames shared between trials that choose
-the same commands from the same start (mcng.experiment.shared_frames): the frames this job meets,
-and in a sensitivity variant also the default's (input shared_frames)."""
+starts and from the scenario's safe starts, in the simulator."""
 
 import numpy as np
 
-from mcng.common.io import save_npz, write_columns_csv
+from mcng.common.io import write_columns_csv
 from mcng.common.progress import Progress
 from mcng.common.seeding import stream_int, stream_rng
-from mcng.experiment.shared_frames import FrameTree, SharedFrames
 from mcng.experiment.trials import trial_outcomes, trial_set_columns, trial_starts
 from mcng.learning.gas import NeuralGas
 from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas
-from mcng.pipeline.intermediates import GAS, SENSORIMOTOR, TRIAL_FRAMES, load_intermediate
+from mcng.pipeline.intermediates import GAS, SENSORIMOTOR, load_intermediate
 from mcng.pipeline.stagelog import stage_log
 from mcng.world.env import KheperaEnv
 
@@ -22,11 +19,6 @@ jitter = settings["jitter"]
 with stage_log(snakemake.log[0]) as log:
     env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                      **snakemake.params.world)
-    tree = None
-    if snakemake.input.shared_frames:
-        tree = FrameTree.from_arrays(load_intermediate(snakemake.input.shared_frames,
-                                                       TRIAL_FRAMES))
-    shared = SharedFrames(env, tree)
     # The starts depend on the seed only, so every net is tried from the same poses.
     rng = stream_rng(seed, "trial starts")
     starts = {side: trial_starts(env.scenario, side, jitter["per_side"], jitter["position_std"],
@@ -48,7 +40,7 @@ with stage_log(snakemake.log[0]) as log:
             load_intermediate(sensorimotor_path, SENSORIMOTOR, N=len(prototypes)),
             random_state=stream_int(seed, "choices", net))
         # Columns, not a pandas frame: the job writes them without importing pandas.
-        trials = trial_set_columns(shared, architecture, classifier_from_gas(gas), starts,
+        trials = trial_set_columns(env, architecture, classifier_from_gas(gas), starts,
                                    max_steps, depth=snakemake.params.depth,
                                    seed=stream_int(seed, "trials"),
                                    progress=Progress(n_trials, f"{net} seed {seed} trials",
@@ -56,7 +48,3 @@ with stage_log(snakemake.log[0]) as log:
         write_columns_csv(trials_path, trials)
         _, collided, reached = trial_outcomes(trials)
         log.write(f"{net}: {n_trials} trials, {collided} collided, {reached} reached the goal\n")
-    save_npz(snakemake.output.frames, shared.tree.to_arrays())
-    source = snakemake.input.shared_frames or "no other trials"
-    log.write(f"frames: {shared.answered} resets and steps, {shared.simulated} of them "
-              f"simulated, the others shared; {shared.tree.inherited} frames from {source}\n")

@@ -11,6 +11,6 @@ with stage_log(snakemake.log[0]) as log:
     # The right start faces an obstacle: the pipeline figure shows the front fields respond.
     pose = scenario.starts["right"]
     save_figure(snakemake.output.camera,
-                figure_camera_pipeline(pose, scenario, snakemake.params.world["camera"],
+                figure_camera_pipeline(pose, scenario, snakemake.params.camera,
                                        seed=snakemake.params.seed))
     log.write(f"camera pipeline at the right start {pose}\n")

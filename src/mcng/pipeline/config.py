@@ -26,11 +26,12 @@ import yaml
 from mcng.common.yaml_files import load_yaml
 
 # The NeuralGas keyword arguments a net inherits from the shared `gas` section.
-GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final", "eps_max",
+GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final",
                 "entropy_checkpoints")
-# Shared settings that mean something for one control rule only: only that rule's nets
-# inherit them, so an edit of one reruns only those nets.
-RULE_SETTINGS = {"literal": ("eps0",)}
+# Shared settings that mean something under a control rule only (eps_max bounds the controlled
+# local rate, eps0 scales the literal rule's): only that rule's nets inherit them, so an edit
+# of one reruns only those nets, and never a plain Neural Gas.
+RULE_SETTINGS = {"literal": ("eps_max", "eps0"), "smoothed": ("eps_max",)}
 # The gas settings the theory check does not take from the gas section: every job has its
 # own end of the schedule, and the cases trace no entropy.
 THEORY_CHECK_OWN = ("lambda_final", "entropy_checkpoints")

@@ -63,7 +63,6 @@ RANDOM_WALK = Layout("random walk", "collect", {
     "observations": Array("float32", ("T", "F")),
     "next_observations": Array("float32", ("T", "F")),
     "actions": Array("int8", ("T",)),
-    "rewards": Array("float32", ("T",)),
     "collisions": Array("bool", ("T",)),
     "poses": Array("float64", ("T", 3)),
     "next_poses": Array("float64", ("T", 3)),
@@ -84,16 +83,6 @@ SENSORIMOTOR = Layout("sensorimotor architecture", "train_sensorimotor", {
     "visits": Array("int64", ("N", "A")),
     "discount": _SCALAR_F, "untried_value": _SCALAR_F, "eta_min": _SCALAR_F,
     **{f"online_{key}": array for key, array in _ONLINE.items()},
-})
-# mcng.experiment.shared_frames.FrameTree: M frames met in the trials of a seed, from R starts.
-TRIAL_FRAMES = Layout("trial frames", "trials", {
-    "fingerprint": Array("str", ()), "inherited": _SCALAR_I,
-    "parent": Array("int64", ("M",)), "command": Array("int64", ("M",)),
-    "trial": Array("int64", ("M",)), "observation": Array("float32", ("M", "F")),
-    "collision": Array("bool", ("M",)), "goal_reached": Array("bool", ("M",)),
-    "pose": Array("float64", ("M", 3)), "generator": Array("uint64", ("M", 6)),
-    "root_node": Array("int64", ("R",)), "root_seed": Array("int64", ("R",)),
-    "root_start": Array("str", ("R",)), "root_pose": Array("float64", ("R", 3)),
 })
 # JSON: scalars are "float64"/"int64", lists of numbers have shape ("R",) and so on.
 DIMENSION = Layout("correlation dimension", "dimension", {

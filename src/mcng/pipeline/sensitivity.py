@@ -9,12 +9,12 @@ the default (not the product of the axes).  This module
   config passes the same validator as the main one);
 * decides which of the default's results a variant reuses (:func:`reuse_plan`): a stage's
   result is the default's when the variant's config does not differ in anything the stage
-  reads (:func:`mcng.pipeline.stages.stage_reads`, the slices the rules take as params) and every
-  result it reads is the default's too; a stage whose config differs only in what its recorded path
-  does not read (:func:`mcng.pipeline.stages.path_reads`: a reward variant's sensorimotor learning
-  under the exploration policy) replays the default's path under the variant's config instead of
-  simulating it (:class:`Reuse`); and whether its trials can take the default's trial frames
-  (:func:`shares_trial_frames`);
+  reads (:func:`mcng.pipeline.stages.stage_reads`: the params the rules take, and the files
+  they name) and every result it reads is the default's too -- the rule by which Snakemake
+  reruns a job of any edited config, applied to the variant's directory; a stage whose config
+  differs only in what its recorded path does not read (:func:`mcng.pipeline.stages.path_reads`:
+  a reward variant's sensorimotor learning under the exploration policy) replays the default's
+  path under the variant's config instead of simulating it (:class:`Reuse`);
 * puts the default's and every variant's verdicts side by side (:func:`sensitivity_table`) and
   says per claim whether it is robust or which choices flip it (:func:`sensitivity_summary`).
 
@@ -32,7 +32,7 @@ from functools import cache
 from typing import TYPE_CHECKING, Any
 
 from mcng.pipeline.config import config_problems, load_schema, merge, raise_problems, sweep_nets
-from mcng.pipeline.stages import STAGE_PARAMS, UPSTREAM, Part, frame_reads, path_reads, stage_reads
+from mcng.pipeline.stages import STAGE_PARAMS, UPSTREAM, Part, path_reads, stage_reads
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -182,8 +182,8 @@ class Reuse(StrEnum):
     RERUN = "rerun"
 
     def __bool__(self) -> bool:
-        # reuse_plan's values were booleans ("reused") once; a caller still testing them so
-        # would take every state for reused, silently.
+        # Every member is a non-empty string, so a truth test would take every state for
+        # reused, silently.
         raise TypeError("compare a Reuse with Reuse.REUSE, REPLAY or RERUN, not as a boolean")
 
 
@@ -208,18 +208,10 @@ def reuse_plan(default: Mapping[str, Any],
         return Reuse.RERUN
 
     parts: dict[str, Sequence[Part]] = {
-        "train_gas": list(sweep_nets(variant)), "train_sensorimotor": list(sweep_nets(variant)),
+        "train_gas": list(sweep_nets(variant)),
         "magnification_cases": list(variant["magnification"]["controls"])}
     return {(stage, part): plan(stage, part)
             for stage in STAGE_PARAMS for part in parts.get(stage, [None])}
-
-
-def shares_trial_frames(default: Mapping[str, Any], variant: Mapping[str, Any]) -> bool:
-    """Whether a variant's trials can take the default's trial frames
-    (:mod:`mcng.experiment.shared_frames`): both simulate the same world
-    (:func:`mcng.pipeline.stages.frame_reads`).  A start or a command the default's trials never
-    met is simulated as it would be anyway."""
-    return frame_reads(default) == frame_reads(variant)
 
 
 # ---------------------------------------------------------------------- tables

@@ -1,12 +1,14 @@
 """What each stage reads of the configuration, and which stages' results it reads.
 
-Every rule takes its slice of the config through ``params:`` (Snakemake reruns a job whose
-params changed: the "an edit reruns only what depends on it" guarantee).  Those slices are
-defined here, once: the rules' ``params:`` are :func:`stage_params`, and
-:mod:`mcng.pipeline.sensitivity` compares the same slices of a variant and of the default config to
-decide which of the default's results a variant can reuse, and (:func:`path_reads`, less what
-a stage's recorded path does not read: :data:`REPLAYABLE`) which it can replay, learning the
-default's recorded path again under its own config instead of simulating it.
+Every rule takes its slice of the config through ``params:``, and Snakemake reruns a job whose
+params changed.  So a stage's slice is exactly what its outputs depend on, no more: an edit
+then reruns what reads it and nothing else (the random walk does not take the reward, a plain
+Neural Gas not the control's constants).  Those slices are defined here, once: the rules'
+``params:`` are :func:`stage_params`, and :mod:`mcng.pipeline.sensitivity` compares the same
+slices of a variant and of the default config to decide which of the default's results a
+variant reads instead of computing its own (:func:`stage_reads`), and which it replays,
+learning the default's recorded path again under its own config instead of simulating it
+(:func:`path_reads`, less what a stage's recorded path does not read: :data:`REPLAYABLE`).
 :data:`UPSTREAM` is the part of the stage graph that decision follows.
 
 Light on purpose (no NumPy or pandas): the workflow imports it when it loads.
@@ -32,18 +34,15 @@ Config = Mapping[str, Any]
 Part = str | None
 
 
+def motion_params(config: Config) -> dict[str, Any]:
+    """What a path through the simulator depends on besides its commands: the robot and the
+    camera (not the reward, which only evaluates a step once it is made)."""
+    return {key: config[key] for key in ("robot", "camera")}
+
+
 def world_params(config: Config) -> dict[str, Any]:
-    """The simulator's settings, as plain values."""
-    return {key: config[key] for key in ("robot", "camera", "reward")}
-
-
-def frame_reads(config: Config) -> dict[str, Any]:
-    """What a frame of the simulator depends on besides the pose, the noise generator's state
-    and the command: the world's file, the robot and the camera (not the reward: a step is
-    evaluated after it is made).  Trials under two configs that read the same go through the
-    same frames wherever they choose the same commands from the same start
-    (:mod:`mcng.experiment.shared_frames`)."""
-    return {key: config[key] for key in ("scenario", "robot", "camera")}
+    """The simulator's settings with the reward, for a stage that evaluates its steps."""
+    return {**motion_params(config), "reward": config["reward"]}
 
 
 def _seeds_and_nets(config: Config) -> dict[str, Any]:
@@ -52,11 +51,16 @@ def _seeds_and_nets(config: Config) -> dict[str, Any]:
 
 # The rules' params: each stage's slice of the config, for one part (see Part).
 STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
-    "collect": lambda config, _: {"world": world_params(config),
+    # The walk records the path, the views and the collisions; train_sensorimotor evaluates
+    # them under its own reward.
+    "collect": lambda config, _: {"world": motion_params(config),
                                   "settings": config["collect"]},
     "dimension": lambda config, _: {"settings": config["dimension"]},
     "train_gas": lambda config, net: {"settings": net_settings(config, net)},
-    "train_sensorimotor": lambda config, _: {"world": world_params(config),
+    # One job per seed learns every net's architecture (a job's start-up would otherwise cost
+    # about as much as a net's learning).
+    "train_sensorimotor": lambda config, _: {"nets": list(sweep_nets(config)),
+                                             "world": world_params(config),
                                              "settings": online_learning_settings(config)},
     "trials": lambda config, _: {"nets": list(sweep_nets(config)), "world": world_params(config),
                                  "settings": config["trials"],
@@ -87,12 +91,6 @@ STAGE_FILES: dict[str, tuple[str, ...]] = {
     "sensory_statistics": ("scenario",),
 }
 
-# Params a stage only records, which no stage downstream reads: the random walk keeps each
-# step's evaluation, but train_sensorimotor evaluates the walk's commands and collisions under
-# its own reward: section (the path does not depend on the reward), so a reward variant reuses
-# the default's walks.
-RECORD_ONLY: dict[str, tuple[tuple[str, str], ...]] = {"collect": (("world", "reward"),)}
-
 # Params a stage's *path* does not read, given the stage's reads (its slice of the config): a
 # stage that records a path through the simulator and learns along it can take another config's
 # recorded path where the two differ only here, and learn it again under its own values instead
@@ -114,11 +112,9 @@ def stage_params(config: Config, stage: str, part: Part = None) -> dict[str, Any
 
 def stage_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
     """Everything of ``config`` that ``stage``'s result for ``part`` depends on: its params
-    (less what it only records) and the files the config names for it."""
+    and the files the config names for it."""
     reads = {key: dict(value) if isinstance(value, Mapping) else value
              for key, value in stage_params(config, stage, part).items()}
-    for param, key in RECORD_ONLY.get(stage, ()):
-        reads[param].pop(key)
     reads.update({key: config[key] for key in STAGE_FILES.get(stage, ())})
     return reads
 
@@ -143,8 +139,8 @@ UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
     # Only controlled nets read d_GP.
     "train_gas": lambda config, net: [("collect", None)] + (
         [("dimension", None)] if needs_dimension(net_settings(config, net)) else []),
-    "train_sensorimotor": lambda config, net: [("collect", None), ("train_gas", net)],
-    "trials": lambda config, _: _per_net(config, "train_gas", "train_sensorimotor"),
+    "train_sensorimotor": lambda config, _: [("collect", None), *_per_net(config, "train_gas")],
+    "trials": lambda config, _: [*_per_net(config, "train_gas"), ("train_sensorimotor", None)],
     "entropy_table": lambda config, _: _per_net(config, "train_gas"),
     "behaviour_table": lambda config, _: [("trials", None), *_per_net(config, "train_gas")],
     "sensory_statistics": lambda config, _: [("collect", None), *_per_net(config, "train_gas")],

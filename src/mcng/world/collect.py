@@ -1,8 +1,11 @@
 """Random-command data collection: the paper's random sensorimotor transitions.
 
 The robot starts from a random collision-free pose and executes uniformly random commands.
-A collision does not end the walk: the step is undone (see :mod:`mcng.world.robot`), recorded with
-its collision reward, and the walk goes on from where the robot stood, facing the new way.
+A collision does not end the walk: the step is undone (see :mod:`mcng.world.robot`), recorded as
+a collision, and the walk goes on from where the robot stood, facing the new way.  The walk
+records no rewards: its path does not depend on them, and a learner evaluates the recorded
+commands and collisions under its own reward (:meth:`mcng.world.reward.RewardConfig.of_steps`),
+so that a reward edit need not collect the walk again.
 
 Measured consequence in the default arena: a robot that has run into a wall needs many random
 ±12° turns before a step no longer hits it, so about 85-90 % of the transitions of a long walk
@@ -32,7 +35,6 @@ def collect_random_walk(
     scenario: Scenario | str | Path | None = None,
     robot: Mapping[str, Any] | None = None,
     camera: Mapping[str, Any] | None = None,
-    reward: Mapping[str, Any] | None = None,
     progress: ProgressLike | None = None,
     *,
     respawn_after: int | None = None,
@@ -45,7 +47,7 @@ def collect_random_walk(
     turning away from one takes many random ±12° turns (see the module docstring).
 
     Keys: ``observations`` (T, n_fields) float32 and ``next_observations`` (the one after the
-    command), ``actions`` (T,) int8, ``rewards`` (T,) float32, ``collisions`` (T,) bool,
+    command), ``actions`` (T,) int8, ``collisions`` (T,) bool,
     ``poses`` and ``next_poses`` (T, 3) float64.  The same seed gives the same arrays.
     """
     n = int(n_transitions)
@@ -53,7 +55,7 @@ def collect_random_walk(
         raise ValueError(f"n_transitions must be >= 0, got {n_transitions}")
     if respawn_after is not None and respawn_after < 1:
         raise ValueError(f"respawn_after must be None or >= 1, got {respawn_after}")
-    env = KheperaEnv(scenario, robot, camera, reward, terminate_on_collision=False)
+    env = KheperaEnv(scenario, robot, camera, terminate_on_collision=False)
     # Commands and the environment (pose, pixel noise) get independent streams of one seed.
     env_seq, action_seq = np.random.SeedSequence(seed).spawn(2)
     actions = np.random.default_rng(action_seq).integers(0, N_COMMANDS, size=n).astype(np.int8)
@@ -63,7 +65,6 @@ def collect_random_walk(
         "observations": np.empty((n, n_fields), dtype=np.float32),
         "next_observations": np.empty((n, n_fields), dtype=np.float32),
         "actions": actions,
-        "rewards": np.empty(n, dtype=np.float32),
         "collisions": np.empty(n, dtype=bool),
         "poses": np.empty((n, 3), dtype=np.float64),
         "next_poses": np.empty((n, 3), dtype=np.float64),
@@ -72,10 +73,9 @@ def collect_random_walk(
     for t in range(n):
         out["observations"][t] = obs
         out["poses"][t] = info["pose"]
-        obs, reward, terminated, _, info = env.step(int(actions[t]))
+        obs, _, terminated, _, info = env.step(int(actions[t]))
         out["next_observations"][t] = obs
         out["next_poses"][t] = info["pose"]
-        out["rewards"][t] = reward
         out["collisions"][t] = info["collision"]
         streak = streak + 1 if info["collision"] else 0
         # Without a goal `terminated` cannot be set; the check keeps the walk from stalling.
