@@ -429,3 +429,17 @@ def test_a_sweep_run_puts_its_table_figure_and_answer_in_the_report(copy_of_smal
     assert parser.tables["sweep.csv"] == sweep
     assert "Sweep: the number of neurons" in page and "<strong>Answer.</strong>" in page
     assert (workspace / "reports/figures/sweep.png").stat().st_size > 0
+
+
+def test_snakemake_lint_finds_nothing_but_the_missing_conda_environments(tmp_path):
+    """`snakemake --lint` on the small config with every sensitivity variant (so that the
+    variants' rules are linted too); only its advice to declare a conda environment or a
+    container per rule is left, which this project cannot test."""
+    workspace = make_workspace(tmp_path / "lint")
+    result = snakemake(workspace, "--lint", "--configfile", "config/small.yaml",
+                       "config/sensitivity.yaml", check=False, timeout=120)
+    lints = [line.strip() for line in (result.stdout + result.stderr).splitlines()
+             if line.startswith("    * ")]
+    assert lints, "the conda advice is expected: is --lint still linting?"
+    assert {lint for lint in lints
+            if not lint.startswith("* Specify a conda environment")} == set()
