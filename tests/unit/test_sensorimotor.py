@@ -401,7 +401,7 @@ ONLINE_STEPS = 400
 def khepera_walk_and_gas():
     """A short random walk in the paper's arena and a gas on its views (as train_sensorimotor
     gets them from collect and train_gas)."""
-    walk = collect_random_walk(300, seed=4, reward=REWARD_A)
+    walk = collect_random_walk(300, seed=4)
     gas = NeuralGas.from_prototypes(walk["observations"][::25])
     return walk, gas
 
