@@ -28,8 +28,7 @@ SCRIPT = Path(__file__).resolve().parent / "slurm" / "run_slurm_test.sh"
 # pipeline in a fresh workspace.
 TARGETS = ["reports/tables/entropy.csv", "reports/tables/behaviour.csv"]
 REMAKE = ["data/raw/seed0", "data/interim/seed0", "data/processed/seed0"]
-# From its start: about 4 minutes here beside the workflow tests (2026-12-18); a hung run must
-# not hold CI for ever.
+# A few minutes from its start beside the workflow tests; a hung run must not hold CI for ever.
 TIMEOUT = float(os.environ.get("MCNG_SLURM_TEST_TIMEOUT", "720"))
 
 

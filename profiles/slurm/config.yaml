@@ -48,8 +48,8 @@ slurm-keep-successful-logs: true
 #
 # Where the numbers come from: each job's peak memory (the last line of its log,
 # logs/<rule>/**.log: the process's own high-water mark, VmHWM) and wall time
-# (logs/benchmarks/<rule>/**.tsv, column s) in the paper-scale runs of 2026-12-18
-# on a 2-core machine: one seed, and the default's ten seeds for the stages
+# (logs/benchmarks/<rule>/**.tsv, column s) in paper-scale runs on a 2-core
+# machine (benchmarks/HISTORY.md): one seed, and the default's ten seeds for the stages
 # that read every seed (their peak there from the benchmark files, which
 # sample once a second, so a little low):
 #
