@@ -6,6 +6,7 @@ Shared by the unit tests of mcng.pipeline.config and the workflow tests that run
 BAD_EDITS = [
     ("wrong type", lambda c: c["collect"].update(transitions="many"), "collect.transitions"),
     ("out of range", lambda c: c["camera"].update(noise_std=-1), "camera.noise_std"),
+    ("odd image size", lambda c: c["camera"].update(image_size=95), "camera.image_size"),
     ("unknown key", lambda c: c["nets"]["mcng2"].update(stepz=5), "nets.mcng2.stepz"),
     ("unknown top key", lambda c: c.update(seed=[0]), "seed: unknown key"),
     ("missing key", lambda c: c["robot"].pop("turn_deg"), "robot: 'turn_deg' is a required"),

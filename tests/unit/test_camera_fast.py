@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from camera_reference import reference_image, reference_observe
 
-from mcng.world.camera import OmniCamera
+from mcng.world.camera import OmniCamera, uniform_uint16
 from mcng.world.env import KheperaEnv
 from mcng.world.robot import Robot
 
@@ -95,11 +95,11 @@ def test_env_jobs_import_no_statistics_or_plotting():
 
 
 def test_the_noise_is_the_generators_own_public_draws():
-    """A frame's noise indexes the noise table with ``rng.integers(0, 2**16, 3 * pixels,
-    dtype=uint16)``, drawn right after the lighting gain, and leaves the generator where that
-    call leaves it: the stream is NumPy's public one.  With the table replaced by the low or
-    the high byte of its index, the pixels outside the mirror (black at any gain) show the
-    draws themselves."""
+    """A frame's noise indexes the noise table with the values ``rng.integers(0, 2**16,
+    3 * pixels, dtype=uint16)`` draws right after the lighting gain, and leaves the generator
+    where that call leaves it: the stream is NumPy's public one.  With the table replaced by
+    the low or the high byte of its index, the pixels outside the mirror (black at any gain)
+    show the draws themselves."""
     env = KheperaEnv()
     env.reset(seed=3)
     cam = env.camera
@@ -113,8 +113,40 @@ def test_the_noise_is_the_generators_own_public_draws():
         copy.random()  # the lighting gain
         draws = copy.integers(0, 2 ** 16, size=image.size, dtype=np.uint16).reshape(-1, 3)
         np.testing.assert_array_equal(image[outside], part(draws[outside]), err_msg=name)
-        assert rng.bit_generator.state == copy.bit_generator.state
+        assert_same_stream(rng, copy)
         cam.observe(env.pose, rng)  # the fast path draws the same
         copy.random()
         copy.integers(0, 2 ** 16, size=image.size, dtype=np.uint16)
-        assert rng.bit_generator.state == copy.bit_generator.state
+        assert_same_stream(rng, copy)
+
+
+def assert_same_stream(rng: np.random.Generator, other: np.random.Generator) -> None:
+    """The two generators are in the same state, and so draw the same from here on.  The half
+    of a 64-bit output kept for a 32-bit draw counts only while one is pending
+    (``has_uint32``): NumPy never reads it otherwise."""
+    state, other_state = rng.bit_generator.state, other.bit_generator.state
+    assert state["has_uint32"] == other_state["has_uint32"]
+    if not state["has_uint32"]:
+        state, other_state = ({k: v for k, v in s.items() if k != "uinteger"}
+                              for s in (state, other_state))
+    assert state == other_state
+    np.testing.assert_array_equal(copy_of(rng).integers(0, 2 ** 32, 64, dtype=np.uint32),
+                                  copy_of(other).integers(0, 2 ** 32, 64, dtype=np.uint32))
+
+
+def copy_of(rng: np.random.Generator) -> np.random.Generator:
+    """A generator in ``rng``'s state, drawing without moving ``rng`` on."""
+    twin = np.random.Generator(type(rng.bit_generator)())
+    twin.bit_generator.state = rng.bit_generator.state
+    return twin
+
+
+@pytest.mark.parametrize("n", [4, 7, 8, 27_648])
+def test_the_raw_draws_are_numpys_uint16_draws(n: int) -> None:
+    """uniform_uint16 gives the values, and leaves the state, of rng.integers' 16-bit draws,
+    call after call, for a count whose 32-bit halves fill whole 64-bit outputs."""
+    ours, numpys = np.random.default_rng(11), np.random.default_rng(11)
+    for _ in range(3):
+        np.testing.assert_array_equal(uniform_uint16(ours, n),
+                                      numpys.integers(0, 2 ** 16, n, dtype=np.uint16))
+        assert_same_stream(ours, numpys)

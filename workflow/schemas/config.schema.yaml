@@ -42,7 +42,8 @@ properties:
     required: [image_size, n_azimuth, n_radius, height, elevation_min_deg, elevation_max_deg,
                max_range, noise_std, lighting_jitter, receptive_fields]
     properties:
-      image_size: {type: integer, minimum: 16, maximum: 1024}
+      # Even: a frame then draws its noise as whole 64-bit outputs (mcng.world.camera).
+      image_size: {type: integer, minimum: 16, maximum: 1024, multipleOf: 2}
       n_azimuth: {type: integer, minimum: 16, maximum: 3600}
       n_radius: {type: integer, minimum: 4, maximum: 512}
       height: {type: number, exclusiveMinimum: 0, maximum: 1}

@@ -63,6 +63,19 @@ _BLUE_YELLOW_ROW = OPPONENT_MATRIX[:1].copy()
 _NOISE_TABLE_BITS = 16
 
 
+def uniform_uint16(rng: np.random.Generator, n: int) -> np.ndarray:
+    """``n`` uniform 16-bit values: the generator's raw 64-bit outputs, four values each.
+
+    ``random_raw`` makes them at half the cost of ``rng.integers(0, 1 << 16, n,
+    dtype=np.uint16)``, and they are the values that call draws, leaving the generator in the
+    same state, whenever no half of an output is pending from an earlier 32-bit draw and
+    ``n`` fills whole outputs with 32-bit halves (a frame's 3 x image_size^2 draws do, for
+    the even image sizes the config allows).
+    """
+    words = rng.bit_generator.random_raw(-(-n // 4))
+    return words.astype("<u8", copy=False).view("<u2")[:n]
+
+
 @dataclass(frozen=True)
 class ReceptiveField:
     """A receptive field: centre azimuth (degrees, counterclockwise, 0 = ahead) and width."""
@@ -429,8 +442,7 @@ class OmniCamera:
             if cfg.lighting_jitter > 0:
                 gain = 1.0 + cfg.lighting_jitter * (2.0 * rng.random() - 1.0)
             if cfg.noise_std > 0:
-                noise_draws = rng.integers(0, 1 << _NOISE_TABLE_BITS, size=self._image.size,
-                                           dtype=np.uint16)
+                noise_draws = uniform_uint16(rng, self._image.size)
         out = image.reshape(-1)
         caster = self.caster
         if isinstance(caster, RayCaster):  # cast and render in one compiled call
