@@ -20,11 +20,11 @@ from background import BackgroundCommand
 SCRIPT = Path(__file__).resolve().parent / "slurm" / "run_slurm_test.sh"
 # What goes through SLURM: one seed's results, remade in a copy of the finished small run from
 # which they are removed, and the tables that read them -- every kind of job: per seed
-# (collect, dimension), per net (train_gas, train_sensorimotor), per seed for all nets
-# (trials) and across seeds (the two table stages), 15 of the small run's 46 jobs.  Each SLURM
-# job starts Snakemake twice (sbatch, then srun), seconds of overhead for every one: the
-# second seed, the figures, the theory check and the report would only add jobs of kinds
-# already covered.  The script alone (`bash tests/slurm/run_slurm_test.sh`) runs the whole
+# (collect, dimension, and for all nets train_gas, train_sensorimotor and trials) and across
+# seeds (the two table stages).  Each SLURM job starts Snakemake twice (sbatch, then srun),
+# seconds of overhead for every one: the second seed, the figures, the theory check and the
+# report would only add jobs of kinds already covered.  The script alone
+# (`bash tests/slurm/run_slurm_test.sh`) runs the whole
 # pipeline in a fresh workspace.
 TARGETS = ["reports/tables/entropy.csv", "reports/tables/behaviour.csv"]
 REMAKE = ["data/raw/seed0", "data/interim/seed0", "data/processed/seed0"]

@@ -56,7 +56,7 @@ slurm-keep-successful-logs: true
 #   rule                  s        peak MB  ->  mem_mb  runtime
 #   collect               15-26    220          900     10
 #   dimension             1.5-2.3  132          700      5
-#   train_gas             2.7-4    169          800      5
+#   train_gas             2.7-4    169          800      5    (s per net; one job trains all)
 #   train_sensorimotor    6-11     206          900     10   (s per net; one job learns all)
 #   trials                10-15    224          900     10
 #   magnification_cases   26-34    247         1000     10

@@ -128,23 +128,25 @@ def test_another_world_recollects_everything_but_the_theory_check(config):
     assert rerun_ == {key for key in every if key[0] != "magnification_cases"}
 
 
-def test_one_nets_schedule_retrains_that_net_only(config):
+def test_one_nets_schedule_retrains_the_gases_and_what_follows(config):
     rerun_ = rerun(plan(config, {"nets": {"mcng2": {"lambda_final": 0.1}}}))
-    assert rerun_ == {("train_gas", "mcng2"), ("train_sensorimotor", None), ("trials", None),
+    assert rerun_ == {("train_gas", None), ("train_sensorimotor", None), ("trials", None),
                       ("entropy_table", None), ("behaviour_table", None),
                       ("sensory_statistics", None), ("claims", None)}
 
 
-def test_the_dimension_reruns_the_controlled_nets_only(config):
+def test_the_dimension_reruns_the_gases_that_read_it(config):
     rerun_ = rerun(plan(config, {"dimension": {"n_radii": 30}}))
-    assert ("dimension", None) in rerun_
-    assert ("train_gas", "ng") not in rerun_ and ("train_gas", "mcng1") in rerun_
+    assert {("dimension", None), ("train_gas", None)} <= rerun_
+    # Without a controlled net no gas reads d_GP.
+    plain = merge(config, {"nets": {"ng": config["nets"]["ng"]}})
+    plain["nets"] = {"ng": config["nets"]["ng"]}
+    assert ("train_gas", None) not in rerun(plan(plain, {"dimension": {"n_radii": 30}}))
 
 
-def test_the_control_bound_retrains_the_controlled_nets_only(config):
-    # A plain Neural Gas does not read eps_max: its gases and everything of it are reused.
+def test_the_control_bound_retrains_the_gases_but_no_walk(config):
     rerun_ = rerun(plan(config, {"gas": {"eps_max": 0.8}}))
-    assert {net for stage, net in rerun_ if stage == "train_gas"} == set(NETS) - {"ng"}
+    assert ("train_gas", None) in rerun_
     assert ("collect", None) not in rerun_ and ("dimension", None) not in rerun_
 
 

@@ -20,7 +20,7 @@ def config() -> dict:
 def changed_stages(config: dict, overlay: dict) -> set[tuple[str, str | None]]:
     """The (stage, part) pairs whose params an overlay changes."""
     edited = merge(config, overlay)
-    parts = {"train_gas": list(config["nets"]), "magnification_cases": ["literal", "smoothed"]}
+    parts = {"magnification_cases": ["literal", "smoothed"]}
     return {(stage, part) for stage in STAGE_PARAMS for part in parts.get(stage, [None])
             if stage_params(config, stage, part) != stage_params(edited, stage, part)}
 
@@ -30,15 +30,23 @@ def test_a_reward_edit_reaches_only_the_stages_that_evaluate_steps(config):
         ("train_sensorimotor", None), ("trials", None)}
 
 
+def net_settings_changed(config: dict, overlay: dict) -> set[str]:
+    """The nets whose settings in the gas job's params an overlay changes."""
+    before = stage_params(config, "train_gas")["settings"]
+    after = stage_params(merge(config, overlay), "train_gas")["settings"]
+    return {net for net in before if before[net] != after[net]}
+
+
 def test_the_control_bound_reaches_only_the_controlled_nets_and_the_theory_check(config):
     assert changed_stages(config, {"gas": {"eps_max": 0.8}}) == {
-        ("train_gas", net) for net in config["nets"] if net != "ng"} | {
-        ("magnification_cases", "literal"), ("magnification_cases", "smoothed")}
+        ("train_gas", None), ("magnification_cases", "literal"),
+        ("magnification_cases", "smoothed")}
+    # Within the seed's gas job, a plain NG's settings hold none of the control's constants.
+    assert net_settings_changed(config, {"gas": {"eps_max": 0.8}}) == set(config["nets"]) - {"ng"}
 
 
 def test_a_schedule_edit_reaches_every_net(config):
-    assert changed_stages(config, {"gas": {"eps_final": 0.01}}) >= {
-        ("train_gas", net) for net in config["nets"]}
+    assert net_settings_changed(config, {"gas": {"eps_final": 0.01}}) == set(config["nets"])
 
 
 def test_the_world_stages_read_the_scenario_file(config):

@@ -182,6 +182,8 @@ SEEDS = (0, 1)
 # One train_sensorimotor job per seed learns every net's architecture: an edit that retrains a
 # net reruns it for the seed.
 SENSORIMOTOR = [("train_sensorimotor", f"seed={seed}") for seed in SEEDS]
+# Likewise one train_gas job per seed trains every net.
+GASES = [("train_gas", f"seed={seed}") for seed in SEEDS]
 LITERAL_NETS = ["mcng1", "mcng2"]
 SMOOTHED_NETS = ["mcng1_smoothed", "mcng2_smoothed"]
 CONTROLLED_NETS = LITERAL_NETS + SMOOTHED_NETS
@@ -200,12 +202,12 @@ def jobs(rule: str, nets=None, seeds=SEEDS) -> list[tuple[str, str]]:
 RERUNS = {
     "mcNG2's steps": (
         {"nets": {"mcng2": {"steps": 30000}}},
-        jobs("train_gas", ["mcng2"]) + SENSORIMOTOR + jobs("trials")
+        GASES + SENSORIMOTOR + jobs("trials")
         + TABLE_JOBS),
     "the dimension's radii": (
         {"dimension": {"n_radii": 30}},
         jobs("dimension") + jobs("dimension_figure", seeds=SEEDS[:1])
-        + jobs("train_gas", CONTROLLED_NETS) + SENSORIMOTOR + jobs("trials") + TABLE_JOBS),
+        + GASES + SENSORIMOTOR + jobs("trials") + TABLE_JOBS),
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials")
@@ -225,14 +227,14 @@ RERUNS = {
            ("report", ""), ("all", "")]),
     "the smoothed nets' schedule": (
         {"nets": {net: {"lambda_final": 0.5} for net in SMOOTHED_NETS}},
-        jobs("train_gas", SMOOTHED_NETS) + SENSORIMOTOR + jobs("trials")
+        GASES + SENSORIMOTOR + jobs("trials")
         + TABLE_JOBS),
     "the literal nets' schedule": (
         {"nets": {net: {"lambda_final": 0.02} for net in LITERAL_NETS}},
-        jobs("train_gas", LITERAL_NETS) + SENSORIMOTOR + jobs("trials") + TABLE_JOBS),
+        GASES + SENSORIMOTOR + jobs("trials") + TABLE_JOBS),
     "the literal rule's eps0": (
         {"gas": {"eps0": 0.5}},
-        jobs("train_gas", LITERAL_NETS) + SENSORIMOTOR + jobs("trials")
+        GASES + SENSORIMOTOR + jobs("trials")
         + MAGNIFICATION_CASES["literal"] + [("magnification_check", ""), MAGNIFICATION_FIGURE]
         + TABLE_JOBS),
     # The walk records no rewards, and the gases do not read them: the learning and the trials
@@ -240,13 +242,15 @@ RERUNS = {
     "the collision reward": (
         {"reward": {"collision": -2.0}},
         SENSORIMOTOR + jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "report", "all")]
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "summary",
+                              "report", "all")]
         + [BEHAVIOUR_FIGURE] + ANIMATIONS),
-    # eps_max bounds a controlled local rate: the plain NG's gases are not retrained (the
-    # theory check runs under both rules and reads it).
+    # eps_max bounds a controlled local rate: the seed's gas job reruns (a plain NG's settings
+    # in it do not change, tests/unit/test_stages.py), but no walk or dimension; the theory
+    # check runs under both rules and reads it.
     "the control's rate bound": (
         {"gas": {"eps_max": 0.8}},
-        jobs("train_gas", CONTROLLED_NETS) + SENSORIMOTOR + jobs("trials")
+        GASES + SENSORIMOTOR + jobs("trials")
         + MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
         + [("magnification_check", ""), MAGNIFICATION_FIGURE] + TABLE_JOBS),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
@@ -399,14 +403,15 @@ def assert_refused_by_the_lock(result: subprocess.CompletedProcess[str]) -> None
     assert "Directory cannot be locked" in message and "--unlock" in message, message[-3000:]
 
 
-def test_the_neuron_sweep_adds_jobs_for_new_sizes_only(copy_of_small_run):
+def test_the_neuron_sweep_reruns_the_per_seed_jobs_and_adds_its_own(copy_of_small_run):
     planned = planned_jobs(copy_of_small_run, "--configfile", "config/small.yaml",
                            "config/sweep-neurons.yaml")
     new_nets = [f"{net}_n{n}" for net in ALL_NETS for n in (10, 20, 50, 80)]
-    # One sensorimotor and one trials job per seed runs every net: they rerun for the new nets,
-    # and with them
-    # every stage that reads a trials file (Figure 3 and its animations too).
-    expected = jobs("train_gas", new_nets) + SENSORIMOTOR + jobs("trials")
+    assert len(new_nets) == 20
+    # One gas, one sensorimotor and one trials job per seed runs every net: they rerun for the
+    # new nets, and with them every stage that reads a trials file (Figure 3's animations too);
+    # no walk or dimension does.
+    expected = GASES + SENSORIMOTOR + jobs("trials")
     expected += [*TABLE_JOBS, ("sweep_table", ""), ("table_figure", "figure=sweep")]
     assert planned == sorted(expected)
 

@@ -110,7 +110,7 @@ def stage_param_functions(stage, part_of, config_of=lambda wildcards: config):
         )[name]
 
     # The names are the same for every part; any part of this config tells them.
-    sample_part = {"train_gas": NETS[0], "magnification_cases": "literal"}.get(stage)
+    sample_part = {"magnification_cases": "literal"}.get(stage)
     return {name: param(name) for name in stage_params(config, stage, sample_part)}
 
 
@@ -123,11 +123,14 @@ def table_figure_code(wildcards):
     )
 
 
+def reads_dimension(config):
+    """Whether any net reads d_GP (only controlled nets do)."""
+    return any(needs_dimension(net_settings(config, net)) for net in sweep_nets(config))
+
+
 def dimension_input(wildcards):
-    """Only controlled nets read d_GP, so the dimension stage does not rerun the plain NG."""
-    if needs_dimension(net_settings(config, wildcards.net)):
-        return DIMENSION.format(seed=wildcards.seed)
-    return []
+    """The seed's d_GP, where a net of the gas job reads it."""
+    return DIMENSION.format(seed=wildcards.seed) if reads_dimension(config) else []
 
 
 def report_files(wildcards):
@@ -217,7 +220,7 @@ def walk_of(wildcards, seed=None):
 
 def gases_of(wildcards, seeds):
     return [
-        variant_file(wildcards.variant, GAS, "train_gas", net, seed=seed, net=net)
+        variant_file(wildcards.variant, GAS, "train_gas", seed=seed, net=net)
         for seed in seeds
         for net in variant_nets(wildcards)
     ]
@@ -258,8 +261,8 @@ def scenario_of(wildcards):
 
 
 def variant_dimension(wildcards):
-    """Only controlled nets read d_GP (as dimension_input does for the default)."""
-    if needs_dimension(net_settings(variant_config(wildcards), wildcards.net)):
+    """The seed's d_GP, where a net of the variant's gas job reads it."""
+    if reads_dimension(variant_config(wildcards)):
         return variant_file(
             wildcards.variant, DIMENSION, "dimension", seed=wildcards.seed
         )

@@ -1,6 +1,8 @@
-# The three clusterers: a Neural Gas and two magnification-controlled ones. One job per net:
-# a net trains for long, and its params are its own settings only (a plain NG does not read
-# the control's constants, so an edit of one does not rerun it).
+# The clusterers: a Neural Gas and the magnification-controlled ones. One job per seed trains
+# every net (each from the stream of its size, so each file is what a job of its own would
+# write): a job's start-up would otherwise cost more than a net's training. Its params are
+# each net's own settings, so an edit of the control's constants reruns the seed's gas job
+# and what follows it, but no random walk or dimension.
 
 
 rule train_gas:
@@ -9,15 +11,15 @@ rule train_gas:
         dimension=dimension_input,
         code=code("train_gas"),
     output:
-        GAS,
+        expand(GAS, net=NETS, allow_missing=True),
     log:
-        "logs/train_gas/seed{seed}/{net}.log",
+        "logs/train_gas/seed{seed}.log",
     benchmark:
-        "logs/benchmarks/train_gas/seed{seed}/{net}.tsv"
+        "logs/benchmarks/train_gas/seed{seed}.tsv"
     resources:
         mem_mb=1000,
         runtime=30,
     params:
-        **stage_param_functions("train_gas", part_of=lambda wildcards: wildcards.net),
+        **stage_params(config, "train_gas"),
     script:
         "../scripts/train_gas.py"

@@ -49,7 +49,7 @@ use rule train_gas as sensitivity_train_gas with:
     benchmark:
         variant_log(rules.train_gas.benchmark)
     params:
-        **variant_params("train_gas", part_of=lambda wildcards: wildcards.net),
+        **variant_params("train_gas"),
 
 
 use rule train_sensorimotor as sensitivity_train_sensorimotor with:

@@ -31,7 +31,7 @@ from enum import StrEnum
 from functools import cache
 from typing import TYPE_CHECKING, Any
 
-from mcng.pipeline.config import config_problems, load_schema, merge, raise_problems, sweep_nets
+from mcng.pipeline.config import config_problems, load_schema, merge, raise_problems
 from mcng.pipeline.stages import STAGE_PARAMS, UPSTREAM, Part, path_reads, stage_reads
 
 if TYPE_CHECKING:
@@ -208,7 +208,6 @@ def reuse_plan(default: Mapping[str, Any],
         return Reuse.RERUN
 
     parts: dict[str, Sequence[Part]] = {
-        "train_gas": list(sweep_nets(variant)),
         "magnification_cases": list(variant["magnification"]["controls"])}
     return {(stage, part): plan(stage, part)
             for stage in STAGE_PARAMS for part in parts.get(stage, [None])}

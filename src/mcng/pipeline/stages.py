@@ -56,9 +56,11 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     "collect": lambda config, _: {"world": motion_params(config),
                                   "settings": config["collect"]},
     "dimension": lambda config, _: {"settings": config["dimension"]},
-    "train_gas": lambda config, net: {"settings": net_settings(config, net)},
-    # One job per seed learns every net's architecture (a job's start-up would otherwise cost
-    # about as much as a net's learning).
+    # One job per seed trains every net, and one learns every net's architecture: a job's
+    # start-up (Python, numba and its cache) would otherwise cost about as much as a net's
+    # training.  A net's settings are its own: a plain NG's hold none of the control's.
+    "train_gas": lambda config, _: {"settings": {net: net_settings(config, net)
+                                                 for net in sweep_nets(config)}},
     "train_sensorimotor": lambda config, _: {"nets": list(sweep_nets(config)),
                                              "world": world_params(config),
                                              "settings": online_learning_settings(config)},
@@ -128,8 +130,8 @@ def path_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
     return reads
 
 
-def _per_net(config: Config, *stages: str) -> list[tuple[str, Part]]:
-    return [(stage, net) for net in sweep_nets(config) for stage in stages]
+def _reads_dimension(config: Config) -> bool:
+    return any(needs_dimension(net_settings(config, net)) for net in sweep_nets(config))
 
 
 # The stages whose results a stage reads, for one part (of the same seed, or of every seed).
@@ -137,13 +139,13 @@ UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
     "collect": lambda config, _: [],
     "dimension": lambda config, _: [("collect", None)],
     # Only controlled nets read d_GP.
-    "train_gas": lambda config, net: [("collect", None)] + (
-        [("dimension", None)] if needs_dimension(net_settings(config, net)) else []),
-    "train_sensorimotor": lambda config, _: [("collect", None), *_per_net(config, "train_gas")],
-    "trials": lambda config, _: [*_per_net(config, "train_gas"), ("train_sensorimotor", None)],
-    "entropy_table": lambda config, _: _per_net(config, "train_gas"),
-    "behaviour_table": lambda config, _: [("trials", None), *_per_net(config, "train_gas")],
-    "sensory_statistics": lambda config, _: [("collect", None), *_per_net(config, "train_gas")],
+    "train_gas": lambda config, _: [("collect", None)] + (
+        [("dimension", None)] if _reads_dimension(config) else []),
+    "train_sensorimotor": lambda config, _: [("collect", None), ("train_gas", None)],
+    "trials": lambda config, _: [("train_gas", None), ("train_sensorimotor", None)],
+    "entropy_table": lambda config, _: [("train_gas", None)],
+    "behaviour_table": lambda config, _: [("trials", None), ("train_gas", None)],
+    "sensory_statistics": lambda config, _: [("collect", None), ("train_gas", None)],
     "magnification_cases": lambda config, _: [],
     "claims": lambda config, _: [("entropy_table", None), ("behaviour_table", None),
                                  ("sensory_statistics", None)] + [
