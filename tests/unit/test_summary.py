@@ -86,7 +86,8 @@ def test_readme_block_has_table1_and_headline_lines(tables: Path) -> None:
     assert "| mcng2 | literal, λ_f = 0.01 | 390700 | 3.3747 ± 0.0081 | 3.3881 |" in lines
     assert lines[-2:] == [
         "- Verdicts on the 3 claims checked: 1 supported, 1 not supported, "
-        "1 not decidable at this sample size.",
+        "1 not decidable at this sample size (by source: entropy 1 supported; behaviour 1 not "
+        "decidable at this sample size; magnification 1 not supported).",
         "- Collision rate from the left / right start: ng 0.714 / 0.448; mcng1 — / 0.133."]
     assert BEGIN not in block and END not in block
 

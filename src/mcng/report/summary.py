@@ -126,6 +126,19 @@ def verdict_counts(headline: Headline) -> str:
     return ", ".join(f"{counts[verdict]} {verdict}" for verdict in order)
 
 
+def verdicts_by_source(headline: Headline) -> str:
+    """Per source of claims (Table 1, behaviour, ...), in the claims table's order, how many
+    got each verdict: "entropy 4 supported; behaviour 7 supported, 6 not supported, ..."."""
+    by_source: dict[str, Counter[str]] = {}
+    for row in headline[CLAIMS.name]:
+        by_source.setdefault(str(row["source"]), Counter())[str(row["verdict"])] += 1
+    parts = []
+    for source, counts in by_source.items():
+        order = [v for v in VERDICTS if v in counts] + sorted(set(counts) - set(VERDICTS))
+        parts.append(f"{source} " + ", ".join(f"{counts[v]} {v}" for v in order))
+    return "; ".join(parts)
+
+
 def _sides(headline: Headline) -> list[str]:
     return list(dict.fromkeys(str(row["side"]) for row in headline[BEHAVIOUR.name]))
 
@@ -196,7 +209,8 @@ def render_summary(headline: Headline, source: str = "reports/tables") -> str:
 
 def render_readme_block(headline: Headline) -> str:
     """The README's results block, short enough for the README: Table 1 (H_max in its header),
-    the verdict counts, and the collision rate of every net from every start."""
+    the verdict counts, in all and by source, and the collision rate of every net from every
+    start."""
     claims = headline[CLAIMS.name]
     sides = _sides(headline)
     rates = {(str(r["net"]), str(r["side"])): r for r in headline[BEHAVIOUR.name]}
@@ -206,7 +220,8 @@ def render_readme_block(headline: Headline) -> str:
                   if (net, side) in rates else _NONE for side in sides]
         per_net.append(f"{net} {' / '.join(values)}")
     return (table1(headline, details=False, h_max=True) + "\n"
-            + f"- Verdicts on the {len(claims)} claims checked: {verdict_counts(headline)}.\n"
+            + f"- Verdicts on the {len(claims)} claims checked: {verdict_counts(headline)} "
+            + f"(by source: {verdicts_by_source(headline)}).\n"
             + f"- Collision rate from the {' / '.join(sides)} start: {'; '.join(per_net)}.\n")
 
 
