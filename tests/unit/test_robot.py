@@ -199,3 +199,16 @@ def test_robot_settings_must_be_positive_finite_numbers(values, key):
 def test_a_body_larger_than_the_arena_is_refused_naming_the_key():
     with pytest.raises(ValueError, match=r"robot.body_diameter: 1.0 m does not fit"):
         Robot(arena(), {"body_diameter": 1.0})
+
+
+@pytest.mark.parametrize(("overlap", "collides"), [(0.5e-9, False), (1.5e-9, True)])
+@pytest.mark.parametrize("heading", [0.0, math.pi / 2])
+def test_the_contact_tolerance_is_one_nanometre(overlap, collides, heading):
+    """Guards CONTACT_TOLERANCE (1 nm): a step whose end pose overlaps the right wall by half
+    a nanometre is free, one that overlaps it by one and a half nanometres collides, both
+    head-on and sliding along the wall.  A tolerance of 0, 0.1 nm or 10 nm fails one of them."""
+    robot = Robot(arena())
+    x = W - R + overlap
+    start = (x - STEP, 0.4, 0.0) if heading == 0.0 else (x, 0.4, heading)
+    robot.set_pose(start)
+    assert robot.step(STRAIGHT) is collides
