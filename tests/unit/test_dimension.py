@@ -25,6 +25,7 @@ import json
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
+from ng_reference import robot_like_data
 from scipy.spatial.distance import pdist, squareform
 
 from mcng.learning.dimension import CorrelationDimension, correlation_dimension
@@ -100,6 +101,20 @@ def test_scaling_region_skips_the_knee_of_a_noisy_circle() -> None:
     admissible = result.local_slopes[(result.correlation_sums >= 3000 / result.n_pairs)
                                      & (result.correlation_sums <= 0.1)]
     assert admissible.max() > 1.5  # the set does have a knee inside the admissible radii
+
+
+def test_the_scaling_region_stays_below_saturation_on_robot_like_data() -> None:
+    """Guards the saturation limit of the scaling region (C ≤ 0.1).  Robot-like views are a
+    tight 8-D noise cloud (most frames) plus obstacle views spread far from it: above the
+    cloud's size C(r) saturates and then creeps up through the sparse obstacle views with a
+    slope near 1 over a long, flat range of radii.  A fit allowed up there finds that range
+    (0.8 here without the limit, 5.9 with it at C ≤ 0.3); below saturation it measures the
+    cloud (6.36–6.67 over six seeds: 8 dimensions, of which 3 000 points resolve about 7).
+    Every controlled net's m = 2/d_GP comes from this number."""
+    points = robot_like_data(5000, seed=0)
+    result = correlation_dimension(points, max_points=3000, random_state=0)
+    assert result.correlation_sums[result.fit_mask()].max() <= 0.1
+    assert result.dimension > 5.5
 
 
 def test_correlation_sums_match_brute_force_with_theiler_window() -> None:
