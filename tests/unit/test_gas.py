@@ -8,7 +8,7 @@ import math
 import gas_baseline
 import numpy as np
 import pytest
-from ng_reference import robot_like_data, train_reference
+from ng_reference import robot_like_data, train_literal_reference, train_reference
 
 from mcng.learning import gas as gas_module
 from mcng.learning.gas import NeuralGas, draw_indices
@@ -41,6 +41,34 @@ def test_kernel_matches_numpy_reference(m, d_eff, dataset, robot):
     np.testing.assert_allclose(gas.prototypes_, ref, rtol=0, atol=1e-9)
     # The reference is a real check only if training moved the prototypes.
     assert np.abs(ref - np.asarray(X, dtype=float)[init_idx]).max() > 1e-3
+
+
+@pytest.mark.parametrize(("m", "d_eff", "eps_max", "steps"),
+                         [(1.0, 2.0, 0.3, 6000), (2 / 3, 3.0, 0.9, 6000), (0.5, 2.0, 0.6, 300)])
+def test_literal_rule_matches_its_reference_from_the_equations(m, d_eff, eps_max, steps):
+    """Guards the literal rule against a reference written from eqs. 4.4 and 4.9 with its
+    own set-up: where a unit's first interval counts from (step −N), the calibration of ε₀
+    (median bracket over the first 5 000 inputs, with Δt = N), the cap ε_max and the winner's
+    rate applied to the whole neighbourhood update.  The prototypes, the capped share and the
+    geometric-mean rate must agree; the rate sequence must actually hit the cap and vary."""
+    rng = np.random.default_rng(8)
+    X = np.vstack([rng.random((2000, 2)), 0.2 + 0.1 * rng.random((2000, 2))])
+    n_units, seed = 8, 3
+    gas = NeuralGas(n_units=n_units, steps=steps, control="literal", m=m, d_eff=d_eff,
+                    eps_max=eps_max, random_state=seed, **SCHEDULE).fit(X)
+    init_idx, sample_idx = draw_indices(len(X), n_units, steps, seed)
+    W, rates, eps0_scale = train_literal_reference(X, init_idx, sample_idx, m=m, d_eff=d_eff,
+                                                   eps_max=eps_max, **SCHEDULE)
+    np.testing.assert_allclose(gas.prototypes_, W, rtol=0, atol=1e-9)
+    assert gas.eps0_scale_ == pytest.approx(eps0_scale, rel=1e-9)
+    capped = rates >= eps_max
+    assert gas.capped_fraction_ == pytest.approx(capped.mean())
+    t = np.arange(steps) / max(steps - 1, 1)
+    eps = SCHEDULE["eps_initial"] * (SCHEDULE["eps_final"] / SCHEDULE["eps_initial"]) ** t
+    assert gas.rate_ratio_ == pytest.approx(np.exp(np.mean(np.log(rates / eps))), rel=1e-9)
+    # A real check only if the cap binds at some steps and not at others.
+    assert 0.0 < capped.mean() < 1.0
+    assert np.abs(W - X[init_idx]).max() > 1e-3
 
 
 def test_same_seed_same_result_and_seeds_differ(robot):
