@@ -107,7 +107,7 @@ def test_the_scaling_region_stays_below_saturation_on_robot_like_data() -> None:
     """Guards the saturation limit of the scaling region (C ≤ 0.1).  Robot-like views are a
     tight 8-D noise cloud (most frames) plus obstacle views spread far from it: above the
     cloud's size C(r) saturates and then creeps up through the sparse obstacle views with a
-    slope near 1 over a long, flat range of radii.  A fit allowed up there finds that range
+    slope below 1 over a long range of radii.  A fit allowed up there finds that range
     (0.8 here without the limit, 5.9 with it at C ≤ 0.3); below saturation it measures the
     cloud (6.36–6.67 over six seeds: 8 dimensions, of which 3 000 points resolve about 7).
     Every controlled net's m = 2/d_GP comes from this number."""
