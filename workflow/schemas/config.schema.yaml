@@ -163,10 +163,12 @@ properties:
     additionalProperties: false
     required: [near, far, ahead_deg, histogram_edges]
     properties:
+      # near must be below far (mcng.pipeline.config.cross_key_problems checks it).
       near: {type: number, exclusiveMinimum: 0, maximum: 1}
       far: {type: number, exclusiveMinimum: 0, maximum: 2}
       ahead_deg: {type: number, exclusiveMinimum: 0, maximum: 180}
       histogram_edges:
+        description: the clearance bins' edges (m), strictly increasing (checked there too)
         type: array
         minItems: 2
         items: {type: number, minimum: 0, maximum: 10}

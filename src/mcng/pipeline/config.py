@@ -14,6 +14,7 @@ offending key, so that a user fixes the file in one go.
 from __future__ import annotations
 
 import copy
+import itertools
 import math
 import os
 from collections.abc import Iterable, Mapping
@@ -201,6 +202,23 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
             problems.append(f"nets.{name}.n_units: {settings['n_units']} is more than "
                             f"collect.transitions ({transitions}) points to start from")
     configured = list(config["nets"])
+    # The neuron sweep names its copies {net}_n{N}: a configured net of that name would be
+    # overwritten by the copy.
+    for name in swept_nets(config):
+        for i, n_units in enumerate(config["sweep"]["n_units"]):
+            copy_name = f"{name}_n{n_units}"
+            if n_units != config["nets"][name]["n_units"] and copy_name in config["nets"]:
+                problems.append(f"nets.{copy_name}: the neuron sweep names its copy of {name} "
+                                f"at sweep.n_units[{i}] = {n_units} so too; rename the net "
+                                "or drop that size from sweep.n_units")
+    situations = config["situations"]
+    if situations["near"] >= situations["far"]:
+        problems.append(f"situations.near: {situations['near']} must be below situations.far "
+                        f"({situations['far']}): a view is near below one, in free space "
+                        "beyond the other")
+    edges = situations["histogram_edges"]
+    if any(low >= high for low, high in itertools.pairwise(edges)):
+        problems.append(f"situations.histogram_edges: must increase strictly, got {edges}")
     for i, net in enumerate(_listed_sweep_nets(config)):
         if net not in configured:
             problems.append(f"sweep.nets[{i}]: {net!r} is not a configured net (configured: "
