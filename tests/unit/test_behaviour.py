@@ -249,6 +249,55 @@ def test_a_claims_file_with_an_unknown_direction_is_refused_on_load(tmp_path):
         load_claims(path)
 
 
+CONFIGURED = ["ng", "mcng1", "mcng2", "mcng1_smoothed", "mcng2_smoothed"]
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    # One of two pooled nets: without the check the claim is judged on mcng1 alone.
+    ("nets: [mcng1, mcng2]\n    reference: [ng]\n    sides: [left, right]\n"
+     "    direction: less\n    margin: 0.1\n    paper: {controlled: less curved}",
+     "nets: [mcng1, mcgn2]\n    reference: [ng]\n    sides: [left, right]\n"
+     "    direction: less\n    margin: 0.1\n    paper: {controlled: less curved}",
+     r"claim 'controlled_less_curved': nets\[1\]: unknown net 'mcgn2' \(configured: ng, "),
+    ("nets: [mcng2]\n    reference: [ng, mcng1]", "nets: [mcng2]\n    reference: [ng, mcgn1]",
+     r"claim 'mcng2_turns_rarely': reference\[1\]: unknown net 'mcgn1'"),
+    # A rate claim's net: without the check "not decidable", no trials.
+    ("nets: [ng]\n    sides: [right]", "nets: [nq]\n    sides: [right]",
+     r"claim 'ng_collides_right': nets\[0\]: unknown net 'nq'"),
+])
+def test_a_claims_net_outside_the_configured_nets_is_refused_on_load(tmp_path, old, new,
+                                                                     message):
+    """Guards the claims file's net names against the configured nets (a typo in one of two
+    pooled nets silently dropped that net; one in a rate claim gave "not decidable")."""
+    text = CLAIMS.read_text()
+    assert old in text
+    path = tmp_path / "claims.yaml"
+    path.write_text(text.replace(old, new, 1))
+    load_claims(path)  # without the configured nets there is nothing to check against
+    with pytest.raises(ValueError, match=message):
+        load_claims(path, nets=CONFIGURED)
+    assert len(load_claims(CLAIMS, nets=CONFIGURED)) == len(load_claims(CLAIMS))
+
+
+@pytest.mark.parametrize(("old", "new", "message"), [
+    ("  mcng2: {left: collision", "  mcgn2: {left: collision",
+     r"figure3.mcgn2: unknown net 'mcgn2' \(configured: ng, "),
+    ("  ng: {left: pass, right", "  ng: {lefft: pass, right",
+     r"figure3.ng.lefft: unknown side 'lefft'"),
+])
+def test_a_figure3_row_of_an_unknown_net_or_side_is_refused_on_load(tmp_path, old, new,
+                                                                    message):
+    """Guards figure3's nets (against the configured ones) and sides: an unknown one silently
+    lost its row of the Figure 3 table."""
+    text = CLAIMS.read_text()
+    assert old in text
+    path = tmp_path / "claims.yaml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(ValueError, match=message):
+        load_figure3(path, nets=CONFIGURED)
+    assert load_figure3(CLAIMS, nets=CONFIGURED) == load_figure3(CLAIMS)
+
+
 def test_verdicts_are_deterministic_given_the_seed():
     metrics = paper_like_metrics(n_seeds=20, per_seed=5)  # 20 seeds: random sign flips
     claims = [compare_claim("curvature"), compare_claim("first_avoidance_step")]

@@ -44,9 +44,10 @@ except ConfigError as error:
 
 CLAIMS = "data/paper/behaviour_claims.yaml"
 try:
-    # A claim with an unknown kind, quantity, direction or side is refused here, by its id.
-    load_claims(os.path.join(workflow.basedir, CLAIMS))
-    load_figure3(os.path.join(workflow.basedir, CLAIMS))
+    # A claim with an unknown kind, quantity, direction, side or net is refused here, by its
+    # id; so is a Figure 3 row of a net that is not configured.
+    load_claims(os.path.join(workflow.basedir, CLAIMS), nets=list(config["nets"]))
+    load_figure3(os.path.join(workflow.basedir, CLAIMS), nets=list(config["nets"]))
 except ValueError as error:
     raise WorkflowError(f"{CLAIMS}: {error}") from None
 

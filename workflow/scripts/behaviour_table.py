@@ -21,8 +21,9 @@ from mcng.world.scenario import load_scenario
 
 params = snakemake.params
 with stage_log(snakemake.log[0]) as log:
-    claims = load_claims(snakemake.input.claims)  # refused here, before any work, if malformed
-    figure3 = load_figure3(snakemake.input.claims)
+    # Refused here, before any work, if malformed or naming a net this run does not train.
+    claims = load_claims(snakemake.input.claims, nets=params.nets)
+    figure3 = load_figure3(snakemake.input.claims, nets=params.nets)
     keys = list(itertools.product(params.seeds, params.nets))
     trials = pd.concat([load_trials(path).assign(seed=seed, net=net)
                         for (seed, net), path in zip(keys, snakemake.input.trials, strict=True)],

@@ -20,6 +20,8 @@ BINARY_QUANTITIES = {"collided": "collision", "reached_goal": "goal"}
 NUMERIC_QUANTITIES = ("first_avoidance_step", "first_turn_step", "n_turns", "turn_fraction",
                       "curvature", "cumulative_evaluation", "near_free_space_share")
 FIGURE3_OUTCOMES = ("collision", "pass")
+# Figure 3 shows the nominal runs from the two starts.
+FIGURE3_SIDES = ("left", "right")
 
 
 KINDS = ("rate", "compare")
@@ -30,33 +32,51 @@ _REQUIRED = {"rate": {"id", "kind", "quantity", "nets", "sides", "direction"},
              "compare": {"id", "kind", "quantity", "nets", "sides", "direction", "reference"}}
 
 
-def load_claims(path: str | Path, sides: Sequence[str] = SIDE_ORDER) -> list[dict[str, Any]]:
+def load_claims(path: str | Path, sides: Sequence[str] = SIDE_ORDER,
+                nets: Sequence[str] | None = None) -> list[dict[str, Any]]:
     """The ``claims`` list of a behaviour-claims YAML file, each checked by
-    :func:`check_claim` (trials exist for ``sides``)."""
+    :func:`check_claim` (trials exist for ``sides``; with ``nets``, every net it names is one
+    of them)."""
     with open(path, encoding="utf-8") as handle:
         claims = list(load_yaml(handle)["claims"])
     for claim in claims:
-        check_claim(claim, sides)
+        check_claim(claim, sides, nets)
     ids = [c["id"] for c in claims]
     if len(set(ids)) != len(ids):
         raise ValueError(f"{path}: claim ids must be unique, got {ids}")
     return claims
 
 
-def load_figure3(path: str | Path) -> dict[str, dict[str, str]]:
-    """The ``figure3`` mapping of the claims file: net -> side -> 'collision' or 'pass'."""
+def load_figure3(path: str | Path, nets: Sequence[str] | None = None
+                 ) -> dict[str, dict[str, str]]:
+    """The ``figure3`` mapping of the claims file: net -> side -> 'collision' or 'pass'.
+
+    A net not among ``nets`` (when given) or a side that is not a nominal start is refused:
+    the Figure 3 table would silently lose its row.
+    """
     with open(path, encoding="utf-8") as handle:
         figure3 = load_yaml(handle).get("figure3", {})
     for net, sides in figure3.items():
+        if nets is not None and net not in nets:
+            raise ValueError(f"figure3.{net}: unknown net {net!r} (configured: "
+                             f"{', '.join(nets)})")
         for side, outcome in sides.items():
-            if outcome not in ("collision", "pass"):
+            if side not in FIGURE3_SIDES:
+                raise ValueError(f"figure3.{net}.{side}: unknown side {side!r} (expected one "
+                                 f"of {FIGURE3_SIDES})")
+            if outcome not in FIGURE3_OUTCOMES:
                 raise ValueError(f"figure3.{net}.{side}: outcome must be 'collision' or "
                                  f"'pass', got {outcome!r}")
     return figure3
 
 
-def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER) -> None:
-    """Refuse a claim that cannot be tested, naming its id and the offending key and value."""
+def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER,
+                nets: Sequence[str] | None = None) -> None:
+    """Refuse a claim that cannot be tested, naming its id and the offending key and value.
+
+    With ``nets`` (the configured nets), a net of ``nets`` or ``reference`` outside them is
+    refused: a pooled claim would silently drop it, a rate claim find no trials.
+    """
     where = f"claim {claim.get('id')!r}"
     kind = claim.get("kind")
     if kind not in KINDS:
@@ -80,6 +100,12 @@ def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER) -> 
         value = claim[key]
         if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
             raise ValueError(f"{where}: {key} must be a non-empty list of names, got {value!r}")
+    if nets is not None:
+        for key in ("nets", "reference"):
+            for i, net in enumerate(claim.get(key, [])):
+                if net not in nets:
+                    raise ValueError(f"{where}: {key}[{i}]: unknown net {net!r} (configured: "
+                                     f"{', '.join(nets)})")
     bad_sides = [s for s in claim["sides"] if s not in sides]
     if bad_sides:
         raise ValueError(f"{where}: unknown side {bad_sides[0]!r} (expected one of "
