@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 from mcng.common.io import save_npz
+from mcng.learning.gas import NeuralGas
 from mcng.learning.sensorimotor import SensorimotorArchitecture
 from mcng.pipeline.intermediates import (
     DIMENSION,
+    GAS,
     RANDOM_WALK,
     SENSORIMOTOR,
     IntermediateError,
@@ -97,6 +99,11 @@ def test_unreadable_files_name_the_file_and_what_to_do(tmp_path, damage):
      r"'collisions' has shape \(39,\), expected \(T,\) with T = 40"),
     (lambda w: w.update(poses=w["poses"][:, None]), r"'poses' has shape \(40, 1, 3\)"),
     (lambda w: w["poses"].__setitem__((0, 0), np.inf), "'poses' holds infinite values"),
+    # Well-formed but for a NaN: it used to pass and fail later without naming the file.
+    (lambda w: w["observations"].__setitem__((3, 5), np.nan),
+     r"'observations' holds NaN at index \(3, 5\), where the layout expects finite values"),
+    (lambda w: w["poses"].__setitem__((slice(None), 2), np.nan),
+     r"'poses' holds NaN at index \(0, 2\) and 39 more"),
 ])
 def test_arrays_of_the_wrong_layout_are_refused(tmp_path, edit, problem):
     arrays = walk()
@@ -106,6 +113,36 @@ def test_arrays_of_the_wrong_layout_are_refused(tmp_path, edit, problem):
     with pytest.raises(IntermediateError, match=problem) as raised:
         load_intermediate(path, RANDOM_WALK)
     assert str(path) in str(raised.value) and "delete" in str(raised.value)
+
+
+def gas_arrays(control: str) -> dict[str, np.ndarray]:
+    """A trained gas's file as the train_gas stage writes it."""
+    gas = NeuralGas(n_units=5, steps=200, control=control, random_state=0,
+                    **({} if control == "none" else {"m": 0.5, "d_eff": 2.0}))
+    gas.fit(np.random.default_rng(0).random((50, 8)))
+    return {"prototypes": gas.prototypes_, "winner_counts": gas.winner_counts_,
+            "entropy_trace": gas.entropy_trace_, "m": np.float64(gas.m),
+            "d_eff": np.float64(np.nan if gas.d_eff is None else gas.d_eff),
+            "n_units": np.int64(gas.n_units), "steps": np.int64(gas.steps),
+            "lambda_final": np.float64(gas.lambda_final),
+            "capped_fraction": np.float64(gas.capped_fraction_),
+            "rate_ratio": np.float64(gas.rate_ratio_),
+            "eps0_scale": np.float64(gas.eps0_scale_)}
+
+
+@pytest.mark.parametrize("control", ["none", "literal", "smoothed"])
+def test_nan_is_refused_in_a_gas_file_except_where_a_value_does_not_apply(tmp_path, control):
+    """Guards the layout check's NaN refusal on the gas file, and the two scalars that are NaN
+    by design (d_eff of a plain net, eps0_scale off the literal rule): these must still load."""
+    path = tmp_path / "gas_ng.npz"
+    arrays = gas_arrays(control)
+    save_npz(path, arrays)
+    assert load_intermediate(path, GAS, N=5)["n_units"] == 5
+    arrays["prototypes"][2, 1] = np.nan
+    save_npz(path, arrays)
+    with pytest.raises(IntermediateError, match=rf"{path}: damaged trained gas \('prototypes' "
+                       r"holds NaN at index \(2, 1\), where the layout expects finite"):
+        load_intermediate(path, GAS, N=5)
 
 
 def test_a_missing_file_says_which_stage_writes_it(tmp_path):

@@ -38,10 +38,13 @@ KNOWN_DIMS = {"F": 8, "A": 3}
 @dataclass(frozen=True)
 class Array:
     """An array of a layout: its dtype (numpy's name, e.g. ``float32``, or ``str`` for
-    unicode strings of any length) and shape."""
+    unicode strings of any length) and shape; a float array must hold finite values unless
+    ``nan_allowed`` (NaN then marks a value that does not apply; infinities are refused
+    either way)."""
 
     dtype: str
     shape: tuple[int | str, ...]
+    nan_allowed: bool = False
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,7 @@ class Layout:
 
 
 _SCALAR_F, _SCALAR_I = Array("float64", ()), Array("int64", ())
+_SCALAR_F_OR_NAN = Array("float64", (), nan_allowed=True)
 _ONLINE = {"situation": Array("int64", ("S",)), "command": Array("int64", ("S",)),
            "next_situation": Array("int64", ("S",)), "reward": Array("float64", ("S",)),
            "collision": Array("bool", ("S",)), "goal_reached": Array("bool", ("S",)),
@@ -71,9 +75,10 @@ GAS = Layout("trained gas", "train_gas", {
     "prototypes": Array("float64", ("N", "F")),
     "winner_counts": Array("int64", ("N",)),
     "entropy_trace": Array("float64", ("K", 2)),
-    "m": _SCALAR_F, "d_eff": _SCALAR_F, "n_units": _SCALAR_I, "steps": _SCALAR_I,
+    # d_eff is NaN on a plain net, eps0_scale off the literal rule (neither applies there).
+    "m": _SCALAR_F, "d_eff": _SCALAR_F_OR_NAN, "n_units": _SCALAR_I, "steps": _SCALAR_I,
     "lambda_final": _SCALAR_F, "capped_fraction": _SCALAR_F, "rate_ratio": _SCALAR_F,
-    "eps0_scale": _SCALAR_F,
+    "eps0_scale": _SCALAR_F_OR_NAN,
 })
 SENSORIMOTOR = Layout("sensorimotor architecture", "train_sensorimotor", {
     "competence": Array("float64", ("N", "A", "N")),
@@ -179,9 +184,21 @@ def layout_problem(arrays: Mapping[str, np.ndarray], layout: Layout,
             if size != expected:
                 return (f"{key!r} has shape {array.shape}, expected {_shape_text(spec.shape)} "
                         f"with {want} = {expected} (axis {axis})")
-        if array.dtype.kind == "f" and not np.all(np.isfinite(array[~np.isnan(array)])):
-            return f"{key!r} holds infinite values"
+        if array.dtype.kind == "f":
+            # NaN passes every comparison a later stage makes, and fails far from the file.
+            if not spec.nan_allowed and np.isnan(array).any():
+                return (f"{key!r} holds NaN at {_first_index(np.isnan(array))}, where the "
+                        "layout expects finite values")
+            if np.isinf(array).any():
+                return f"{key!r} holds infinite values at {_first_index(np.isinf(array))}"
     return None
+
+
+def _first_index(mask: np.ndarray) -> str:
+    """The first flagged element of ``mask`` (and how many there are), for a message."""
+    where = tuple(int(i) for i in np.argwhere(mask)[0])
+    count = int(mask.sum())
+    return f"index {where}" + (f" and {count - 1} more" if count > 1 else "")
 
 
 def _dtype_matches(array: np.ndarray, dtype: str, json_numbers: bool) -> bool:
