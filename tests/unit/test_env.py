@@ -37,6 +37,18 @@ def test_default_construction_uses_the_packaged_scenario():
     assert KheperaEnv(scenario=default_scenario_path()).scenario == env.scenario
 
 
+@pytest.mark.parametrize("action", [True, False, np.True_, 3, -1, 1.0, "1"])
+def test_a_step_refuses_what_is_not_one_of_the_three_commands(action):
+    """Guards step's action check: a bool (an int to Python and to Discrete.contains) used to
+    be taken as a command (True as straight ahead)."""
+    env = KheperaEnv(corridor())
+    env.reset(seed=0, options={"start": "left"})
+    with pytest.raises(ValueError, match=rf"invalid action {action!r}: expected 0 \(left\)"):
+        env.step(action)
+    for command in (LEFT, STRAIGHT, RIGHT, np.int64(STRAIGHT)):
+        env.step(command)
+
+
 @pytest.mark.parametrize("section", ["robot", "camera", "reward"])
 def test_unknown_keys_are_named(section):
     with pytest.raises(ValueError, match=f"{section}: unknown key 'bogus'"):

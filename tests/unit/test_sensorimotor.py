@@ -518,3 +518,22 @@ def test_train_online_learns_situation_command_next_situation_and_the_collision_
     others = np.ones_like(arch.termination_, dtype=bool)
     others[last, STRAIGHT, last] = False
     assert np.all(arch.termination_[others] == 0.0)
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_a_non_finite_reward_is_refused_where_it_enters_the_learning(bad):
+    """Guards the reward check of learn and learn_batch: a NaN reward used to turn the
+    planner's values into NaN silently (every Q value that reaches the transition)."""
+    arch = SensorimotorArchitecture(3, random_state=0)
+    with pytest.raises(ValueError, match=r"reward of transition \(0, 1\) -> 2: expected a "
+                       rf"finite number, got {bad!r}"):
+        arch.learn(0, 1, 2, bad)
+    with pytest.raises(ValueError, match=rf"rewards\[1\]: expected a finite number, got "
+                       rf"{bad!r} \(1 non-finite of 3\)"):
+        arch.learn_batch([0, 1, 2], [1, 1, 1], [1, 2, 0], [1.0, bad, 0.5])
+    assert not arch.visits_.any()  # refused before anything is learned
+    arch.learn_batch([0, 1, 2], [1, 1, 1], [1, 2, 0], [1.0, -1.0, 0.5])
+    arch.learn(0, 1, 2, 0.5)
+    assert np.isfinite(arch.q_values(depth=3)).all()
+    with pytest.raises(ValueError, match="untried_value must be a finite number, got nan"):
+        SensorimotorArchitecture(3, untried_value=float("nan"))

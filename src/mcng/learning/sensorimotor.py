@@ -58,6 +58,7 @@ preferred to an unknown one, an unknown one to a command known to collide.  Ties
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
@@ -138,6 +139,8 @@ class SensorimotorArchitecture:
             raise ValueError("discount must lie in [0, 1]")
         if not 0.0 <= eta_min <= 1.0:
             raise ValueError("eta_min must lie in [0, 1]")
+        if not math.isfinite(untried_value):
+            raise ValueError(f"untried_value must be a finite number, got {untried_value!r}")
         self.n_assemblies = int(n_assemblies)
         self.n_commands = int(n_commands)
         self.discount = float(discount)
@@ -169,8 +172,13 @@ class SensorimotorArchitecture:
                 and 0 <= j < self.n_assemblies):
             raise IndexError(f"transition ({i}, {a}) -> {j} outside the {self.n_assemblies} "
                              f"assemblies and {self.n_commands} commands")
+        r = float(r)
+        # A NaN reward would enter the evaluation weights and, through them, every Q value.
+        if not math.isfinite(r):
+            raise ValueError(f"reward of transition ({i}, {a}) -> {j}: expected a finite "
+                             f"number, got {r!r}")
         _learn_step(self.competence_, self.evaluation_, self.termination_,
-                    self.transition_counts_, self.visits_, i, a, j, float(r),
+                    self.transition_counts_, self.visits_, i, a, j, r,
                     float(bool(terminal)), self.eta_min)
         self._q_by_depth.clear()
 
@@ -199,6 +207,10 @@ class SensorimotorArchitecture:
                                     ("next_situations", next_situations, self.n_assemblies)):
             if n and (values.min() < 0 or values.max() >= bound):
                 raise IndexError(f"{name} must lie in 0 … {bound - 1}")
+        bad = np.flatnonzero(~np.isfinite(rewards))
+        if bad.size:
+            raise ValueError(f"rewards[{bad[0]}]: expected a finite number, got "
+                             f"{float(rewards[bad[0]])!r} ({bad.size} non-finite of {n})")
         _learn_transitions(self.competence_, self.evaluation_, self.termination_,
                            self.transition_counts_, self.visits_, situations, commands,
                            next_situations, rewards, flags.astype(np.float64), self.eta_min)

@@ -152,8 +152,11 @@ class KheperaEnv(gym.Env):
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Execute a motor command; ``(obs, reward, terminated, truncated, info)``."""
-        # The plain-int test first: Discrete.contains costs as much as the robot's move.
-        if not (type(action) is int and 0 <= action < 3) and not self.action_space.contains(action):
+        # The plain-int test first: Discrete.contains costs as much as the robot's move.  A bool
+        # is an int to Python and to Discrete.contains, but no command: True would go straight.
+        if isinstance(action, bool | np.bool_) or (
+                not (type(action) is int and 0 <= action < 3)
+                and not self.action_space.contains(action)):
             raise ValueError(f"invalid action {action!r}: expected 0 (left), 1 (straight) "
                              "or 2 (right)")
         action = int(action)
