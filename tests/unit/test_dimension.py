@@ -21,13 +21,18 @@ window fails:
 from __future__ import annotations
 
 import json
+import warnings
 
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
 from scipy.spatial.distance import pdist, squareform
 
-from mcng.learning.dimension import CorrelationDimension, correlation_dimension
+from mcng.learning.dimension import (
+    CorrelationDimension,
+    UnreliableDimensionWarning,
+    correlation_dimension,
+)
 from mcng.learning.known_sets import circle, cube, henon, lorenz, sphere
 from mcng.report.figures.dimension import figure_correlation_sum
 
@@ -167,6 +172,18 @@ def test_invariant_to_scaling_and_translation() -> None:
     np.testing.assert_array_equal(moved.correlation_sums, base.correlation_sums)
 
 
+@pytest.mark.parametrize("scale", [1e300, 2.0 ** -1000, 1e-300])
+def test_data_of_extreme_magnitude_give_the_dimension_of_the_set(scale: float) -> None:
+    """Guards the rescaling of far-out data: at 1e300 the squared distances overflowed and the
+    estimator ended in an internal error; at 1e-300 they underflowed to "all identical"."""
+    points = sphere(2000, np.random.default_rng(8))
+    base = correlation_dimension(points)
+    scaled = correlation_dimension(scale * points)
+    assert scaled.dimension == pytest.approx(base.dimension, rel=1e-9)
+    np.testing.assert_allclose(scaled.radii, scale * base.radii, rtol=1e-9)
+    np.testing.assert_array_equal(scaled.correlation_sums, base.correlation_sums)
+
+
 def test_result_fields_are_consistent_and_json_ready() -> None:
     result = correlation_dimension(circle(1000, np.random.default_rng(9)), n_radii=25)
     assert isinstance(result, CorrelationDimension)
@@ -241,3 +258,47 @@ def test_numpy_integers_are_accepted() -> None:
     result = correlation_dimension(points, max_points=np.int64(150), n_radii=np.int32(20),
                                    theiler_window=np.int64(0), random_state=0)
     assert result.n_points == 150
+
+
+# --- data that cannot support an estimate ---------------------------------------------------
+
+def lattice(side: int) -> np.ndarray:
+    return np.stack(np.meshgrid(np.arange(side), np.arange(side)), -1).reshape(-1, 2) * 1.0
+
+
+@pytest.mark.parametrize(("points", "wrong"), [
+    (np.linspace(0.0, 1.0, 50)[:, None], 0.0),   # 50 points on a line: about 0, not 1
+    (lattice(10), 1.34),                          # a 10 x 10 lattice: 1.34, not 2
+    (np.round(np.random.default_rng(3).random((3000, 2)), 1), 1.12),   # rounded values
+])
+def test_quantised_data_warn_that_the_dimension_is_the_staircases(points, wrong) -> None:
+    """Guards the staircase warning: on quantised data C(r) does not grow between radii of the
+    scaling region, and the estimate (quoted) was returned without a word."""
+    with pytest.warns(UnreliableDimensionWarning, match=r"points: the correlation sum does "
+                      r"not grow between \d+ of the \d+ steps of the scaling region"):
+        result = correlation_dimension(points)
+    assert result.dimension == pytest.approx(wrong, abs=0.01)
+
+
+def test_many_duplicate_points_warn_of_the_low_bias() -> None:
+    """Guards the duplicates warning: a third of the points repeated add pairs at distance 0
+    to C at every radius and flatten the slope (1.89 for the square)."""
+    points = np.random.default_rng(0).random((2000, 2))
+    with pytest.warns(UnreliableDimensionWarning, match=r"duplicate points make up \d+% of the "
+                      r"pairs at the scaling region's smallest radius \(1000 duplicate pairs\)"):
+        correlation_dimension(np.r_[points, points[:1000]])
+
+
+@pytest.mark.parametrize("points", [
+    np.random.default_rng(1).random((50, 2)),
+    np.random.default_rng(2).normal(size=(100, 5)),
+    cube(N_POINTS, np.random.default_rng(3), 3),
+    np.round(np.random.default_rng(4).random((3000, 3)), 2),   # rounded, but finely enough
+    np.r_[(square := np.random.default_rng(5).random((2000, 2))), square[:20]],   # 20 repeated
+])
+def test_data_that_support_the_estimate_do_not_warn(points) -> None:
+    """Guards the warnings against false alarms: continuous data, even few points, finely
+    rounded values and a few duplicates estimate without one."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UnreliableDimensionWarning)
+        correlation_dimension(points)

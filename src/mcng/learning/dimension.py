@@ -34,6 +34,13 @@ the set and large against the spacing of the points [Grassberger & Procaccia, Ph
    admissible range is used.
 5. The dimension is the least-squares slope of ``log C`` against ``log r`` over that run.
 
+Data far from unit magnitude (beyond 1e±100) are divided by a power of two first, so that the
+squared distances neither overflow nor underflow; the radii are reported in the data's unit.
+Where the data cannot support the estimate an :class:`UnreliableDimensionWarning` says why:
+the correlation sum does not grow between radii of the scaling region (quantised data: 50
+points on a line give about 0, a 10 x 10 lattice 1.34), or duplicate points bias its slope low
+by more than the flatness tolerance.
+
 Bias
 ----
 The estimate is biased *low* for sets with boundaries.  Near a face of a uniform cube a ball
@@ -52,6 +59,7 @@ dimension are underestimated in any case, because ``n`` points cannot resolve mo
 from __future__ import annotations
 
 import numbers
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -81,6 +89,16 @@ _SLOPE_TOL_GROWTH = 1.5
 _SLOPE_TOL_STEPS = 4
 # Rows of the distance matrix computed at once: 512 × 5 000 doubles is 20 MB.
 _BLOCK_ROWS = 512
+# Squared distances overflow beyond about 1e154 and underflow below 1e-154: data whose largest
+# magnitude lies outside this range are brought near 1 by a power of two first (exact; the
+# dimension does not depend on the unit), and the radii are reported in the data's unit.
+_SAFE_MAGNITUDE = 1e100
+
+
+class UnreliableDimensionWarning(UserWarning):
+    """The data cannot support the estimate: the correlation sum is a staircase over the
+    scaling region (quantised data: too few distinct distances there), or duplicate points
+    make up so many of its pairs that the slope is biased low beyond the flatness tolerance."""
 
 
 @dataclass(frozen=True)
@@ -177,7 +195,8 @@ def correlation_dimension(
     theiler_window = _check_int("theiler_window", theiler_window, 0)
 
     indices = _subsample_indices(len(data), max_points, random_state)
-    sample = data[indices]
+    scale = _unit_scale(data)
+    sample = data[indices] if scale == 1.0 else data[indices] / scale
     fine_counts, log_low, log_step = _fine_pair_histogram(sample, indices, theiler_window)
     n_pairs = int(fine_counts[-1])
     if n_pairs < _GRID_MIN_PAIRS * 10:
@@ -187,10 +206,13 @@ def correlation_dimension(
         )
     edges = _grid_edges(fine_counts, n_radii)
     radii = np.exp(log_low + edges * log_step)
+    if scale != 1.0:
+        radii = radii * scale
     counts = fine_counts[edges].astype(float)
     log_r, log_c = np.log(radii), np.log(counts / n_pairs)
     slopes = np.gradient(log_c, log_r)
     first, last = _scaling_region(counts, n_pairs, len(sample), slopes)
+    _warn_if_unsupported(counts, int(fine_counts[0]), first, last)
     dimension, intercept = np.polyfit(log_r[first:last + 1], log_c[first:last + 1], 1)
     return CorrelationDimension(
         dimension=float(dimension),
@@ -221,6 +243,41 @@ def _check_points(points: Any) -> np.ndarray:
     if not np.isfinite(data).all():
         raise ValueError("points contains NaN or infinite values")
     return data
+
+
+def _unit_scale(data: np.ndarray) -> float:
+    """1, or the power of two that brings data of extreme magnitude near 1."""
+    magnitude = float(np.max(np.abs(data)))
+    if magnitude == 0.0 or 1.0 / _SAFE_MAGNITUDE <= magnitude <= _SAFE_MAGNITUDE:
+        return 1.0
+    return float(np.ldexp(1.0, int(np.frexp(magnitude)[1])))
+
+
+def _warn_if_unsupported(counts: np.ndarray, duplicates: int, first: int, last: int) -> None:
+    """Warn (:class:`UnreliableDimensionWarning`) where the scaling region cannot carry a slope.
+
+    ``duplicates`` counts the pairs below the fine grid (distance 0, or below 1e-10 of the
+    diagonal).  They add to C at every radius, so the local slope at r is the set's times
+    1 − duplicates / C(r): above ``_SLOPE_TOL`` at the region's first radius, the bias there
+    exceeds the flatness the region is chosen by.  And where C does not grow between two radii
+    of the region the data have no distance between them: the slope is that of a staircase
+    (points on a grid, rounded values), not of the set.
+    """
+    window = counts[first:last + 1]
+    flat = int(np.sum(np.diff(window) == 0))
+    if flat:
+        warnings.warn(
+            f"points: the correlation sum does not grow between {flat} of the "
+            f"{len(window) - 1} steps of the scaling region (too few distinct distances: "
+            "quantised data, e.g. points on a grid or rounded values); the dimension is that "
+            "of the quantisation's staircase, not of the set", UnreliableDimensionWarning,
+            stacklevel=3)
+    share = duplicates / window[0]
+    if share > _SLOPE_TOL:
+        warnings.warn(
+            f"points: duplicate points make up {share:.0%} of the pairs at the scaling "
+            f"region's smallest radius ({duplicates} duplicate pairs); the dimension is "
+            "biased low by up to that share", UnreliableDimensionWarning, stacklevel=3)
 
 
 def _check_int(name: str, value: Any, minimum: int) -> int:
