@@ -147,6 +147,100 @@ def test_bad_scenarios_are_refused_naming_the_item(tmp_path, edit, message):
         load_modified(tmp_path, edit)
 
 
+def add_obstacles(*items):
+    return lambda raw: raw["obstacles"].extend(items)
+
+
+def box(name, center, size, angle=0.0):
+    return {"name": name, "shape": "box", "center": list(center), "size": list(size),
+            "angle": angle, "height": 0.1}
+
+
+# Three walls around the cramped arena's left start (0.10, 0.40), open only to the left wall.
+POCKET = [box("U_top", (0.095, 0.48), (0.19, 0.02)), box("U_bottom", (0.095, 0.32), (0.19, 0.02)),
+          box("U_side", (0.20, 0.40), (0.02, 0.18))]
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (add_obstacles({"name": "C9", "shape": "cylinder", "center": [0.34, 0.50], "radius": 0.04,
+                    "height": 0.1}),
+     r"obstacles\[6\] \(cylinder 'C9'\): overlaps obstacles\[0\] \(cylinder 'C1'\) by "
+     r"0.0100 m"),
+    (add_obstacles({"name": "C9", "shape": "cylinder", "center": [0.62, 0.51], "radius": 0.04,
+                    "height": 0.1}),
+     r"obstacles\[6\] \(cylinder 'C9'\): overlaps obstacles\[1\] \(box 'B1'\) by 0.0100 m"),
+    # Rotated boxes whose bounding boxes overlap everywhere they are tested: the corners meet.
+    (add_obstacles(box("B9", (0.62, 0.48), (0.10, 0.10), angle=math.pi / 4)),
+     r"obstacles\[6\] \(box 'B9'\): overlaps obstacles\[1\] \(box 'B1'\) by 0.0107 m"),
+])
+def test_overlapping_obstacles_are_refused_naming_both(tmp_path, edit, message):
+    """Guards the overlap check (each pair of shapes): overlapping obstacles were accepted."""
+    with pytest.raises(ScenarioError, match=message):
+        load_modified(tmp_path, edit)
+
+
+def test_obstacles_that_only_touch_are_accepted(tmp_path):
+    """Guards the overlap check against refusing flush boxes and tangent cylinders."""
+    scenario = load_modified(tmp_path, add_obstacles(
+        box("B9", (0.62, 0.49), (0.10, 0.10)),   # flush below B1 (y from 0.54)
+        {"name": "C9", "shape": "cylinder", "center": [0.34, 0.53], "radius": 0.06,
+         "height": 0.1}))   # tangent to C1 (centre 0.11 away, radii 0.05 + 0.06)
+    assert len(scenario.obstacles) == 8
+
+
+def test_boxes_apart_only_along_the_rotated_ones_axis_are_accepted(tmp_path):
+    """Guards the separating-axis test's use of both boxes' edges: a square turned by 45
+    degrees off B1's lower left corner overlaps B1 in x and in y, and is clear of it by 15 mm
+    along the diagonal (its own edge's normal)."""
+    scenario = load_modified(tmp_path, add_obstacles(
+        box("B8", (0.538, 0.508), (0.06, 0.06), angle=math.pi / 4)))
+    assert len(scenario.obstacles) == 7
+
+
+def test_a_start_enclosed_by_obstacles_is_refused_naming_them(tmp_path):
+    """Guards the reachability check: a start walled in by obstacles (its pose free, but no
+    way out) was accepted; the message names the start and the obstacles around it."""
+    with pytest.raises(ScenarioError, match=(
+            r"starts\['left'\]: the robot \(radius 0.0275 m\) at \(0.1, 0.4\) cannot reach its "
+            r"goal line x = 1.06: obstacles\[6\] \(box 'U_top'\), obstacles\[7\] \(box "
+            r"'U_bottom'\), obstacles\[8\] \(box 'U_side'\), the left wall enclose its free "
+            r"region of 0.01\d+ m² \(the arena's largest is 0.6\d+ m²\)")):
+        load_modified(tmp_path, add_obstacles(*POCKET))
+
+
+def test_a_safe_start_enclosed_by_obstacles_is_refused(tmp_path):
+    """Guards the enclosure of starts without a goal line: a safe start in a pocket."""
+    def edit(raw):
+        raw["obstacles"].extend(box(f"P{k}", (0.50 + dx, 0.40 + dy), size)
+                                for k, (dx, dy, size) in enumerate(
+                                    [(0, 0.06, (0.14, 0.02)), (0, -0.06, (0.14, 0.02)),
+                                     (0.06, 0, (0.02, 0.10)), (-0.06, 0, (0.02, 0.10))]))
+        raw["safe_starts"] = {"boxed_in": {"x": 0.50, "y": 0.40, "heading": 0.0}}
+    with pytest.raises(ScenarioError, match=r"safe_starts\['boxed_in'\]: the robot .* is "
+                       r"enclosed by obstacles: obstacles\[6\] \(box 'P0'\), .*obstacles\[9\] "
+                       r"\(box 'P3'\) enclose its free region"):
+        load_modified(tmp_path, edit)
+
+
+def test_a_start_whose_goal_is_cut_off_is_refused(tmp_path):
+    """Guards the goal half of the reachability check: a wall of boxes across the arena
+    between the left start and its goal line, the start's region still the larger one."""
+    wall = [box(f"W{k}", (0.75, 0.05 + 0.1 * k), (0.02, 0.10)) for k in range(8)]
+    with pytest.raises(ScenarioError, match=r"starts\['left'\]: .* cannot reach its goal line "
+                       r"x = 1.06: obstacles\[0\] \(cylinder 'C1'\), .*obstacles\[6\] \(box "
+                       r"'W0'\)"):
+        load_modified(tmp_path, add_obstacles(*wall))
+
+
+def test_a_narrow_passage_the_disc_fits_through_is_not_taken_for_a_wall(tmp_path):
+    """Guards the grid's tolerance: a passage 1 mm wider than the robot stays open."""
+    gap = 2 * 0.0275 + 0.001
+    half = (0.8 - gap) / 2
+    wall = [box("W_low", (0.75, half / 2), (0.02, half)),
+            box("W_high", (0.75, 0.8 - half / 2), (0.02, half))]
+    assert len(load_modified(tmp_path, add_obstacles(*wall)).obstacles) == 8
+
+
 def test_safe_starts_are_optional_and_kept(tmp_path):
     scenario = load_modified(tmp_path, lambda r: r.update(
         safe_starts={"centre": {"x": 0.5, "y": 0.4, "heading": 1.0}}))

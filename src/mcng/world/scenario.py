@@ -10,11 +10,13 @@ the starts.
 
 Scenarios are loaded from YAML (see ``data/scenarios/paper.yaml``) and validated on
 construction, so a hand-built :class:`Scenario` in a test is checked as strictly as a file:
-every number finite, obstacle names unique, each obstacle inside the arena, each start (and
-safe start) a free pose, each goal line inside the arena and ahead of its start (the start's
-heading points towards it).  A file must also name the starts the pipeline runs from
-(:data:`REQUIRED_STARTS`); a hand-built scenario may have any.  Every error names the
-offending item, e.g. ``obstacles[2] (box 'B3'): extends outside the arena ...``.
+every number finite, obstacle names unique, each obstacle inside the arena and clear of the
+others (touching allowed), each start (and safe start) a free pose in the arena's largest
+free region (not enclosed by obstacles), each goal line inside the arena, ahead of its start
+(the start's heading points towards it) and reachable from it.  A file must also name the
+starts the pipeline runs from (:data:`REQUIRED_STARTS`); a hand-built scenario may have any.
+Every error names the offending item, e.g. ``obstacles[2] (box 'B3'): extends outside the
+arena ...``.
 """
 
 from __future__ import annotations
@@ -200,6 +202,7 @@ def _validate(sc: Scenario) -> None:
                                 f"obstacles[{seen[ob.name]}]")
         seen[ob.name] = i
         _validate_obstacle(sc, i, ob)
+    _validate_overlaps(sc)
     for key in ("starts", "safe_starts"):
         for name, pose in getattr(sc, key).items():
             _validate_pose(sc, f"{key}[{name!r}]", pose)
@@ -222,6 +225,134 @@ def _validate(sc: Scenario) -> None:
     for name in sc.starts:
         if name not in sc.goals:
             raise ScenarioError(f"starts[{name!r}]: no goal line; add goals: {{{name}: x}}")
+    _validate_reachable(sc)
+
+
+# Two footprints may touch (boxes flush with each other), not overlap by more than this.
+_OVERLAP_TOLERANCE = 1e-9
+
+
+def _validate_overlaps(sc: Scenario) -> None:
+    """Refuse two obstacles whose footprints overlap: one solid drawn as two is a scenario
+    error (the camera sees a seam, the nearest-obstacle metrics an edge inside a solid)."""
+    for j, second in enumerate(sc.obstacles):
+        for i, first in enumerate(sc.obstacles[:j]):
+            depth = _overlap_depth(first, second)
+            if depth > _OVERLAP_TOLERANCE:
+                raise ScenarioError(
+                    f"obstacles[{j}] ({second.label}): overlaps obstacles[{i}] ({first.label}) "
+                    f"by {depth:.4f} m; make them one obstacle or move them apart")
+
+
+def _overlap_depth(a: Obstacle, b: Obstacle) -> float:
+    """How far two footprints overlap (the least push that separates them); <= 0 if they do
+    not."""
+    if a.shape == "cylinder" and b.shape == "cylinder":
+        gap = math.hypot(a.center[0] - b.center[0], a.center[1] - b.center[1])
+        return float(a.radius) + float(b.radius) - gap
+    if a.shape == "cylinder" or b.shape == "cylinder":
+        box, cylinder = (b, a) if a.shape == "cylinder" else (a, b)
+        return float(cylinder.radius) - box.distance_to(*cylinder.center)
+    # Two convex polygons: the separating axis theorem over both boxes' edge normals.
+    corners_a, corners_b = a.polygon(), b.polygon()
+    depth = math.inf
+    for corners in (corners_a, corners_b):
+        for edge in np.roll(corners, -1, axis=0) - corners:
+            normal = np.array([-edge[1], edge[0]]) / math.hypot(*edge)
+            pa, pb = corners_a @ normal, corners_b @ normal
+            depth = min(depth, float(min(pa.max(), pb.max()) - max(pa.min(), pb.min())))
+    return depth
+
+
+# The grid on which the free space of a start's disc is traced: cells of 5 mm, at most about
+# 250 000 of them (coarser in a larger arena).
+_REACH_CELL = 0.005
+_REACH_MAX_CELLS = 250_000
+
+
+def _validate_reachable(sc: Scenario) -> None:
+    """Refuse a start (or safe start) enclosed by obstacles, and a start cut off from its goal.
+
+    The centres at which the start's disc (radius ``start_clearance``) is free are traced on a
+    grid, and their connected regions labelled.  A start's region must cross its goal line,
+    and every start must lie in the arena's largest free region (else the obstacles around it
+    enclose it).
+    A cell counts as free up to one cell's width of overlap, so that no passage the disc fits
+    through is closed by the grid: a pocket sealed by gaps narrower than a cell is missed,
+    never a valid scenario refused.
+    """
+    poses = {**{f"starts[{k!r}]": v for k, v in sc.starts.items()},
+             **{f"safe_starts[{k!r}]": v for k, v in sc.safe_starts.items()}}
+    if not poses:
+        return
+    from scipy import ndimage
+
+    cell = max(_REACH_CELL, math.sqrt(sc.width * sc.height / _REACH_MAX_CELLS))
+    xs = np.arange(cell / 2, sc.width, cell)
+    ys = np.arange(cell / 2, sc.height, cell)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    clearance = _clearance_grid(sc, gx, gy)
+    labels, n_regions = ndimage.label(clearance >= sc.start_clearance - cell)
+    sizes = np.bincount(labels.ravel(), minlength=n_regions + 1)
+    sizes[0] = 0
+    largest = int(np.argmax(sizes))
+
+    def region_of(x: float, y: float) -> int:
+        return int(labels[min(int(x / cell), len(xs) - 1), min(int(y / cell), len(ys) - 1)])
+
+    def described(region: int) -> str:
+        return (f"{_bordering(sc, labels == region, gx, gy, cell)} enclose its free region of "
+                f"{sizes[region] * cell ** 2:.4f} m² (the arena's largest is "
+                f"{sizes[largest] * cell ** 2:.4f} m²)")
+
+    for name, goal in sc.goals.items():
+        x, y, _ = sc.starts[name]
+        region = region_of(x, y)
+        beyond = (gx >= goal) if goal > x else (gx <= goal)
+        if not (beyond & (labels == region)).any():
+            raise ScenarioError(
+                f"starts[{name!r}]: the robot (radius {sc.start_clearance} m) at ({x}, {y}) "
+                f"cannot reach its goal line x = {goal}: {described(region)}")
+    for where, (x, y, _) in poses.items():
+        region = region_of(x, y)
+        if region != largest:
+            raise ScenarioError(
+                f"{where}: the robot (radius {sc.start_clearance} m) at ({x}, {y}) is enclosed "
+                f"by obstacles: {described(region)}")
+
+
+def _clearance_grid(sc: Scenario, gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
+    """Distance from each grid point to the nearest wall or obstacle (negative inside one)."""
+    out = np.minimum(np.minimum(gx, sc.width - gx), np.minimum(gy, sc.height - gy))
+    for ob in sc.obstacles:
+        out = np.minimum(out, _obstacle_distance(ob, gx, gy))
+    return out
+
+
+def _obstacle_distance(ob: Obstacle, gx: np.ndarray, gy: np.ndarray) -> np.ndarray:
+    """Signed distance from grid points to a footprint (negative inside)."""
+    dx, dy = gx - ob.center[0], gy - ob.center[1]
+    if ob.shape == "cylinder":
+        return np.hypot(dx, dy) - float(ob.radius)
+    c, s = math.cos(ob.angle), math.sin(ob.angle)
+    # In the box's own frame: beyond each half-size, outside; the larger shortfall, inside.
+    ox = np.abs(c * dx + s * dy) - ob.size[0] / 2.0
+    oy = np.abs(-s * dx + c * dy) - ob.size[1] / 2.0
+    outside = np.hypot(np.maximum(ox, 0.0), np.maximum(oy, 0.0))
+    return outside + np.minimum(np.maximum(ox, oy), 0.0)
+
+
+def _bordering(sc: Scenario, region: np.ndarray, gx: np.ndarray, gy: np.ndarray,
+               cell: float) -> str:
+    """The obstacles (and walls) along a free region's edge, for a message."""
+    reach = sc.start_clearance + 2 * cell
+    px, py = gx[region], gy[region]
+    names = [f"obstacles[{i}] ({ob.label})" for i, ob in enumerate(sc.obstacles)
+             if np.min(_obstacle_distance(ob, px, py)) < reach]
+    walls = {"the left wall": px, "the right wall": sc.width - px, "the bottom wall": py,
+             "the top wall": sc.height - py}
+    names += [wall for wall, gap in walls.items() if np.min(gap) < reach]
+    return ", ".join(names) if names else "obstacles"
 
 
 def _validate_pose(sc: Scenario, where: str, pose: tuple[float, ...]) -> None:
