@@ -21,7 +21,7 @@ from bad_configs import WORKFLOW_EDITS, WORKFLOW_KINDS
 from snakemake_runs import planned_jobs, snakemake, snakemake_popen
 from workspace import make_workspace
 
-from mcng.common.io import load_npz
+from mcng.common.io import load_npz, save_npz
 from mcng.pipeline.config import load_config
 from mcng.report.checks import result_checks, table_problems
 
@@ -282,19 +282,34 @@ def test_a_bad_config_is_refused_before_any_job_and_touches_nothing(copy_of_smal
     assert output_digests(workspace) == before
 
 
+def _truncate(path: Path) -> None:
+    path.write_bytes(path.read_bytes()[:100])
+
+
+def _nan_inside(path: Path) -> None:
+    arrays = load_npz(path)
+    arrays["prototypes"][4, 2] = np.nan
+    save_npz(path, arrays)
+
+
+@pytest.mark.parametrize(("damage", "problem"), [
+    (_truncate, "unreadable"),
+    # Well-formed, a NaN inside: it used to pass the layout check and fail later, unnamed.
+    (_nan_inside, "'prototypes' holds NaN at index (4, 2)"),
+], ids=["truncated", "NaN inside"])
 def test_a_damaged_intermediate_is_named_in_the_log_of_the_stage_that_reads_it(
-        copy_of_small_run):
-    """A truncated gas archive: the stage reading it fails with the file's name and what to
-    do, in its own log (not only on Snakemake's terminal)."""
+        copy_of_small_run, damage, problem):
+    """A damaged gas archive: the stage reading it fails with the file's name, what is wrong
+    and what to do, in its own log (not only on Snakemake's terminal)."""
     workspace = copy_of_small_run
     gas = workspace / "data/interim/seed0/gas_ng.npz"
-    gas.write_bytes(gas.read_bytes()[:100])
+    damage(gas)
     target = "data/interim/seed0/sensorimotor_ng.npz"
     result = snakemake(workspace, "-j1", target, check=False, timeout=300)
     assert result.returncode != 0
     log = (workspace / "logs/train_sensorimotor/seed0.log").read_text()
     assert "Traceback" in log and "IntermediateError" in log, log
-    assert f"{gas.relative_to(workspace)}: damaged trained gas" in log
+    assert f"{gas.relative_to(workspace)}: damaged trained gas ({problem}" in log, log
     assert "delete data/interim/seed0/gas_ng.npz and run the workflow again" in log
 
 
@@ -307,6 +322,24 @@ def test_a_claim_with_an_unknown_direction_is_refused_before_any_job(copy_of_sma
     message = result.stdout + result.stderr
     assert result.returncode != 0
     assert "claim 'ng_collides_right': direction must be one of" in message, message[-2000:]
+    assert "Job " not in message and output_digests(workspace) == before
+
+
+def test_a_claim_naming_a_net_that_is_not_configured_is_refused_before_any_job(
+        copy_of_small_run):
+    """The claims file's nets checked against the config's when the workflow loads: a typo in
+    one of two pooled nets used to drop that net from the claim silently."""
+    workspace = copy_of_small_run
+    claims = workspace / "data/paper/behaviour_claims.yaml"
+    text = claims.read_text()
+    assert "nets: [mcng1, mcng2]" in text
+    claims.write_text(text.replace("nets: [mcng1, mcng2]", "nets: [mcng1, mcgn2]", 1))
+    before = output_digests(workspace)
+    result = snakemake(workspace, "-j2", check=False, timeout=120)
+    message = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert ("claim 'controlled_less_curved': nets[1]: unknown net 'mcgn2' (configured: ng, "
+            "mcng1, mcng2, mcng1_smoothed, mcng2_smoothed)") in message, message[-2000:]
     assert "Job " not in message and output_digests(workspace) == before
 
 
