@@ -137,7 +137,8 @@ def test_theiler_window_counts_steps_of_the_original_order_after_subsampling() -
 def test_duplicates_count_at_every_radius() -> None:
     rng = np.random.default_rng(2)
     points = np.repeat(rng.random((300, 2)), 2, axis=0)  # each point twice, in succession
-    with_duplicates = correlation_dimension(points)
+    with pytest.warns(UnreliableDimensionWarning, match="duplicate points"):
+        with_duplicates = correlation_dimension(points)
     assert with_duplicates.correlation_sums[0] >= 300 / with_duplicates.n_pairs
     # The duplicates are neighbours in time, so a window of 1 removes all of them.
     windowed = correlation_dimension(points, theiler_window=1)
