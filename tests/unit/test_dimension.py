@@ -21,6 +21,7 @@ window fails:
 from __future__ import annotations
 
 import json
+import re
 import warnings
 
 import numpy as np
@@ -290,9 +291,14 @@ def lattice(side: int) -> np.ndarray:
 def test_quantised_data_warn_that_the_dimension_is_the_staircases(points, wrong) -> None:
     """Guards the staircase warning: on quantised data C(r) does not grow between radii of the
     scaling region, and the estimate (quoted) was returned without a word."""
-    with pytest.warns(UnreliableDimensionWarning, match=r"points: the correlation sum does "
-                      r"not grow between \d+ of the \d+ steps of the scaling region"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         result = correlation_dimension(points)
+    # Rounded values also repeat points: the duplicates warning may come beside this one.
+    staircase = re.compile(r"points: the correlation sum does not grow between \d+ of the \d+ "
+                           r"steps of the scaling region")
+    assert any(issubclass(w.category, UnreliableDimensionWarning)
+               and staircase.search(str(w.message)) for w in caught), caught
     assert result.dimension == pytest.approx(wrong, abs=0.01)
 
 
