@@ -72,6 +72,13 @@ TARGETS: dict[str, Target] = {
         "src/mcng/learning/dimension.py",
         ("tests/unit/test_dimension.py",),
     ),
+    # The choice of the scaling region with its saturation limit, which every controlled net's
+    # exponent depends on: a run of minutes instead of the whole module's hour.
+    "dimension-fit": Target(
+        "src/mcng/learning/dimension.py",
+        ("tests/unit/test_dimension.py",),
+        ("_scaling_region", "_admissible_range"),
+    ),
     "robot": Target(
         "src/mcng/world/robot.py",
         ("tests/unit/test_robot.py", "tests/unit/test_env.py"),
