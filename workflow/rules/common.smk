@@ -13,11 +13,9 @@ os.environ.update(
 )
 
 from mcng.experiment.claims import load_claims, load_figure3
-from mcng.learning.nets import needs_dimension
 from mcng.pipeline.config import (
     ConfigError,
     base_net,
-    net_settings,
     sweep_nets,
     swept_nets,
     validate_config,
@@ -30,7 +28,7 @@ from mcng.pipeline.sensitivity import (
     variants,
 )
 from mcng.pipeline.sources import file_sources, module_sources
-from mcng.pipeline.stages import stage_params
+from mcng.pipeline.stages import reads_dimension, stage_params
 from mcng.report.sections import report_inputs, table_figures
 
 CONFIG_SCHEMA = os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml")
@@ -122,11 +120,6 @@ def table_figure_code(wildcards):
         set(code("table_figure"))
         | {os.path.relpath(path) for path in module_sources(drawn_by)}
     )
-
-
-def reads_dimension(config):
-    """Whether any net reads d_GP (only controlled nets do)."""
-    return any(needs_dimension(net_settings(config, net)) for net in sweep_nets(config))
 
 
 def dimension_input(wildcards):

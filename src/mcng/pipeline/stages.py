@@ -130,7 +130,8 @@ def path_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
     return reads
 
 
-def _reads_dimension(config: Config) -> bool:
+def reads_dimension(config: Config) -> bool:
+    """Whether a net of the gas job reads d_GP (only controlled nets do)."""
     return any(needs_dimension(net_settings(config, net)) for net in sweep_nets(config))
 
 
@@ -140,7 +141,7 @@ UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
     "dimension": lambda config, _: [("collect", None)],
     # Only controlled nets read d_GP.
     "train_gas": lambda config, _: [("collect", None)] + (
-        [("dimension", None)] if _reads_dimension(config) else []),
+        [("dimension", None)] if reads_dimension(config) else []),
     "train_sensorimotor": lambda config, _: [("collect", None), ("train_gas", None)],
     "trials": lambda config, _: [("train_gas", None), ("train_sensorimotor", None)],
     "entropy_table": lambda config, _: [("train_gas", None)],

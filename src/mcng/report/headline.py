@@ -336,20 +336,8 @@ def compare_table(spec: TableSpec, expected: Sequence[Mapping[str, str]],
                                       "in the fixture, not a headline column"))
     compared = [c for c in spec.column_names if c in fixture_columns]
 
-    expected_rows: dict[tuple[str, ...], Mapping[str, str]] = {}
-    for row in expected:
-        key = _key(spec, row)
-        if key in expected_rows:
-            differences.append(Difference(spec.name, _key_text(spec, key), None,
-                                          "twice in the fixture"))
-        expected_rows[key] = row
-    actual_rows: dict[tuple[str, ...], Row] = {}
-    for row in actual:
-        key = _key(spec, row)
-        if key in actual_rows:
-            differences.append(Difference(spec.name, _key_text(spec, key), None,
-                                          "twice in the run"))
-        actual_rows[key] = row
+    expected_rows = _rows_by_key(spec, expected, "fixture", differences)
+    actual_rows = _rows_by_key(spec, actual, "run", differences)
 
     for key, row in expected_rows.items():
         if key not in actual_rows:
@@ -365,6 +353,20 @@ def compare_table(spec: TableSpec, expected: Sequence[Mapping[str, str]],
             differences.append(Difference(spec.name, _key_text(spec, key), None,
                                           "in the run, not in the fixture"))
     return differences
+
+
+def _rows_by_key(spec: TableSpec, rows: Iterable[Mapping[str, object]], where: str,
+                 differences: list[Difference]) -> dict[tuple[str, ...], Mapping[str, object]]:
+    """``rows`` by their key; a key seen twice is added to ``differences`` (the later row
+    wins)."""
+    by_key: dict[tuple[str, ...], Mapping[str, object]] = {}
+    for row in rows:
+        key = _key(spec, row)
+        if key in by_key:
+            differences.append(Difference(spec.name, _key_text(spec, key), None,
+                                          f"twice in the {where}"))
+        by_key[key] = row
+    return by_key
 
 
 def compare(fixture: Mapping[str, Sequence[Mapping[str, str]]],

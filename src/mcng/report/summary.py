@@ -121,7 +121,11 @@ def _h_max(headline: Headline) -> str:
 
 def verdict_counts(headline: Headline) -> str:
     """How many claims got each verdict, in words: "22 supported, 18 not supported, ..."."""
-    counts = Counter(str(row["verdict"]) for row in headline[CLAIMS.name])
+    return _counts_text(Counter(str(row["verdict"]) for row in headline[CLAIMS.name]))
+
+
+def _counts_text(counts: Counter[str]) -> str:
+    """Verdict counts in words, in the verdicts' own order (others after, sorted)."""
     order = [v for v in VERDICTS if v in counts] + sorted(set(counts) - set(VERDICTS))
     return ", ".join(f"{counts[verdict]} {verdict}" for verdict in order)
 
@@ -132,11 +136,7 @@ def verdicts_by_source(headline: Headline) -> str:
     by_source: dict[str, Counter[str]] = {}
     for row in headline[CLAIMS.name]:
         by_source.setdefault(str(row["source"]), Counter())[str(row["verdict"])] += 1
-    parts = []
-    for source, counts in by_source.items():
-        order = [v for v in VERDICTS if v in counts] + sorted(set(counts) - set(VERDICTS))
-        parts.append(f"{source} " + ", ".join(f"{counts[v]} {v}" for v in order))
-    return "; ".join(parts)
+    return "; ".join(f"{source} {_counts_text(counts)}" for source, counts in by_source.items())
 
 
 def _sides(headline: Headline) -> list[str]:
