@@ -87,8 +87,8 @@ TARGETS: dict[str, Target] = {
     "gas-control": Target(
         "src/mcng/learning/gas.py",
         ("tests/unit/test_gas.py",),
-        ("_start_estimates", "_local_rate", "_literal_rate", "information_optimal_exponent",
-         "literal_reference_bracket"),
+        ("_start_estimates", "_local_rate", "_literal_rate", "_capped",
+         "information_optimal_exponent", "literal_reference_bracket"),
     ),
     "sensorimotor": Target(
         "src/mcng/learning/sensorimotor.py",

@@ -433,10 +433,8 @@ def _local_rate(
     total = 0.0
     for i in range(log_p.shape[0]):
         total += log_p[i]
-    log_rate = math.log(eps_t) + m * (log_p[s] - total / n_known)
-    if log_rate >= log_eps_max:
-        return math.exp(log_eps_max), 1, n_known
-    return math.exp(log_rate), 0, n_known
+    rate, capped = _capped(math.log(eps_t) + m * (log_p[s] - total / n_known), log_eps_max)
+    return rate, capped, n_known
 
 
 @njit(cache=True)
@@ -458,7 +456,12 @@ def _literal_rate(
     """
     log_bracket = -math.log(t - last_win[s]) - half_d * math.log(max(dist2_s, _DIST_FLOOR))
     last_win[s] = t
-    log_rate = math.log(eps_t) + log_eps0_scale + m * log_bracket
+    return _capped(math.log(eps_t) + log_eps0_scale + m * log_bracket, log_eps_max)
+
+
+@njit(cache=True)
+def _capped(log_rate: float, log_eps_max: float) -> tuple[float, int]:
+    """A local rate from its logarithm, at most ε_max, and 1 if it was capped."""
     if log_rate >= log_eps_max:
         return math.exp(log_eps_max), 1
     return math.exp(log_rate), 0
