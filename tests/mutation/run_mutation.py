@@ -3,6 +3,7 @@
     python tests/mutation/run_mutation.py list              # the targets and their test files
     python tests/mutation/run_mutation.py run TARGET [...]  # mutate TARGET, run its tests
     python tests/mutation/run_mutation.py run --resume TARGET  # go on with an interrupted run
+    python tests/mutation/run_mutation.py run --sample 150 TARGET  # a seeded random sample
     python tests/mutation/run_mutation.py report TARGET     # the counts and the survivors' diffs
 
 Each target is one module with the unit tests that are its own (a per-module subset keeps a run
@@ -22,6 +23,12 @@ without the JIT an out-of-range index raises IndexError (a kill that numba, whic
 bounds, would never give), integer arithmetic follows Python's unbounded ints rather than int64,
 and the kernels run orders of magnitude slower, so the tests would time out instead of answering.
 The price is one compilation per mutant, paid in the timeout.
+
+Sampling: ``--sample K`` runs K of the mutants the filters kept, drawn with a fixed seed from
+the mutants sorted by place and operator (so the same source gives the same sample), and marks
+the others skipped with the output ``SAMPLED_OUT``.  The score of a uniform sample is an
+unbiased estimate of the whole module's; ``report`` gives it with its Wilson interval.  It is
+for the modules whose every mutant costs a numba compilation, where the whole set takes hours.
 """
 
 from __future__ import annotations
@@ -38,6 +45,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+SAMPLED_OUT = "not in the sample"
+SAMPLE_SEED = 0
 REPO = HERE.parents[1]
 SESSIONS = HERE / "sessions"
 sys.path.insert(0, str(REPO / "tests"))
@@ -159,8 +168,30 @@ def fresh_cache_pytest(tests: list[str]) -> int:
         ).returncode
 
 
-def run(name: str, resume: bool = False) -> None:
-    """Mutate one target and run its tests per mutant; ``resume`` runs only the mutants left."""
+def _mutation_key(item) -> tuple:
+    return tuple((m.start_pos, m.end_pos, m.operator_name, m.occurrence) for m in item.mutations)
+
+
+def keep_sample(session: Path, size: int) -> None:
+    """Mark all but a seeded random ``size`` of the session's pending mutants as sampled out."""
+    import numpy as np
+    from cosmic_ray.work_db import use_db
+    from cosmic_ray.work_item import WorkerOutcome, WorkResult
+
+    with use_db(str(session)) as db:
+        # Job ids are random per session; the mutation's place and operator are not.
+        pending = [item.job_id for item in sorted(db.pending_work_items, key=_mutation_key)]
+        if size >= len(pending):
+            return
+        keep = set(np.random.default_rng(SAMPLE_SEED).choice(pending, size, replace=False))
+        db.set_multiple_results([job for job in pending if job not in keep],
+                                WorkResult(worker_outcome=WorkerOutcome.SKIPPED,
+                                           output=SAMPLED_OUT))
+
+
+def run(name: str, resume: bool = False, sample: int | None = None) -> None:
+    """Mutate one target and run its tests per mutant; ``resume`` runs only the mutants left,
+    ``sample`` a seeded random subset of that many."""
     target = TARGETS[name]
     SESSIONS.mkdir(exist_ok=True)
     session = SESSIONS / f"{name}.sqlite"
@@ -189,6 +220,8 @@ def run(name: str, resume: bool = False) -> None:
             cr("cr-filter-operators", str(session), str(config))
             if target.functions:
                 cr("cr-filter-lines", "--config", str(config), str(session))
+            if sample is not None:
+                keep_sample(session, sample)
         print(f"{name}: baseline {baseline:.1f} s, timeout {timeout:.0f} s", flush=True)
         cr("cosmic-ray", "exec", str(config), str(session))
     report(name)
@@ -216,6 +249,7 @@ def report(name: str) -> None:
             "SELECT COUNT(*) FROM mutation_specs WHERE job_id NOT IN "
             "(SELECT job_id FROM work_results)"
         ).fetchone()[0]
+    sampled_out = sum(1 for row in rows if row[0] == "skipped" and row[2] == SAMPLED_OUT)
     run_rows = [row for row in rows if row[0] != "skipped"]
     timed_out = [row for row in run_rows if row[1] == "killed" and row[2] == "timeout"]
     killed = [row for row in run_rows if row[1] == "killed" and row[2] != "timeout"]
@@ -226,6 +260,13 @@ def report(name: str) -> None:
     print(f"{name}: {done} mutants run, {len(killed)} killed, {len(survived)} survived, "
           f"{len(timed_out)} timed out, {len(other)} incompetent, {pending} not run; "
           f"score {score:.1f} %")
+    if sampled_out:
+        from mcng.experiment.seedstats import wilson_interval
+
+        low, high = wilson_interval(len(killed) + len(timed_out), done)
+        print(f"{name}: a random sample of {done + pending} of the {done + pending + sampled_out} "
+              f"mutants the filters kept; 95 % interval of the module's score "
+              f"{100 * low:.1f}-{100 * high:.1f} %")
     for row in survived:
         print(f"\n--- survivor {row[4]} ({row[5]}, line {row[6]})\n{row[3]}")
 
@@ -240,6 +281,8 @@ def main(argv: list[str]) -> int:
         if command == "run":
             parser_of.add_argument("--resume", action="store_true",
                                    help="keep the session and run only its mutants not yet run")
+            parser_of.add_argument("--sample", type=int, metavar="K",
+                                   help="run a seeded random sample of K mutants")
     sub.add_parser("pytest").add_argument("tests", nargs="+")
     args = parser.parse_args(argv)
     if args.command == "list":
@@ -251,7 +294,7 @@ def main(argv: list[str]) -> int:
     else:
         for name in args.targets:
             if args.command == "run":
-                run(name, args.resume)
+                run(name, args.resume, args.sample)
             else:
                 report(name)
     return 0
