@@ -30,6 +30,7 @@ from matplotlib.figure import Figure
 from ng_reference import robot_like_data
 from scipy.spatial.distance import pdist, squareform
 
+from mcng.learning import dimension as dimension_module
 from mcng.learning.dimension import (
     CorrelationDimension,
     UnreliableDimensionWarning,
@@ -277,6 +278,90 @@ def test_numpy_integers_are_accepted() -> None:
     assert result.n_points == 150
 
 
+# --- the choice of the scaling region ---------------------------------------------------------
+# On constructed pair counts and local slopes, so that each rule of the module docstring's step 4
+# bites alone; the expected range follows from the rule.  With these counts a radius is
+# admissible when FIT_POINTS ≤ count ≤ 0.1 · FIT_PAIRS.
+
+FIT_PAIRS, FIT_POINTS = 10_000, 100
+FLAT, ROUGH = 3.0, np.array([1.0, 2.0])   # any two neighbouring ROUGH slopes differ by 100 %
+
+
+def counts_admitting(n_radii: int, low: int, high: int) -> np.ndarray:
+    """Non-decreasing pair counts, the last being all pairs, whose admissible radii are
+    exactly low … high (strictly inside both bounds)."""
+    max_count = dimension_module._FIT_MAX_C * FIT_PAIRS
+    return np.round(np.concatenate([
+        np.geomspace(10, FIT_POINTS - 1, low),
+        np.geomspace(FIT_POINTS + 1, max_count - 1, high - low + 1),
+        np.geomspace(max_count + 1, FIT_PAIRS, n_radii - 1 - high),
+    ]))
+
+
+def rough_slopes_with_flat_run(n_radii: int, first: int, length: int) -> np.ndarray:
+    """Local slopes that are flat (FLAT) on first … first + length − 1 and nowhere else: no
+    two neighbours elsewhere are within the widest flatness tolerance of each other."""
+    slopes = np.resize(ROUGH, n_radii)
+    slopes[first:first + length] = FLAT
+    return slopes
+
+
+def scaling_region(counts: np.ndarray, slopes: np.ndarray) -> tuple[int, int]:
+    return dimension_module._scaling_region(counts, FIT_PAIRS, FIT_POINTS, slopes)
+
+
+@pytest.mark.parametrize("length", [8, 7])
+def test_the_flat_run_covers_at_least_an_eighth_of_the_radii(length: int) -> None:
+    """Guards the minimum length of the scaling region, n_radii // 8 radii (8 of 64): a
+    flat run that long is the region; one radius shorter is no scaling region, and the whole
+    admissible range is fitted instead."""
+    n_radii, low, high, first = 64, 3, 60, 20
+    counts = counts_admitting(n_radii, low, high)
+    slopes = rough_slopes_with_flat_run(n_radii, first, length)
+    expected = (first, first + length - 1) if length >= n_radii // 8 else (low, high)
+    assert scaling_region(counts, slopes) == expected
+
+
+@pytest.mark.parametrize("low", [0, 6])
+def test_an_admissible_range_shorter_than_the_minimum_run_is_taken_whole(low: int) -> None:
+    """Guards the cap of the minimum run length at the admissible range's length: four
+    admissible radii of 40 (fewer than the minimum of five) form the region whole, even
+    though their slopes are not flat; a shorter flat run inside them is not preferred.
+    From the first radius (low = 0, as the relaxed bounds always start) or later."""
+    n_radii, high = 40, low + 3
+    counts = counts_admitting(n_radii, low, high)
+    slopes = rough_slopes_with_flat_run(n_radii, low, 3)    # the fourth radius is off
+    assert scaling_region(counts, slopes) == (low, high)
+
+
+def test_the_last_admissible_radius_can_end_the_scaling_region() -> None:
+    """Guards the inclusive end of the search: slopes flat from radius 20 on, beyond the
+    admissible range (5 … 30) too, give the region 20 … 30, neither stopping short of the last
+    admissible radius nor running past it."""
+    n_radii, low, high, first = 40, 5, 30, 20
+    counts = counts_admitting(n_radii, low, high)
+    slopes = rough_slopes_with_flat_run(n_radii, first, n_radii - first)
+    assert scaling_region(counts, slopes) == (first, high)
+
+
+def test_radii_at_either_bound_of_the_pair_counts_are_admissible() -> None:
+    """Guards the inclusive bounds n_points ≤ count ≤ 0.1 · n_pairs: the radius with exactly
+    n_points pairs is the first admissible one, that with exactly 0.1 · n_pairs the last."""
+    max_count = dimension_module._FIT_MAX_C * FIT_PAIRS
+    counts = np.array([10, 50, FIT_POINTS, 200, 400, max_count, 2000, 4000, 8000, FIT_PAIRS],
+                      dtype=float)
+    first, last = np.flatnonzero(counts == FIT_POINTS)[0], np.flatnonzero(counts == max_count)[0]
+    assert dimension_module._admissible_range(counts, FIT_PAIRS, FIT_POINTS) == (first, last)
+
+
+def test_without_four_admissible_radii_the_range_is_all_but_the_last() -> None:
+    """Guards the last resort of the admissible range: when neither the strict nor the relaxed
+    bounds (C ≤ 0.5, at least 10 pairs) hold at four radii, the range runs from the first radius
+    to the last but one (the last has C = 1, where the slope means nothing)."""
+    counts = np.r_[10.0, 20.0, 4000.0, np.geomspace(6000, FIT_PAIRS, 37)]
+    assert dimension_module._admissible_range(counts, FIT_PAIRS, FIT_POINTS) == (0, len(counts) - 2)
+
+
 # --- data that cannot support an estimate ---------------------------------------------------
 
 def lattice(side: int) -> np.ndarray:
@@ -320,7 +405,8 @@ def test_many_duplicate_points_warn_of_the_low_bias() -> None:
 ])
 def test_data_that_support_the_estimate_do_not_warn(points) -> None:
     """Guards the warnings against false alarms: continuous data, even few points, finely
-    rounded values and a few duplicates estimate without one."""
+    rounded values and a few duplicates estimate without one, nor with any stray numerical
+    warning (NumPy's divide-by-zero, say), which would bury the ones that matter."""
     with warnings.catch_warnings():
-        warnings.simplefilter("error", UnreliableDimensionWarning)
+        warnings.simplefilter("error")
         correlation_dimension(points)
