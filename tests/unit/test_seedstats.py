@@ -95,3 +95,110 @@ def test_newcombe_interval_gives_newcombes_textbook_value():
     # Newcombe (1998), Statistics in Medicine 17, 873, Table II example (a): 56/70 - 48/80.
     low, high = newcombe_interval(56, 70, 48, 80)
     assert (low, high) == pytest.approx((0.0524, 0.3339), abs=5e-4)
+
+
+def test_the_greater_verdict_rules_out_an_effect_of_the_margin_above_the_null():
+    """Guards the "greater" branch's margin: not supported needs the interval's top below
+    ``null + margin``; a top exactly at it leaves an effect of the margin possible."""
+    assert verdict(0.3, -0.2, 0.05, 0.0, "greater", 0.1) == NOT_SUPPORTED
+    assert verdict(0.3, -0.2, 0.1, 0.0, "greater", 0.1) == UNDECIDABLE
+    assert verdict(0.3, -0.2, 0.15, 0.0, "greater", 0.1) == UNDECIDABLE
+
+
+def test_a_p_value_exactly_at_the_border_is_not_supported():
+    """Guards the strict ``p < (1 - confidence) / 2``: at confidence 0.75 the border is 1/8,
+    the exact p-value of three seeds all above the null (2^-3)."""
+    assert verdict(0.125, 0.6, 0.8, 0.5, "greater", 0.0, confidence=0.75) == UNDECIDABLE
+    result = seed_test(np.array([0.6, 0.7, 0.8]), 0.5, "greater", confidence=0.75)
+    assert result.p_value == 2.0 ** -3
+    assert result.verdict == UNDECIDABLE
+
+
+def test_the_effect_is_the_mean_of_the_non_nan_values():
+    """Guards ``SeedTest.effect``: the mean over the units that have a value."""
+    result = seed_test(np.array([0.25, np.nan, 0.75, 0.5]), 0.0, "greater")
+    assert result.effect == pytest.approx(0.5) and result.n == 3
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_all_values_one_beyond_the_null_on_the_claimed_side_give_two_to_minus_n(n):
+    """Guards the all-at-the-null shortcut: it must take only differences of exactly 0, not
+    values one above or one below the null, for either direction (p = 2^-n)."""
+    assert sign_flip_p(np.full(n, 1.5), 0.5, "greater") == pytest.approx(2.0 ** -n)
+    assert sign_flip_p(np.full(n, -0.5), 0.5, "less") == pytest.approx(2.0 ** -n)
+    assert sign_flip_p(np.full(n, 0.2), 1.2, "less") == pytest.approx(2.0 ** -n)
+
+
+def test_two_seeds_give_a_p_value_and_an_interval():
+    """Guards the size limits: two values have a sign-flip p-value (1/4 when both lie on the
+    claimed side) and a bootstrap interval.  Each resample mean of two values is the smaller,
+    their midpoint or the larger, the ends with probability 1/4 each (> 2.5 %), so the 95 %
+    percentile interval runs from the smaller to the larger."""
+    values = np.array([0.25, 0.75])
+    assert sign_flip_p(values, 0.0, "greater") == pytest.approx(0.25)
+    assert bootstrap_mean_interval(values, 0.95, 2000, np.random.default_rng(0)) \
+        == (0.25, 0.75)
+    result = seed_test(values, 0.0, "greater")
+    assert (result.low, result.high) == (0.25, 0.75) and result.p_value == pytest.approx(0.25)
+
+
+def test_one_seed_has_no_interval_and_is_undecidable():
+    """Guards the one-value case: no interval (nan, not the value twice), no p-value, and the
+    verdict undecidable."""
+    assert all(np.isnan(bootstrap_mean_interval(np.array([0.9]), 0.95, 100,
+                                                np.random.default_rng(0))))
+    result = seed_test(np.array([0.9]), 0.5, "greater")
+    assert np.isnan(result.low) and np.isnan(result.high) and np.isnan(result.p_value)
+    assert result.verdict == UNDECIDABLE and result.n == 1
+
+
+def test_the_constant_data_shortcut_takes_only_equal_values():
+    """Guards the shortcut for constant data: values whose first is the largest are not
+    constant, and their interval covers their mean."""
+    low, high = bootstrap_mean_interval(np.array([3.0, 1.0, 2.0]), 0.95, 2000,
+                                        np.random.default_rng(0))
+    assert low < 2.0 < high
+
+
+# 17 values, with signs mixed so that Monte Carlo estimates of their p-value (about 0.4)
+# differ from one generator to another.
+SEVENTEEN = np.linspace(-1.0, 1.0, 17) + 0.05
+
+
+def test_the_sign_flip_test_is_exact_up_to_16_values():
+    """Guards ``EXACT_UP_TO``: at 16 values all above the null the p-value is exactly 2^-16,
+    whatever the generator; a Monte Carlo estimate from fewer than 2^16 random patterns
+    cannot be below 1/(resamples + 1)."""
+    for rng in (None, np.random.default_rng(1), np.random.default_rng(2)):
+        assert sign_flip_p(np.full(16, 1.0), 0.0, "greater", rng) == 2.0 ** -16
+
+
+def test_above_16_values_the_p_value_depends_on_the_generator_only():
+    """Guards the Monte Carlo branch from 17 values on: it draws from the generator it is
+    given, so ``seed_test`` gives the same p-value for the same seed and another for
+    another seed."""
+    first = seed_test(SEVENTEEN, 0.0, "greater", seed=1).p_value
+    assert seed_test(SEVENTEEN, 0.0, "greater", seed=1).p_value == first
+    assert seed_test(SEVENTEEN, 0.0, "greater", seed=2).p_value != first
+    assert sign_flip_p(SEVENTEEN, 0.0, "greater", np.random.default_rng(3)) \
+        != sign_flip_p(SEVENTEEN, 0.0, "greater", np.random.default_rng(4))
+
+
+def test_seed_test_without_a_margin_uses_margin_zero():
+    """Guards the default margin 0: an interval entirely below the null rules out any
+    increase, so "greater" is not supported without a margin being passed."""
+    values = np.array([0.40, 0.42, 0.45, 0.41, 0.43])
+    assert seed_test(values, 0.5, "greater").verdict == NOT_SUPPORTED
+    assert seed_test(values, 0.5, "greater") == seed_test(values, 0.5, "greater", margin=0.0)
+
+
+def test_wilson_interval_refuses_negative_counts_and_is_exactly_0_at_no_successes():
+    """Guards the count checks (a negative n is not "no trials"; negative successes are
+    refused, naming the values) and the exact 0.0 lower bound at zero successes (at 95 % the
+    formula gives 5.6e-17 for n = 3 and 7, and 0 only up to rounding for other n)."""
+    with pytest.raises(ValueError, match="0 of -1"):
+        wilson_interval(0, -1)
+    with pytest.raises(ValueError, match="-1 of 10"):
+        wilson_interval(-1, 10)
+    for n in (3, 6, 7, 12):
+        assert wilson_interval(0, n)[0] == 0.0
