@@ -37,6 +37,8 @@ import pandas as pd
 from mcng.experiment import approach
 from mcng.experiment.claims import (
     BINARY_QUANTITIES,
+    DEFAULT_MARGIN,
+    DEFAULT_THRESHOLD,
     SIDE_ORDER,
     check_claim,
     load_claims,
@@ -238,7 +240,7 @@ def _values(frame: pd.DataFrame, quantity: str) -> np.ndarray:
 def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
                 n_bootstrap: int, seed: int) -> dict:
     quantity, direction = claim["quantity"], claim["direction"]
-    threshold = float(claim.get("threshold", 0.5))
+    threshold = float(claim.get("threshold", DEFAULT_THRESHOLD))
     parts, results = [], []
     for net in claim["nets"]:
         for side in claim["sides"]:
@@ -299,7 +301,7 @@ def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: 
             vx, vy = _values(x, quantity), _values(y, quantity)
             if vx.size and vy.size:
                 effects.append(cliffs_delta(vx, vy))
-    margin = float(claim.get("margin", 0.1))
+    margin = float(claim.get("margin", DEFAULT_MARGIN))
     result = seed_test(np.array(effects), 0.0, direction, margin, confidence, n_bootstrap, seed)
     side_text = "+".join(sides)
     if binary:

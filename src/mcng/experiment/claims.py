@@ -25,6 +25,10 @@ FIGURE3_SIDES = ("left", "right")
 
 
 KINDS = ("rate", "compare")
+# What a claim without the key is judged with: the rate that separates "collides" from "does
+# not", and the smallest effect that matters.
+DEFAULT_THRESHOLD = 0.5
+DEFAULT_MARGIN = 0.1
 _COMMON_KEYS = {"id", "section", "status", "text", "kind", "quantity", "nets", "sides",
                 "direction", "paper"}
 _KIND_KEYS = {"rate": {"threshold"}, "compare": {"reference", "margin"}}
@@ -42,8 +46,9 @@ def load_claims(path: str | Path, sides: Sequence[str] = SIDE_ORDER,
     for claim in claims:
         check_claim(claim, sides, nets)
     ids = [c["id"] for c in claims]
-    if len(set(ids)) != len(ids):
-        raise ValueError(f"{path}: claim ids must be unique, got {ids}")
+    repeated = [i for n, i in enumerate(ids) if i in ids[:n]]
+    if repeated:
+        raise ValueError(f"{path}: claim id {repeated[0]!r} is used more than once")
     return claims
 
 
@@ -110,9 +115,9 @@ def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER,
     if bad_sides:
         raise ValueError(f"{where}: unknown side {bad_sides[0]!r} (expected one of "
                          f"{tuple(sides)})")
-    threshold = claim.get("threshold", 0.5)
+    threshold = claim.get("threshold", DEFAULT_THRESHOLD)
     if kind == "rate" and not (isinstance(threshold, int | float) and 0 < threshold < 1):
         raise ValueError(f"{where}: threshold must be a number in (0, 1), got {threshold!r}")
-    margin = claim.get("margin", 0.1)
+    margin = claim.get("margin", DEFAULT_MARGIN)
     if kind == "compare" and not (isinstance(margin, int | float) and margin >= 0):
         raise ValueError(f"{where}: margin must be a non-negative number, got {margin!r}")
