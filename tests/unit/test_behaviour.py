@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -252,6 +255,17 @@ def test_a_claims_file_with_an_unknown_direction_is_refused_on_load(tmp_path):
 CONFIGURED = ["ng", "mcng1", "mcng2", "mcng1_smoothed", "mcng2_smoothed"]
 
 
+def claims_file_with(tmp_path, *edits):
+    """A copy of the paper's claims file with each ``(old, new)`` edit made once."""
+    text = CLAIMS.read_text()
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new, 1)
+    path = tmp_path / "claims.yaml"
+    path.write_text(text)
+    return path
+
+
 @pytest.mark.parametrize(("old", "new", "message"), [
     # One of two pooled nets: without the check the claim is judged on mcng1 alone.
     ("nets: [mcng1, mcng2]\n    reference: [ng]\n    sides: [left, right]\n"
@@ -269,10 +283,7 @@ def test_a_claims_net_outside_the_configured_nets_is_refused_on_load(tmp_path, o
                                                                      message):
     """Guards the claims file's net names against the configured nets (a typo in one of two
     pooled nets silently dropped that net; one in a rate claim gave "not decidable")."""
-    text = CLAIMS.read_text()
-    assert old in text
-    path = tmp_path / "claims.yaml"
-    path.write_text(text.replace(old, new, 1))
+    path = claims_file_with(tmp_path, (old, new))
     load_claims(path)  # without the configured nets there is nothing to check against
     with pytest.raises(ValueError, match=message):
         load_claims(path, nets=CONFIGURED)
@@ -289,13 +300,109 @@ def test_a_figure3_row_of_an_unknown_net_or_side_is_refused_on_load(tmp_path, ol
                                                                     message):
     """Guards figure3's nets (against the configured ones) and sides: an unknown one silently
     lost its row of the Figure 3 table."""
-    text = CLAIMS.read_text()
-    assert old in text
-    path = tmp_path / "claims.yaml"
-    path.write_text(text.replace(old, new, 1))
+    path = claims_file_with(tmp_path, (old, new))
     with pytest.raises(ValueError, match=message):
         load_figure3(path, nets=CONFIGURED)
     assert load_figure3(CLAIMS, nets=CONFIGURED) == load_figure3(CLAIMS)
+
+
+def test_a_figure3_outcome_other_than_collision_or_pass_is_refused_naming_net_and_side(
+        tmp_path):
+    """Guards figure3's outcomes: a misspelt one would count no seed as doing what the paper
+    shows."""
+    path = claims_file_with(tmp_path, ("  ng: {left: pass, right: collision",
+                                       "  ng: {left: pass, right: colision"))
+    with pytest.raises(ValueError, match=r"figure3\.ng\.right: outcome must be 'collision' or "
+                                         r"'pass', got 'colision'"):
+        load_figure3(path)
+
+
+def test_a_claims_file_with_a_repeated_id_is_refused_naming_the_first_repeated(tmp_path):
+    """Guards the ids' uniqueness (the merged claims table refuses a repeated id only after
+    every stage has run) and that the message names the first id used twice."""
+    path = claims_file_with(
+        tmp_path, ("id: mcng2_collides_both_starts", "id: mcng1_avoids_right"),
+        ("id: controlled_less_curved", "id: mcng1_collides_less_than_ng_right"))
+    with pytest.raises(ValueError, match=r"claim id 'mcng1_avoids_right' is used more than "
+                                         r"once"):
+        load_claims(path)
+
+
+@pytest.mark.parametrize("threshold", [-0.1, 0, 1])
+def test_a_rate_claims_threshold_must_lie_strictly_between_0_and_1(threshold):
+    """Guards the open interval (0, 1): a rate is never below 0 or above 1, so a threshold at
+    or beyond either end makes the claim untestable."""
+    with pytest.raises(ValueError, match=rf"claim 'rate_greater': threshold must be a number "
+                                         rf"in \(0, 1\), got {threshold}$"):
+        check_claim(rate_claim(["ng"], ["right"], threshold=threshold))
+
+
+def test_a_rate_claim_without_a_threshold_is_accepted_and_judged_against_one_half():
+    """Guards the default threshold: the check accepts it and the verdict uses 0.5."""
+    claim = rate_claim(["ng"], ["right"])
+    del claim["threshold"]
+    check_claim(claim)
+    _, out = verdicts(seed_trials("ng", "right", [0.8, 0.9], 10), [claim])
+    assert out["reference"].iloc[0] == "rate > 0.5"
+
+
+@pytest.mark.parametrize("margin", [-0.5, -1e-9])
+def test_a_compare_claims_negative_margin_is_refused_naming_it(margin):
+    """Guards the margin's sign: a negative one would call a claim "not supported" by an
+    interval that still allows an effect in the claimed direction."""
+    with pytest.raises(ValueError, match=rf"claim 'curvature_less': margin must be a "
+                                         rf"non-negative number, got {margin}$"):
+        check_claim(compare_claim("curvature", margin=margin))
+
+
+def test_a_compare_claim_with_margin_zero_or_none_is_accepted():
+    """Guards the margin check's border (0 is allowed) and the default (judged with 0.1)."""
+    check_claim(compare_claim("curvature", margin=0))
+    claim = compare_claim("curvature")
+    del claim["margin"]
+    check_claim(claim)
+    _, out = verdicts(paper_like_metrics(n_seeds=3, per_seed=4), [claim])
+    assert out["test"].iloc[0].endswith("; margin 0.1")
+
+
+@pytest.mark.parametrize("nets", [[], ["ng", 2], "ng"])
+def test_nets_must_be_a_non_empty_list_of_names(nets):
+    """Guards each part of the nets check: a list, not empty, of strings."""
+    with pytest.raises(ValueError, match=r"claim 'rate_greater': nets must be a non-empty list "
+                                         r"of names"):
+        check_claim(rate_claim(["ng"], ["right"]) | {"nets": nets})
+
+
+def test_a_compare_claims_reference_must_be_a_list_of_names():
+    """Guards that ``reference`` is checked for compare claims: a string would be read as
+    nets named by its letters, and find no trials."""
+    with pytest.raises(ValueError, match=r"claim 'curvature_less': reference must be a "
+                                         r"non-empty list of names, got 'ng'"):
+        check_claim(compare_claim("curvature") | {"reference": "ng"})
+
+
+@pytest.mark.parametrize(("removed", "named"), [
+    (("quantity",), "quantity"),
+    # Sorted: direction, id, kind, nets, quantity, sides.
+    (("quantity", "nets"), "nets"),
+    (("sides", "direction"), "direction"),
+])
+def test_a_missing_required_key_is_refused_naming_the_first_in_sorted_order(removed, named):
+    """Guards the required keys and that the message names the first missing one."""
+    claim = {k: v for k, v in rate_claim(["ng"], ["right"]).items() if k not in removed}
+    with pytest.raises(ValueError, match=rf"claim 'rate_greater': missing key '{named}'$"):
+        check_claim(claim)
+
+
+def test_the_first_of_several_unknown_keys_or_sides_is_named():
+    """Guards the messages: the first unknown key in sorted order, the first unknown side in
+    the claim's order."""
+    claim = rate_claim(["ng"], ["right"]) | {"reference": ["ng"], "margin": 0.1}
+    with pytest.raises(ValueError, match=r"unknown key 'margin' for kind 'rate'"):
+        check_claim(claim)
+    claim = rate_claim(["ng"], ["top", "middle"])
+    with pytest.raises(ValueError, match=r"unknown side 'top'"):
+        check_claim(claim)
 
 
 def test_verdicts_are_deterministic_given_the_seed():
@@ -365,6 +472,31 @@ def test_merged_verdicts_refuse_a_repeated_id():
     with pytest.raises(ValueError, match="unknown column 'verdikt'"):
         verdict_frame("entropy", [{"id": "y", "verdikt": SUPPORTED}])
     assert merge_verdicts([a])["source"].tolist() == ["entropy"]
+
+
+def test_verdict_messages_name_the_first_unknown_column_and_the_first_repeated_id():
+    """Guards which value the verdict table's refusals name: the first unknown column in
+    sorted order, and the first id seen twice."""
+    with pytest.raises(ValueError, match=r"unknown column 'alpha'"):
+        verdict_frame("entropy", [{"id": "y", "zeta": 1, "alpha": 2}])
+    a = verdict_frame("entropy", [{"id": "a"}, {"id": "b"}])
+    b = verdict_frame("sweep", [{"id": "b"}, {"id": "a"}])
+    with pytest.raises(ValueError, match=r"claim id 'b' appears in more than one"):
+        merge_verdicts([a, b])
+
+
+def test_importing_the_claims_module_does_not_load_pandas():
+    """Guards that the claims file is checked without pandas: the Snakefile imports
+    :mod:`mcng.experiment.claims` at load, and :mod:`mcng.experiment.verdicts` imports pandas
+    only for type checking."""
+    import mcng
+
+    src = str(Path(mcng.__file__).resolve().parents[1])
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([src, os.environ.get("PYTHONPATH", "")])}
+    code = "import sys, mcng.experiment.claims; print('pandas' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=env)
+    assert out.stdout.strip() == "False"
 
 
 def test_trial_metrics_frame_gives_one_row_per_trial():
