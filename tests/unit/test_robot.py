@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 
@@ -179,6 +180,43 @@ def test_placement_problem_names_the_pose_and_the_reason(pose, reason):
     assert re.search(reason, robot.placement_problem(pose))
 
 
+@pytest.mark.parametrize("pose", [(0.6, 0.4), (0.6, 0.4, 0.0, 0.0), [(0.6, 0.4, 0.0)]])
+def test_a_pose_is_exactly_three_numbers(pose):
+    """Guards the shape check of ``placement_problem``: two numbers (no heading), four, or a
+    nested triple are refused, although their first two numbers are a free place."""
+    assert "three finite numbers" in Robot(arena()).placement_problem(pose)
+
+
+@pytest.mark.parametrize(("pose", "reason"), [
+    # The arena is the closed rectangle [0, W] x [0, H]: a centre on a wall line is inside it,
+    # and its disc overlaps that wall by the whole radius (clearance 0).
+    ((0.0, 0.4, 0.0), r"at \(0.0, 0.4\) overlaps the left wall \(clearance 0.0000 m\)"),
+    ((W, 0.4, 0.0), r"at \(1.2, 0.4\) overlaps the right wall \(clearance 0.0000 m\)"),
+    ((0.6, 0.0, 0.0), r"at \(0.6, 0.0\) overlaps the bottom wall \(clearance 0.0000 m\)"),
+    ((0.6, H, 0.0), r"at \(0.6, 0.8\) overlaps the top wall \(clearance 0.0000 m\)"),
+    # A centre beyond one wall is outside, whatever the other coordinate (here inside).
+    ((-0.5, 0.4, 0.0), r"^pose \(-0.5, 0.4\) is outside the arena"),
+    ((0.6, -0.5, 0.0), r"^pose \(0.6, -0.5\) is outside the arena"),
+    ((W + 0.5, 0.4, 0.0), r"^pose \(1.7, 0.4\) is outside the arena"),
+    ((0.6, H + 0.5, 0.0), r"^pose \(0.6, 1.3\) is outside the arena"),
+])
+def test_placement_on_and_beyond_a_wall_names_the_right_reason(pose, reason):
+    """Guards the arena test of ``placement_problem`` at its borders: both bounds of both
+    coordinates are inclusive (a pose on a wall line is not "outside the arena [0, W]", which
+    would contradict the message's own interval), and either coordinate alone out of range
+    makes the pose outside."""
+    assert re.search(reason, Robot(arena()).placement_problem(pose))
+
+
+def test_a_robot_in_a_scenario_without_starts_stands_at_the_centre_facing_x():
+    """Guards the pose a new robot takes when the scenario names no start: the middle of the
+    arena (half its width, half its height), heading 0 (along +x), a free pose inside the
+    walls; a robot that steps before any ``set_pose`` starts from there."""
+    robot = Robot(arena())
+    np.testing.assert_array_equal(robot.pose, (W / 2, H / 2, 0.0))
+    assert robot.placement_problem(robot.pose) is None
+
+
 def test_placement_allows_touching():
     robot = Robot(arena())
     assert robot.placement_problem((R, 0.4, 0.0)) is None
@@ -199,6 +237,26 @@ def test_robot_settings_must_be_positive_finite_numbers(values, key):
 def test_a_body_larger_than_the_arena_is_refused_naming_the_key():
     with pytest.raises(ValueError, match=r"robot.body_diameter: 1.0 m does not fit"):
         Robot(arena(), {"body_diameter": 1.0})
+
+
+def test_a_body_exactly_as_wide_as_the_arena_is_refused():
+    """Guards the border of the fit check: a disc as wide as the arena's narrow side could
+    stand only on its centre line (a free region of zero area, where no random pose can be
+    drawn), so it does not fit; a disc 1 mm narrower does."""
+    with pytest.raises(ValueError, match=r"robot.body_diameter: 0.8 m does not fit"):
+        Robot(arena(), {"body_diameter": H})
+    assert Robot(arena(), {"body_diameter": H - 0.001}).placement_problem((W / 2, H / 2, 0.0)) \
+        is None
+
+
+def test_the_robot_settings_cannot_change_after_construction():
+    """Guards that a ``RobotConfig`` is frozen: the robot keeps its turn and swept radius
+    from the settings it was built with, so a setting changed afterwards would act in some
+    places (the step length, ``heading_change``) and not in others (the turn of ``step``)."""
+    robot = Robot(arena())
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        robot.config.turn_deg = 30.0  # type: ignore[misc]
+    assert robot.config.heading_change(LEFT) == pytest.approx(math.radians(12.0))
 
 
 @pytest.mark.parametrize(("overlap", "collides"), [(0.5e-9, False), (1.5e-9, True)])

@@ -109,7 +109,11 @@ def build_space(scenario: Scenario) -> tuple[pymunk.Space, dict[pymunk.Shape, fl
 
 
 class Robot:
-    """A Khepera I in a scenario: a pose, three motor commands and pymunk collision checks."""
+    """A Khepera I in a scenario: a pose, three motor commands and pymunk collision checks.
+
+    A new robot stands at the scenario's first start pose or, if it names none, at the
+    arena's centre facing +x, so that it is inside the walls before any :meth:`set_pose`.
+    """
 
     def __init__(self, scenario: Scenario, config: RobotConfig | Mapping[str, Any] | None = None):
         self.scenario = scenario
