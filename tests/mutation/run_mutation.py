@@ -90,7 +90,7 @@ TARGETS: dict[str, Target] = {
     ),
     "robot": Target(
         "src/mcng/world/robot.py",
-        ("tests/unit/test_robot.py", "tests/unit/test_env.py"),
+        ("tests/unit/test_robot.py", "tests/unit/test_env.py", "tests/unit/test_defaults.py"),
     ),
     # The gas module is large; its control rules are what the magnification results rest on.
     "gas-control": Target(
