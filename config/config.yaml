@@ -74,12 +74,22 @@ gas:                         # shared Neural Gas settings; any of them may be ov
 # mcng1 and mcng2 are the paper's nets (Table 1, Figures 2 and 3) under the paper's rule; the
 # smoothed nets end the neighbourhood at lambda_final = 1, because with lambda -> 0 that
 # estimator lets the control fade (the magnification check measures both rules at both ends).
+#
+# perfect is no clusterer but the control (map: perfect; mcng.learning.perfect_map): its
+# situation is read from the true geometry at the robot's pose, the free run of the robot's disc
+# along a few directions (turns of robot.turn_deg relative to the heading) binned at edges in
+# steps of robot.step_length, so that it decides for each command whether its next step
+# collides (the edge at 1 step and the directions -1, 0, 1), and along which headings a straight
+# run stays clear for the planner's horizon (the edge at sensorimotor.depth, the directions as
+# far as depth - 1 turns take the heading). 3^5 = 243 situations. It learns and is tried like
+# the nets, on the same transitions; it has no gas, so no Table 1 row and no units to place.
 nets:
   ng:             {n_units: 30, steps: 117210, control: none}
   mcng1:          {n_units: 30, steps: 117210, control: literal}
   mcng2:          {n_units: 30, steps: 390700, control: literal}
   mcng1_smoothed: {n_units: 30, steps: 117210, control: smoothed, lambda_final: 1.0}
   mcng2_smoothed: {n_units: 30, steps: 390700, control: smoothed, lambda_final: 1.0}
+  perfect:        {map: perfect, turns: [-4, -1, 0, 1, 4], edges_steps: [1, 5]}
 
 sensorimotor:
   online_steps: 6000         # steps in the simulator after the random transitions

@@ -15,6 +15,7 @@ nets:
   mcng2:          {n_units: 30, steps: 40000, control: literal}
   mcng1_smoothed: {n_units: 30, steps: 20000, control: smoothed, lambda_final: 1.0}
   mcng2_smoothed: {n_units: 30, steps: 40000, control: smoothed, lambda_final: 1.0}
+  perfect:        {map: perfect, turns: [-4, -1, 0, 1, 4], edges_steps: [1, 5]}
 
 sensorimotor:
   online_steps: 600

@@ -76,6 +76,22 @@ BAD_EDITS = [
      "nets.ng_n10: the neuron sweep names its copy of ng at sweep.n_units[0] = 10 so too"),
     ("robot too large for its starts", lambda c: c["robot"].update(body_diameter=0.3),
      "robot.body_diameter: the robot does not fit at"),
+    # The perfect-map control (map: perfect).
+    ("unknown map kind", lambda c: c["nets"]["perfect"].update(map="oracle"),
+     "nets.perfect.map: 'oracle' is not one of ['gas', 'perfect']"),
+    ("gas setting on a perfect map", lambda c: c["nets"]["perfect"].update(n_units=30),
+     "nets.perfect.n_units: unknown key"),
+    ("perfect map without its bins", lambda c: c["nets"]["perfect"].pop("edges_steps"),
+     "nets.perfect: 'edges_steps' is a required property"),
+    ("unsorted perfect-map edges", lambda c: c["nets"]["perfect"].update(edges_steps=[5, 1]),
+     "nets.perfect.edges_steps: must increase strictly, got [5, 1]"),
+    ("too many perfect-map situations",
+     lambda c: c["nets"]["perfect"].update(turns=[-6, -4, -1, 0, 1, 4, 6]),
+     "nets.perfect.turns: 7 directions of 3 bins make 2187 situations, more than 1000"),
+    ("sweep of a perfect map", lambda c: c["sweep"].update(n_units=[10], nets=["perfect"]),
+     "sweep.nets[0]: 'perfect' is a perfect map, which has no units to sweep"),
+    ("perfect map alone", lambda c: c.update(nets={"perfect": c["nets"]["perfect"]}),
+     "nets: no gas among them"),
 ]
 BAD_IDS = [kind for kind, _, _ in BAD_EDITS]
 

@@ -136,7 +136,9 @@ def test_the_rule_inputs_are_every_file_the_page_embeds(config):
     assert "reports/tables/claims.csv" in files["tables"]
     assert "reports/figures/seed0/correlation_sum.png" in files["figures"]
     assert "reports/figures/behaviour_stats.png" in files["figures"]
-    assert files["animations"] == [f"reports/figures/trial_{net}.gif" for net in config["nets"]]
+    # A perfect map has no prototypes to animate beside its trials.
+    assert files["animations"] == [f"reports/figures/trial_{net}.gif" for net in config["nets"]
+                                   if net != "perfect"]
     assert "reports/tables/sweep.csv" not in files["tables"]  # only with a sweep
     sweep = report_inputs({**config, "sweep": {"n_units": [10, 30]}})
     assert "reports/tables/sweep.csv" in sweep["tables"]

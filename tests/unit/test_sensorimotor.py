@@ -50,7 +50,7 @@ class CorridorEnv(gym.Env):
 
 
 def corridor_classify(length: int):
-    return lambda obs: round(float(obs[0]) * (length - 1))
+    return lambda obs, pose: round(float(obs[0]) * (length - 1))
 
 
 # ---------------------------------------------------------------------- learning rules
@@ -391,7 +391,8 @@ def khepera_walk_and_gas():
 def khepera_architecture(walk, gas, reward: dict, random_state: int = 11):
     """An architecture after train_sensorimotor's random transitions under ``reward``."""
     architecture = SensorimotorArchitecture(gas.n_units, random_state=random_state)
-    return sensorimotor.learn_random_walk(architecture, walk, gas, RewardConfig.from_dict(reward))
+    return sensorimotor.learn_random_walk(architecture, walk, sensorimotor.GasMap(gas),
+                                          RewardConfig.from_dict(reward))
 
 
 def test_a_random_transition_earns_what_the_env_pays_for_the_same_step(khepera_walk_and_gas):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from mcng.pipeline.config import load_config, merge
+from mcng.pipeline.config import gas_nets, load_config, merge
 from mcng.pipeline.stages import STAGE_PARAMS, stage_params, stage_reads
 
 REPO = Path(__file__).resolve().parents[2]
@@ -42,11 +42,11 @@ def test_the_control_bound_reaches_only_the_controlled_nets_and_the_theory_check
         ("train_gas", None), ("magnification_cases", "literal"),
         ("magnification_cases", "smoothed")}
     # Within the seed's gas job, a plain NG's settings hold none of the control's constants.
-    assert net_settings_changed(config, {"gas": {"eps_max": 0.8}}) == set(config["nets"]) - {"ng"}
+    assert net_settings_changed(config, {"gas": {"eps_max": 0.8}}) == set(gas_nets(config)) - {"ng"}
 
 
 def test_a_schedule_edit_reaches_every_net(config):
-    assert net_settings_changed(config, {"gas": {"eps_final": 0.01}}) == set(config["nets"])
+    assert net_settings_changed(config, {"gas": {"eps_final": 0.01}}) == set(gas_nets(config))
 
 
 def test_the_world_stages_read_the_scenario_file(config):

@@ -56,7 +56,7 @@ def straight_lover() -> SensorimotorArchitecture:
     return arch
 
 
-def always_zero(obs):
+def always_zero(obs, pose):
     return 0
 
 
@@ -109,7 +109,7 @@ class TrapEnv(StripEnv):
 
 
 def test_trial_uses_the_anticipation_depth():
-    def classify(obs):
+    def classify(obs, pose):
         return round(float(obs[0]) * 3)
 
     shallow = run_trial(TrapEnv(half_width=100), trap_architecture(), classify,
@@ -210,7 +210,7 @@ def test_the_stage_writes_a_trial_set_as_pandas_writes_its_frame(tmp_path):
 
     def run(make):
         architecture = SensorimotorArchitecture(4, random_state=0)
-        return make(env, architecture, lambda v: int(v[:4].sum() > 0.1) + 2 * int(v[1] > 0.3),
+        return make(env, architecture, lambda v, pose: int(v[:4].sum() > 0.1) + 2 * int(v[1] > 0.3),
                     starts, {"left": 40, "right": 40, "safe": 5}, depth=3, seed=11)
 
     frame, columns = run(run_trial_set), run(trial_set_columns)
@@ -232,7 +232,7 @@ def test_trial_sets_from_safe_starts_have_no_goal_and_their_own_length():
     architecture = SensorimotorArchitecture(4, random_state=0)
     starts = {"left": np.array([env.scenario.starts["left"]]),
               "safe": np.array(list(env.scenario.safe_starts.values()))}
-    trials = run_trial_set(env, architecture, lambda v: 0, starts, {"left": 6, "safe": 3})
+    trials = run_trial_set(env, architecture, lambda v, pose: 0, starts, {"left": 6, "safe": 3})
     ends = trials.groupby(["side", "start"])["step"].max()
     assert ends.loc["safe"].tolist() == [3] * len(env.scenario.safe_starts)
     assert not trials.loc[trials.side == "safe", "goal_reached"].any()

@@ -16,6 +16,7 @@ from mcng.experiment.claims import load_claims, load_figure3
 from mcng.pipeline.config import (
     ConfigError,
     base_net,
+    gas_nets,
     sweep_nets,
     swept_nets,
     validate_config,
@@ -58,6 +59,10 @@ SEEDS = [int(seed) for seed in config["seeds"]]
 # Every trained net (with the sweep's size variants); the figures show the configured ones.
 NETS = list(sweep_nets(config))
 FIGURE_NETS = list(config["nets"])
+# The nets that are gases: a perfect map has no gas to train, draw or place in sensory space,
+# but learns, is tried and is judged like every net.
+GAS_NETS = gas_nets(config)
+FIGURE_GAS_NETS = [net for net in FIGURE_NETS if net in GAS_NETS]
 SWEEP = bool(config["sweep"]["n_units"])
 FIGURE_SEED = SEEDS[0]
 
@@ -216,7 +221,7 @@ def gases_of(wildcards, seeds):
     return [
         variant_file(wildcards.variant, GAS, "train_gas", seed=seed, net=net)
         for seed in seeds
-        for net in variant_nets(wildcards)
+        for net in gas_nets(variant_config(wildcards))
     ]
 
 

@@ -42,7 +42,7 @@ rule magnification_check:
 
 rule entropy_table:
     input:
-        gases=expand(GAS, seed=SEEDS, net=NETS),
+        gases=expand(GAS, seed=SEEDS, net=GAS_NETS),
         paper="data/paper/table1.csv",
         code=code("entropy_table"),
     output:
@@ -61,7 +61,7 @@ rule entropy_table:
 
 rule gas_figures:
     input:
-        gases=expand(GAS, seed=FIGURE_SEED, net=FIGURE_NETS),
+        gases=expand(GAS, seed=FIGURE_SEED, net=FIGURE_GAS_NETS),
         by_seed="reports/tables/entropy_by_seed.csv",
         scenario=config["scenario"],
         code=code("gas_figures"),
@@ -73,7 +73,7 @@ rule gas_figures:
     benchmark:
         "logs/benchmarks/gas_figures.tsv"
     params:
-        nets=FIGURE_NETS,
+        nets=FIGURE_GAS_NETS,
         seed=FIGURE_SEED,
         fields=config["camera"]["receptive_fields"],
     script:
@@ -83,7 +83,7 @@ rule gas_figures:
 rule behaviour_table:
     input:
         trials=expand(TRIALS, seed=SEEDS, net=NETS),
-        gases=expand(GAS, seed=SEEDS, net=NETS),
+        gases=expand(GAS, seed=SEEDS, net=GAS_NETS),
         scenario=config["scenario"],
         claims=CLAIMS,
         code=code("behaviour_table"),

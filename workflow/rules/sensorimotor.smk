@@ -7,7 +7,7 @@
 rule train_sensorimotor:
     input:
         walk=RANDOM_WALK,
-        gases=expand(GAS, net=NETS, allow_missing=True),
+        gases=expand(GAS, net=GAS_NETS, allow_missing=True),
         scenario=config["scenario"],
         code=code("train_sensorimotor"),
     output:

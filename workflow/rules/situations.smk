@@ -5,7 +5,7 @@
 rule sensory_statistics:
     input:
         walks=expand(RANDOM_WALK, seed=SEEDS),
-        gases=expand(GAS, seed=SEEDS, net=NETS),
+        gases=expand(GAS, seed=SEEDS, net=GAS_NETS),
         scenario=config["scenario"],
         code=code("sensory_statistics"),
     output:

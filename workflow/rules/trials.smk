@@ -6,7 +6,7 @@
 
 rule trials:
     input:
-        gases=expand(GAS, net=NETS, allow_missing=True),
+        gases=expand(GAS, net=GAS_NETS, allow_missing=True),
         sensorimotor=expand(SENSORIMOTOR, net=NETS, allow_missing=True),
         scenario=config["scenario"],
         code=code("trials"),

@@ -110,26 +110,60 @@ properties:
         maximum: 1000
 
   nets:
-    description: the clusterers; names become the {net} wildcard
+    description: the situation maps; names become the {net} wildcard
     type: object
     minProperties: 1
     propertyNames: {pattern: "^[a-z][a-z0-9_]*$"}
     additionalProperties:
       type: object
-      additionalProperties: false
-      required: [n_units, steps, control]
       properties:
-        <<: *gas_settings
-        n_units: {type: integer, minimum: 2, maximum: 1000}
-        steps: {type: integer, minimum: 1, maximum: 100000000}
-        control:
-          description: the magnification control rule (none = plain NG; literal = eq. 4.9)
-          enum: [none, literal, smoothed]
-        m:
-          description: explicit control exponent; default 2 / d_GP (not with control none)
-          type: number
-          exclusiveMinimum: -1
-          maximum: 10
+        map:
+          description: what the net's situations are (mcng.learning.nets.MAP_KINDS)
+          enum: [gas, perfect]
+      allOf:
+        # A Neural Gas unless it sets map: perfect; an unknown kind is the enum's to refuse.
+        - if: {required: [map], properties: {map: {const: perfect}}}
+          then:
+            description: >
+              the perfect-map control (mcng.learning.perfect_map): situations read from the
+              true geometry at the robot's pose, no gas
+            additionalProperties: false
+            required: [map, turns, edges_steps]
+            properties:
+              map: {const: perfect}
+              turns:
+                description: >
+                  directions of the free runs relative to the heading, in turns of
+                  robot.turn_deg (counterclockwise; 1 is where the left command moves)
+                type: array
+                minItems: 1
+                maxItems: 8
+                uniqueItems: true
+                items: {type: integer, minimum: -15, maximum: 15}
+              edges_steps:
+                description: increasing bin edges of a free run, in steps of robot.step_length
+                type: array
+                minItems: 1
+                maxItems: 4
+                items: {type: number, exclusiveMinimum: 0, maximum: 100}
+        # Without map, or with map: gas.
+        - if: {properties: {map: {const: gas}}}
+          then:
+            additionalProperties: false
+            required: [n_units, steps, control]
+            properties:
+              <<: *gas_settings
+              map: {const: gas}
+              n_units: {type: integer, minimum: 2, maximum: 1000}
+              steps: {type: integer, minimum: 1, maximum: 100000000}
+              control:
+                description: the magnification control rule (none = plain NG; literal = eq. 4.9)
+                enum: [none, literal, smoothed]
+              m:
+                description: explicit control exponent; default 2 / d_GP (not with control none)
+                type: number
+                exclusiveMinimum: -1
+                maximum: 10
 
   sensorimotor:
     type: object

@@ -29,9 +29,12 @@ with stage_log(snakemake.log[0]) as log:
                         for (seed, net), path in zip(keys, snakemake.input.trials, strict=True)],
                        ignore_index=True)
     azimuths = [field["azimuth_deg"] for field in params.fields]
+    # Which assemblies code free space, read from the gases' prototypes (a perfect map has
+    # none: its near_free_space_share stays empty).
     free_space = {key: free_space_assemblies(load_intermediate(path, GAS)["prototypes"],
                                              azimuths, params.behaviour["free_space_front_max"])
-                  for key, path in zip(keys, snakemake.input.gases, strict=True)}
+                  for key, path in zip(itertools.product(params.seeds, params.gas_nets),
+                                       snakemake.input.gases, strict=True)}
     robot = {"step_length": params.robot["step_length"],
              "radius": params.robot["body_diameter"] / 2.0}
     metrics = trial_metrics_frame(trials, load_scenario(snakemake.input.scenario), robot,

@@ -12,37 +12,38 @@ streams, so its file is the same as if it were learned alone.
 from mcng.common.io import save_npz
 from mcng.common.progress import Progress
 from mcng.common.seeding import stream_int
-from mcng.learning.gas import NeuralGas
 from mcng.learning.sensorimotor import (
     SensorimotorArchitecture,
-    classifier_from_gas,
     learn_random_walk,
     online_arrays,
     recorded_online,
     replay_online,
     train_online,
 )
-from mcng.pipeline.intermediates import GAS, RANDOM_WALK, SENSORIMOTOR, load_intermediate
+from mcng.pipeline.intermediates import RANDOM_WALK, SENSORIMOTOR, load_intermediate
+from mcng.pipeline.situation_maps import situation_maps
 from mcng.pipeline.stagelog import stage_log
 from mcng.world.reward import RewardConfig
+from mcng.world.scenario import load_scenario
 
 seed = int(snakemake.wildcards.seed)
 settings = snakemake.params.settings
-nets = snakemake.params.nets
 # Only a sensitivity variant's job has it (workflow/rules/sensitivity.smk).
-replays = list(snakemake.input.get("replay") or []) or [None] * len(nets)
+replays = list(snakemake.input.get("replay") or []) or [None] * len(snakemake.params.maps)
 with stage_log(snakemake.log[0]) as log:
     walk = load_intermediate(snakemake.input.walk, RANDOM_WALK)
     # Under this stage's reward: section (the walk records no rewards).
     reward = RewardConfig.from_dict(snakemake.params.world["reward"])
     steps = settings["online_steps"]
-    for net, gas_path, replay, output in zip(nets, snakemake.input.gases, replays,
-                                             snakemake.output, strict=True):
-        gas = NeuralGas.from_prototypes(load_intermediate(gas_path, GAS)["prototypes"])
+    scenario = load_scenario(snakemake.input.scenario)
+    maps = situation_maps(snakemake.params.maps, snakemake.input.gases, scenario,
+                          snakemake.params.world["robot"])
+    for (net, situation_map), replay, output in zip(maps, replays, snakemake.output,
+                                                    strict=True):
         architecture = SensorimotorArchitecture(
-            gas.n_units, discount=settings["discount"],
+            situation_map.n_situations, discount=settings["discount"],
             random_state=stream_int(seed, "sensorimotor", net))
-        learn_random_walk(architecture, walk, gas, reward)
+        learn_random_walk(architecture, walk, situation_map, reward)
         log.write(f"{net}, seed {seed}: learned {len(walk['actions'])} random transitions\n")
         if replay:
             online = replay_online(architecture,
@@ -58,14 +59,15 @@ with stage_log(snakemake.log[0]) as log:
             # Imported here: a replay needs no simulator.
             from mcng.world.env import KheperaEnv
 
-            env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
-                             **snakemake.params.world)
-            online = train_online(architecture, env, classifier_from_gas(gas), steps,
+            env = KheperaEnv(scenario, terminate_on_collision=True, **snakemake.params.world)
+            online = train_online(architecture, env, situation_map.classify, steps,
                                   settings["policy"], seed=stream_int(seed, "online", net),
                                   depth=settings.get("depth", 1),
                                   progress=Progress(steps, f"{net} seed {seed} online",
                                                     stream=log))
         save_npz(output, {**architecture.to_arrays(), **online_arrays(online)})
+        visited = int((architecture.visits_.sum(axis=1) > 0).sum())
+        log.write(f"{net}: {visited} of {situation_map.n_situations} situations visited\n")
         if steps:
             log.write(f"{net} online: {steps} steps ({settings['policy']}), "
                       f"{int(online['collision'].sum())} collisions\n")

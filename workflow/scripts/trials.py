@@ -7,9 +7,9 @@ from mcng.common.io import write_columns_csv
 from mcng.common.progress import Progress
 from mcng.common.seeding import stream_int, stream_rng
 from mcng.experiment.trials import trial_outcomes, trial_set_columns, trial_starts
-from mcng.learning.gas import NeuralGas
-from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas
-from mcng.pipeline.intermediates import GAS, SENSORIMOTOR, load_intermediate
+from mcng.learning.sensorimotor import SensorimotorArchitecture
+from mcng.pipeline.intermediates import SENSORIMOTOR, load_intermediate
+from mcng.pipeline.situation_maps import situation_maps
 from mcng.pipeline.stagelog import stage_log
 from mcng.world.env import KheperaEnv
 
@@ -30,17 +30,16 @@ with stage_log(snakemake.log[0]) as log:
         starts["safe"] = np.array(list(env.scenario.safe_starts.values()))
         max_steps["safe"] = settings["safe_steps"]
     n_trials = sum(len(poses) for poses in starts.values())
-    for net, gas_path, sensorimotor_path, trials_path in zip(
-            snakemake.params.nets, snakemake.input.gases, snakemake.input.sensorimotor,
-            snakemake.output.trials, strict=True):
-        prototypes = load_intermediate(gas_path, GAS)["prototypes"]
-        gas = NeuralGas.from_prototypes(prototypes)
-        # N = the gas's units: an architecture from another net's gas is refused too.
+    maps = situation_maps(snakemake.params.maps, snakemake.input.gases, env.scenario,
+                          snakemake.params.world["robot"])
+    for (net, situation_map), sensorimotor_path, trials_path in zip(
+            maps, snakemake.input.sensorimotor, snakemake.output.trials, strict=True):
+        # N = the map's situations: an architecture from another net's map is refused too.
         architecture = SensorimotorArchitecture.from_arrays(
-            load_intermediate(sensorimotor_path, SENSORIMOTOR, N=len(prototypes)),
+            load_intermediate(sensorimotor_path, SENSORIMOTOR, N=situation_map.n_situations),
             random_state=stream_int(seed, "choices", net))
         # Columns, not a pandas frame: the job writes them without importing pandas.
-        trials = trial_set_columns(env, architecture, classifier_from_gas(gas), starts,
+        trials = trial_set_columns(env, architecture, situation_map.classify, starts,
                                    max_steps, depth=snakemake.params.depth,
                                    seed=stream_int(seed, "trials"),
                                    progress=Progress(n_trials, f"{net} seed {seed} trials",

@@ -11,7 +11,8 @@ from collections.abc import Iterable
 
 NET_ORDER = ("ng", "mcng1", "mcng2")
 NET_LABELS = {"ng": "NG", "mcng1": "mcNG1", "mcng2": "mcNG2",
-              "mcng1_smoothed": "mcNG1 smoothed", "mcng2_smoothed": "mcNG2 smoothed"}
+              "mcng1_smoothed": "mcNG1 smoothed", "mcng2_smoothed": "mcNG2 smoothed",
+              "perfect": "perfect map"}
 
 
 def net_label(net: str) -> str:

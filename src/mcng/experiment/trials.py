@@ -9,12 +9,14 @@ signal of every step.
 Row ``k`` of a trial frame is the node activated at step ``k``: the ``command`` executed in step
 ``k`` and the ``assembly`` (situation) it led to, with the pose after the step and the
 evaluation signal it earned.  Row 0 is the start: its pose and assembly, no command, no reward.
-The command of step ``k + 1`` was chosen in the assembly of row ``k``.
+The command of step ``k + 1`` was chosen in the assembly of row ``k``.  A step's assembly is
+``classify(observation, pose)`` (:data:`mcng.learning.sensorimotor.Classify`): a gas's winner
+for what the robot saw, or the perfect map's cell of where it stood.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -26,7 +28,7 @@ from mcng.world.commands import STRAIGHT
 if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
     import pandas as pd
 
-    from mcng.learning.sensorimotor import SensorimotorArchitecture
+    from mcng.learning.sensorimotor import Classify, SensorimotorArchitecture
     from mcng.world.scenario import Scenario
 
 # The columns of a trial record that hold the step's sensory values: sensor_0 ... sensor_{F-1}.
@@ -105,7 +107,7 @@ def trial_frame(columns: Mapping[str, np.ndarray]) -> pd.DataFrame:
 def run_trial(
     env: TrialEnv,
     architecture: SensorimotorArchitecture,
-    classify: Callable[[np.ndarray], int],
+    classify: Classify,
     options: Mapping[str, Any],
     max_steps: int,
     depth: int = 1,
@@ -122,17 +124,17 @@ def run_trial(
 
 
 def _run_trial_into(rows: _TrialColumns, env: TrialEnv, architecture: SensorimotorArchitecture,
-                    classify: Callable[[np.ndarray], int], options: Mapping[str, Any],
+                    classify: Classify, options: Mapping[str, Any],
                     max_steps: int, depth: int, seed: int | None) -> int:
     """Append one trial's rows to ``rows``; return how many rows it has."""
     observation, info = env.reset(seed=seed, options=dict(options))
-    assembly = classify(observation)
-    rows.append(0, _start_pose(info, options), None, assembly, np.nan, False, False,
-                observation)
+    start_pose = _start_pose(info, options)
+    assembly = classify(observation, np.asarray(start_pose, dtype=float))
+    rows.append(0, start_pose, None, assembly, np.nan, False, False, observation)
     for step in range(1, max_steps + 1):
         command = architecture.select_reactive(assembly, depth)
         observation, reward, terminated, truncated, info = env.step(command)
-        assembly = classify(observation)
+        assembly = classify(observation, info["pose"])
         collision = bool(info.get("collision", False))
         goal = bool(info.get("goal_reached", False))
         rows.append(step, info["pose"], command, assembly, float(reward), collision, goal,
@@ -257,7 +259,7 @@ def trial_starts(
 def run_trial_set(
     env: TrialEnv,
     architecture: SensorimotorArchitecture,
-    classify: Callable[[np.ndarray], int],
+    classify: Classify,
     starts_by_side: Mapping[str, np.ndarray],
     max_steps: int | Mapping[str, int],
     depth: int = 1,
@@ -278,7 +280,7 @@ def run_trial_set(
 def trial_set_columns(
     env: TrialEnv,
     architecture: SensorimotorArchitecture,
-    classify: Callable[[np.ndarray], int],
+    classify: Classify,
     starts_by_side: Mapping[str, np.ndarray],
     max_steps: int | Mapping[str, int],
     depth: int = 1,

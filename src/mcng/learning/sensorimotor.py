@@ -1,6 +1,7 @@
 """The sensorimotor architecture: assemblies, competence and evaluation weights, anticipation.
 
-Each of the N gas neurons is a *sensorimotor assembly* ``i`` with one node per motor command
+Each of the N gas neurons (or the N situations of another :class:`SituationMap`) is a
+*sensorimotor assembly* ``i`` with one node per motor command
 ``a`` (A = 3: 0 = left, 1 = straight, 2 = right).  Node ``(j, a)`` stands for "situation j,
 reached by command a".  A connection from assembly ``i`` through command ``a`` to node
 ``(j, a)`` carries two weights:
@@ -60,7 +61,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numba import njit
@@ -332,28 +333,64 @@ class SensorimotorArchitecture:
         return architecture
 
 
+class SituationMap(Protocol):
+    """What turns a step into a situation (an assembly): a gas's winner (:class:`GasMap`), or
+    :class:`mcng.learning.perfect_map.PerfectMap`, which reads the true geometry at the pose.
+
+    A step is what the robot saw and where it was: ``classify(observation, pose)`` for one
+    step (the :data:`Classify` of :func:`train_online` and the trials), ``situations`` for the
+    arrays of a random walk.
+    """
+
+    n_situations: int
+
+    def classify(self, observation: np.ndarray, pose: np.ndarray) -> int: ...
+
+    def situations(self, observations: np.ndarray, poses: np.ndarray) -> np.ndarray: ...
+
+
+# A situation from one step's observation and pose (the robot's (x, y, heading) after it).
+Classify = Callable[[np.ndarray, np.ndarray], int]
+
+
+class GasMap:
+    """A fitted gas (anything with ``predict`` and ``n_units``) as a :class:`SituationMap`:
+    the winner for the observation; the pose is not read."""
+
+    def __init__(self, gas: Any) -> None:
+        self.gas = gas
+        self.n_situations = int(gas.n_units)
+        self.classify = classifier_from_gas(gas)
+
+    def situations(self, observations: np.ndarray, poses: np.ndarray) -> np.ndarray:
+        """The winners of the observations."""
+        return self.gas.predict(observations)
+
+
 def learn_random_walk(
     architecture: SensorimotorArchitecture,
     walk: Mapping[str, np.ndarray],
-    gas: Any,
+    situation_map: SituationMap,
     reward: RewardConfig,
 ) -> SensorimotorArchitecture:
     """Learn a random walk's transitions (the collect stage's record) in order.
 
-    A step's situation and the next one are the gas's winners (anything with ``predict``) for
-    its views, and a collision ends a sequence.  Its evaluation is ``reward``'s for its command
+    A step's situation and the next one are ``situation_map``'s for its views and poses, and a
+    collision ends a sequence.  Its evaluation is ``reward``'s for its command
     and collision, not the walk's record of it: the walk's path does not depend on the reward,
     so a reward variant reuses it.  The values are float64, the env's own, so that a turn earns
     the same in a random transition as in an online step (a float32 0.8 would not).
     """
     rewards = reward.of_steps(walk["actions"], walk["collisions"], dtype=np.float64)
-    return architecture.learn_batch(gas.predict(walk["observations"]), walk["actions"],
-                                    gas.predict(walk["next_observations"]), rewards,
+    situations = situation_map.situations(walk["observations"], walk["poses"])
+    next_situations = situation_map.situations(walk["next_observations"], walk["next_poses"])
+    return architecture.learn_batch(situations, walk["actions"], next_situations, rewards,
                                     terminals=walk["collisions"])
 
 
-def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
-    """``classify(obs) -> assembly``: the winner of a fitted gas (anything with ``predict``).
+def classifier_from_gas(gas: Any) -> Classify:
+    """``classify(obs, pose) -> assembly``: the winner of a fitted gas (anything with
+    ``predict``) for the observation.
 
     For a :class:`~mcng.learning.gas.NeuralGas` the winner is taken straight from its compiled
     kernel (the same nearest prototype, lowest index on ties, as ``predict``), without ``predict``'s
@@ -363,13 +400,13 @@ def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
         prototypes = np.ascontiguousarray(gas.prototypes_, dtype=np.float64)
         row = np.empty((1, prototypes.shape[1]))
 
-        def classify_with_kernel(observation: np.ndarray) -> int:
+        def classify_with_kernel(observation: np.ndarray, pose: np.ndarray | None = None) -> int:
             row[0] = observation
             return int(winners(row, prototypes)[0])
 
         return classify_with_kernel
 
-    def classify(observation: np.ndarray) -> int:
+    def classify(observation: np.ndarray, pose: np.ndarray | None = None) -> int:
         return int(gas.predict(np.asarray(observation, dtype=float)[None, :])[0])
 
     return classify
@@ -378,7 +415,7 @@ def classifier_from_gas(gas: Any) -> Callable[[np.ndarray], int]:
 def train_online(
     architecture: SensorimotorArchitecture,
     env: Any,
-    classify: Callable[[np.ndarray], int],
+    classify: Classify,
     steps: int,
     policy: str,
     seed: int,
@@ -386,6 +423,8 @@ def train_online(
     progress: ProgressLike | None = None,
 ) -> dict[str, np.ndarray]:
     """Run ``env`` for ``steps`` steps, choosing by ``policy`` and learning from every step.
+
+    A step's situation is ``classify(observation, pose)``, the pose from the env's ``info``.
 
     The environment is seeded once (``env.reset(seed=seed)``); after a termination or
     truncation it is reset without a seed, so its own generator places the robot at a random
@@ -398,12 +437,12 @@ def train_online(
     record: dict[str, list[Any]] = {key: [] for key in (
         "situation", "command", "next_situation", "reward", "collision", "goal_reached",
         "episode_end", "pose")}
-    observation, _ = env.reset(seed=seed)
-    situation = classify(observation)
+    observation, info = env.reset(seed=seed)
+    situation = classify(observation, info["pose"])
     for step in range(steps):
         command = architecture.select(situation, policy, depth)
         observation, reward, terminated, truncated, info = env.step(command)
-        next_situation = classify(observation)
+        next_situation = classify(observation, info["pose"])
         collision = bool(info.get("collision", False))
         architecture.learn(situation, command, next_situation, float(reward), collision)
         ended = bool(terminated or truncated)
@@ -413,7 +452,11 @@ def train_online(
                            ("goal_reached", bool(info.get("goal_reached", False))),
                            ("episode_end", ended), ("pose", np.array(info["pose"], float))):
             record[key].append(value)
-        situation = classify(env.reset()[0]) if ended else next_situation
+        if ended:
+            observation, info = env.reset()
+            situation = classify(observation, info["pose"])
+        else:
+            situation = next_situation
         if progress is not None:
             progress.update(step + 1)
     if progress is not None:

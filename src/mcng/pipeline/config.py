@@ -25,6 +25,7 @@ import jsonschema
 import yaml
 
 from mcng.common.yaml_files import load_yaml
+from mcng.learning.nets import has_gas
 
 # The NeuralGas keyword arguments a net inherits from the shared `gas` section.
 GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final",
@@ -36,6 +37,9 @@ RULE_SETTINGS = {"literal": ("eps_max", "eps0"), "smoothed": ("eps_max",)}
 # The gas settings the theory check does not take from the gas section: every job has its
 # own end of the schedule, and the cases trace no entropy.
 THEORY_CHECK_OWN = ("lambda_final", "entropy_checkpoints")
+# The most situations a perfect map may have: its architecture's weights are N x 3 x N arrays,
+# and the random transitions and online steps should leave few of its cells unvisited.
+MAX_PERFECT_SITUATIONS = 1000
 
 
 class ConfigError(ValueError):
@@ -113,7 +117,8 @@ def _net_problems(nets: Any) -> list[str]:
     if not isinstance(nets, Mapping):
         return problems
     for name, settings in nets.items():
-        if not isinstance(settings, Mapping):
+        # The rule's settings of a gas (an unknown map kind is the schema's to refuse).
+        if not isinstance(settings, Mapping) or settings.get("map", "gas") != "gas":
             continue
         control = settings.get("control")
         if control == "none" and "m" in settings:
@@ -198,10 +203,15 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
                         f"collect.transitions ({transitions}), or too few pairs remain")
     # A gas initialises its prototypes on distinct random-walk points.
     for name, settings in config["nets"].items():
-        if settings["n_units"] > transitions:
+        if not has_gas(settings):
+            problems += _perfect_map_problems(name, settings)
+        elif settings["n_units"] > transitions:
             problems.append(f"nets.{name}.n_units: {settings['n_units']} is more than "
                             f"collect.transitions ({transitions}) points to start from")
     configured = list(config["nets"])
+    if not any(has_gas(settings) for settings in config["nets"].values()):
+        problems.append("nets: no gas among them (a perfect map alone has no Table 1, no "
+                        "sensory representation and no net to be the control of)")
     # The neuron sweep names its copies {net}_n{N}: a configured net of that name would be
     # overwritten by the copy.
     for name in swept_nets(config):
@@ -223,6 +233,9 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
         if net not in configured:
             problems.append(f"sweep.nets[{i}]: {net!r} is not a configured net (configured: "
                             f"{', '.join(configured)})")
+        elif config["sweep"]["nets"] != "all" and not has_gas(config["nets"][net]):
+            problems.append(f"sweep.nets[{i}]: {net!r} is a perfect map, which has no units "
+                            "to sweep")
     for i, n_units in enumerate(config["sweep"]["n_units"]):
         if n_units > transitions:
             problems.append(f"sweep.n_units[{i}]: {n_units} is more than collect.transitions "
@@ -237,6 +250,20 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
         plain_counterparts(config)
     except ConfigError as error:
         problems.append(str(error))
+    return problems
+
+
+def _perfect_map_problems(name: str, settings: Mapping[str, Any]) -> list[str]:
+    """A perfect map's bins must increase, and its cells stay few enough to be visited."""
+    problems = []
+    edges = settings["edges_steps"]
+    if any(low >= high for low, high in itertools.pairwise(edges)):
+        problems.append(f"nets.{name}.edges_steps: must increase strictly, got {edges}")
+    cells = (len(edges) + 1) ** len(settings["turns"])
+    if cells > MAX_PERFECT_SITUATIONS:
+        problems.append(f"nets.{name}.turns: {len(settings['turns'])} directions of "
+                        f"{len(edges) + 1} bins make {cells} situations, more than "
+                        f"{MAX_PERFECT_SITUATIONS}; use fewer directions or bin edges")
     return problems
 
 
@@ -280,9 +307,10 @@ def _listed_sweep_nets(config: Mapping[str, Any]) -> list[str]:
 
 def swept_nets(config: Mapping[str, Any]) -> list[str]:
     """The configured nets the neuron sweep trains at other sizes (``sweep.nets``: ``all`` or
-    a list), in the order of ``nets``."""
+    a list), in the order of ``nets``; never a perfect map, which has no units."""
     listed = set(_listed_sweep_nets(config))
-    return [name for name in config["nets"] if name in listed]
+    return [name for name, settings in config["nets"].items()
+            if name in listed and has_gas(settings)]
 
 
 def sweep_nets(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
@@ -301,6 +329,20 @@ def sweep_nets(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     return nets
 
 
+def gas_nets(config: Mapping[str, Any]) -> list[str]:
+    """The trained nets that are gases (:func:`sweep_nets` less the perfect maps): the nets of
+    the gas stages and of the tables of the sensory representation (Table 1, where the units
+    sit), which a map without units in sensory space has no place in."""
+    return [net for net, settings in sweep_nets(config).items() if has_gas(settings)]
+
+
+def map_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
+    """What the sensorimotor learning and the trials read of a net's map: its kind, and a
+    perfect map's settings (a gas's are in its trained file)."""
+    settings = net_settings(config, net)
+    return settings if not has_gas(settings) else {"map": "gas"}
+
+
 def base_net(config: Mapping[str, Any], net: str) -> str:
     """The configured net that ``net`` (a configured net or a sweep copy) derives from."""
     if net in config["nets"]:
@@ -312,10 +354,13 @@ def base_net(config: Mapping[str, Any], net: str) -> str:
 
 
 def net_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
-    """One net's complete settings: the shared ``gas`` section overridden by the net's own."""
+    """One net's complete settings: the shared ``gas`` section overridden by the net's own (a
+    perfect map's are its own: it has no gas)."""
     nets = sweep_nets(config)
     if net not in nets:
         raise ConfigError(f"nets.{net}: no such net (configured: {', '.join(nets)})")
+    if not has_gas(nets[net]):
+        return dict(nets[net])
     keys = GAS_SETTINGS + RULE_SETTINGS.get(nets[net]["control"], ())
     shared = {key: config["gas"][key] for key in keys if key in config["gas"]}
     return merge(shared, nets[net])
@@ -331,9 +376,9 @@ def theory_check_gas_settings(config: Mapping[str, Any], control: str) -> dict[s
 
 
 def plain_counterparts(config: Mapping[str, Any]) -> dict[str, str | None]:
-    """Every trained net mapped to the plain (uncontrolled) net of its size it is compared
+    """Every trained gas mapped to the plain (uncontrolled) net of its size it is compared
     with; None for a plain net.  A controlled net without a plain net of its size is refused."""
-    nets = {net: net_settings(config, net) for net in sweep_nets(config)}
+    nets = {net: net_settings(config, net) for net in gas_nets(config)}
     plain = {}
     for net, settings in nets.items():
         if settings["control"] == "none":

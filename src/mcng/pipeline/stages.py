@@ -21,6 +21,8 @@ from typing import Any
 
 from mcng.learning.nets import needs_dimension
 from mcng.pipeline.config import (
+    gas_nets,
+    map_settings,
     net_settings,
     online_learning_settings,
     plain_counterparts,
@@ -49,6 +51,12 @@ def _seeds_and_nets(config: Config) -> dict[str, Any]:
     return {"seeds": [int(seed) for seed in config["seeds"]], "nets": list(sweep_nets(config))}
 
 
+def _maps(config: Config) -> dict[str, dict[str, Any]]:
+    """Every net's map as the sensorimotor learning and the trials read it (a perfect map's
+    settings are read there; a gas's come in its trained file)."""
+    return {net: map_settings(config, net) for net in sweep_nets(config)}
+
+
 # The rules' params: each stage's slice of the config, for one part (see Part).
 STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     # The walk records the path, the views and the collisions; train_sensorimotor evaluates
@@ -59,21 +67,27 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     # One job per seed trains every net, and one learns every net's architecture: a job's
     # start-up (Python, numba and its cache) would otherwise cost about as much as a net's
     # training.  A net's settings are its own: a plain NG's hold none of the control's.
+    # A perfect map has no gas: the gas stages and the sensory representation's tables take
+    # the gases only (gas_nets).
     "train_gas": lambda config, _: {"settings": {net: net_settings(config, net)
-                                                 for net in sweep_nets(config)}},
-    "train_sensorimotor": lambda config, _: {"nets": list(sweep_nets(config)),
+                                                 for net in gas_nets(config)}},
+    "train_sensorimotor": lambda config, _: {"maps": _maps(config),
                                              "world": world_params(config),
                                              "settings": online_learning_settings(config)},
-    "trials": lambda config, _: {"nets": list(sweep_nets(config)), "world": world_params(config),
+    "trials": lambda config, _: {"maps": _maps(config), "world": world_params(config),
                                  "settings": config["trials"],
                                  "depth": config["sensorimotor"]["depth"]},
-    "entropy_table": lambda config, _: _seeds_and_nets(config),
-    "behaviour_table": lambda config, _: {**_seeds_and_nets(config), "robot": config["robot"],
+    "entropy_table": lambda config, _: {"seeds": [int(seed) for seed in config["seeds"]],
+                                        "nets": gas_nets(config)},
+    "behaviour_table": lambda config, _: {**_seeds_and_nets(config),
+                                          "gas_nets": gas_nets(config),
+                                          "robot": config["robot"],
                                           "fields": config["camera"]["receptive_fields"],
                                           "behaviour": config["behaviour"]},
     "sensory_statistics": lambda config, _: {
         "seeds": [int(seed) for seed in config["seeds"]],
-        "references": plain_counterparts(config), "figure_nets": list(config["nets"]),
+        "references": plain_counterparts(config),
+        "figure_nets": [net for net in gas_nets(config) if net in config["nets"]],
         "settings": config["situations"], "body_diameter": config["robot"]["body_diameter"]},
     "magnification_cases": lambda config, control: {
         "cases": config["magnification"]["cases"],
@@ -132,7 +146,7 @@ def path_reads(config: Config, stage: str, part: Part = None) -> dict[str, Any]:
 
 def reads_dimension(config: Config) -> bool:
     """Whether a net of the gas job reads d_GP (only controlled nets do)."""
-    return any(needs_dimension(net_settings(config, net)) for net in sweep_nets(config))
+    return any(needs_dimension(net_settings(config, net)) for net in gas_nets(config))
 
 
 # The stages whose results a stage reads, for one part (of the same seed, or of every seed).

@@ -25,6 +25,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from mcng.pipeline.config import gas_nets
+
 TABLES_DIR = "reports/tables"
 FIGURES_DIR = "reports/figures"
 
@@ -81,7 +83,8 @@ class Figure:
 
 @dataclass(frozen=True)
 class Animations:
-    """Figure 3, alive: one GIF per configured net, ``reports/figures/trial_{net}.gif``."""
+    """Figure 3, alive: one GIF per configured gas (beside its winning prototypes),
+    ``reports/figures/trial_{net}.gif``."""
 
     def paths(self, values: Mapping[str, Any]) -> list[str]:
         return [f"{FIGURES_DIR}/trial_{net}.gif" for net in values["figure_nets"]]
@@ -263,12 +266,15 @@ def page_values(config: Mapping[str, Any]) -> dict[str, Any]:
     the constants it states, such as the theory check's tolerance)."""
     seeds = [int(seed) for seed in config["seeds"]]
     scenario = str(config["scenario"])
-    sizes = sorted({int(net["n_units"]) for net in config["nets"].values()})
+    # The gases among the configured nets: a perfect map has no units, and no prototype to
+    # show beside its trials.
+    gases = [net for net in gas_nets(config) if net in config["nets"]]
+    sizes = sorted({int(config["nets"][net]["n_units"]) for net in gases})
     return {
         "seeds": seeds,
         "n_seeds": len(seeds),
         "seed": seeds[0],
-        "figure_nets": list(config["nets"]),
+        "figure_nets": gases,
         "scenario": scenario,
         "scenario_name": scenario.rsplit("/", 1)[-1].removesuffix(".yaml"),
         "n_units": " or ".join(str(size) for size in sizes),
