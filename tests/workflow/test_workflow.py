@@ -158,6 +158,36 @@ def test_the_claims_table_holds_every_stages_verdicts_with_unit_and_count(small_
                                   "not decidable at this sample size"), row
 
 
+def test_the_perfect_map_runs_through_learning_trials_and_behaviour_but_has_no_gas(small_run):
+    """The perfect-map control (map: perfect) skips the gas stages but is learned, tried and
+    tabled like every net; the tables of the gases (Table 1, the representation) leave it out."""
+    import csv
+
+    for seed in SEEDS:
+        interim = small_run / f"data/interim/seed{seed}"
+        assert not (interim / "gas_perfect.npz").exists()
+        architecture = load_npz(interim / "sensorimotor_perfect.npz")
+        # 3^5 cells, learned from the random walk's transitions and the online steps.
+        assert architecture["visits"].shape == (243, 3)
+        config = load_config([small_run / "config/config.yaml",
+                              small_run / "config/small.yaml"])
+        assert architecture["visits"].sum() == (config["collect"]["transitions"]
+                                               + config["sensorimotor"]["online_steps"])
+        assert (small_run / f"data/processed/seed{seed}/trials_perfect.csv").is_file()
+    tables = small_run / "reports/tables"
+
+    def nets_of(name: str) -> set[str]:
+        with open(tables / name, encoding="utf-8", newline="") as handle:
+            return {row.get("net") or row.get("net_controlled") for row in csv.DictReader(handle)}
+
+    assert {"left", "right", "safe"} <= {row["side"] for row in csv.DictReader(
+        open(tables / "behaviour.csv", encoding="utf-8", newline="")) if row["net"] == "perfect"}
+    assert "perfect" in nets_of("behaviour_by_seed.csv") and "perfect" in nets_of(
+        "trial_metrics.csv")
+    for name in ("entropy_by_seed.csv", "representation.csv", "representation_by_seed.csv"):
+        assert "perfect" not in nets_of(name), name
+
+
 def test_a_finished_run_has_nothing_to_do(copy_of_small_run):
     assert planned_jobs(copy_of_small_run) == []
 
@@ -253,6 +283,14 @@ RERUNS = {
         GASES + SENSORIMOTOR + jobs("trials")
         + MAGNIFICATION_CASES["literal"] + MAGNIFICATION_CASES["smoothed"]
         + [("magnification_check", ""), MAGNIFICATION_FIGURE] + TABLE_JOBS),
+    # The perfect-map control has no gas: its settings rerun the learning and the trials, and
+    # what reads the trials, never a gas job or the tables of the gases.
+    "the perfect map's bins": (
+        {"nets": {"perfect": {"edges_steps": [1, 4]}}},
+        SENSORIMOTOR + jobs("trials")
+        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "summary",
+                              "report", "all")]
+        + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     "a value set to what it was": ({"trials": {"max_steps": 80}}, []),
 }
 
