@@ -62,7 +62,7 @@ FIGURE_NETS = list(config["nets"])
 # The nets that are gases: a perfect map has no gas to train, draw or place in sensory space,
 # but learns, is tried and is judged like every net.
 GAS_NETS = gas_nets(config)
-FIGURE_GAS_NETS = [net for net in FIGURE_NETS if net in GAS_NETS]
+FIGURE_GAS_NETS = gas_nets(config, with_sweep=False)
 SWEEP = bool(config["sweep"]["n_units"])
 FIGURE_SEED = SEEDS[0]
 

@@ -329,11 +329,13 @@ def sweep_nets(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     return nets
 
 
-def gas_nets(config: Mapping[str, Any]) -> list[str]:
+def gas_nets(config: Mapping[str, Any], with_sweep: bool = True) -> list[str]:
     """The trained nets that are gases (:func:`sweep_nets` less the perfect maps): the nets of
     the gas stages and of the tables of the sensory representation (Table 1, where the units
-    sit), which a map without units in sensory space has no place in."""
-    return [net for net, settings in sweep_nets(config).items() if has_gas(settings)]
+    sit), which a map without units in sensory space has no place in.  Without the sweep's
+    copies: the configured gases, which the figures of the gases show."""
+    nets = sweep_nets(config) if with_sweep else config["nets"]
+    return [net for net, settings in nets.items() if has_gas(settings)]
 
 
 def map_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:

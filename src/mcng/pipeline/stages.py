@@ -87,7 +87,7 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     "sensory_statistics": lambda config, _: {
         "seeds": [int(seed) for seed in config["seeds"]],
         "references": plain_counterparts(config),
-        "figure_nets": [net for net in gas_nets(config) if net in config["nets"]],
+        "figure_nets": gas_nets(config, with_sweep=False),
         "settings": config["situations"], "body_diameter": config["robot"]["body_diameter"]},
     "magnification_cases": lambda config, control: {
         "cases": config["magnification"]["cases"],

@@ -268,7 +268,7 @@ def page_values(config: Mapping[str, Any]) -> dict[str, Any]:
     scenario = str(config["scenario"])
     # The gases among the configured nets: a perfect map has no units, and no prototype to
     # show beside its trials.
-    gases = [net for net in gas_nets(config) if net in config["nets"]]
+    gases = gas_nets(config, with_sweep=False)
     sizes = sorted({int(config["nets"][net]["n_units"]) for net in gases})
     return {
         "seeds": seeds,
