@@ -377,7 +377,7 @@ def test_a_claim_naming_a_net_that_is_not_configured_is_refused_before_any_job(
     message = result.stdout + result.stderr
     assert result.returncode != 0
     assert ("claim 'controlled_less_curved': nets[1]: unknown net 'mcgn2' (configured: ng, "
-            "mcng1, mcng2, mcng1_smoothed, mcng2_smoothed)") in message, message[-2000:]
+            "mcng1, mcng2, mcng1_smoothed, mcng2_smoothed, perfect)") in message, message[-2000:]
     assert "Job " not in message and output_digests(workspace) == before
 
 
