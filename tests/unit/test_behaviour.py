@@ -98,7 +98,8 @@ def rate_claim(nets, sides, direction="greater", threshold=0.5, claim_id=None):
 
 
 def verdicts(metrics, claims):
-    out = claim_verdicts(metrics, claims, n_bootstrap=500)
+    # Each claim judged alone (no family): these tests pin the rule for one claim.
+    out = claim_verdicts(metrics, claims, n_bootstrap=500, family=None)
     return dict(zip(out["id"], out["verdict"], strict=True)), out
 
 

@@ -36,7 +36,8 @@ SETTINGS = settings(max_examples=60, deadline=None, derandomize=True,
 
 
 def _judge(metrics: pd.DataFrame, claims: list[dict]) -> pd.DataFrame:
-    return claim_verdicts(metrics, claims, n_bootstrap=200).set_index("id")
+    # Each claim judged alone (no family): the parts are judged beside the whole here.
+    return claim_verdicts(metrics, claims, n_bootstrap=200, family=None).set_index("id")
 
 
 # ---------------------------------------------------------------------- rate claims, combined

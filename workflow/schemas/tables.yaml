@@ -111,8 +111,12 @@ tables:
       effect: float?
       effect_low: float?
       effect_high: float?
-      p_value: float?
+      p_value: float?     # one-sided, raw
+      family: str?        # the claims Holm's correction runs over (empty: a family of one)
+      p_adjusted: float?  # Holm-adjusted over the family; the verdict is decided on it
       verdict: str
+      detectable_effect: float?  # "not decidable" only: effect (distance from the null) detected at 80 % power
+      seeds_needed: float?       # "not decidable" only: seeds the observed effect needs at 80 % power
   figure3_counts:     # the paper's single trials: in how many seeds a net does what Figure 3 shows
     columns:
       net: str
@@ -231,3 +235,4 @@ tables:
       effect_high: float?
       p_value: float?
       verdict: str?
+      p_adjusted: float?  # Holm over the controlled nets' claims

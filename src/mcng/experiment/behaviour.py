@@ -21,6 +21,11 @@ start poses with the same noise seeds.  So (see :mod:`mcng.experiment.seedstats`
     avoidance step: it counts as avoiding later than any trial that did (+inf); other missing
     values are dropped.
 
+The claims judged together (the whole file, in the workflow) are one family: their p-values
+are Holm-adjusted (:mod:`mcng.experiment.multiplicity`) and the verdicts decided on the
+adjusted ones; a claim left "not decidable" gets the effect its seeds could detect and the
+seeds its observed effect would need (:mod:`mcng.experiment.power`).
+
 Claims are checked when loaded (:func:`mcng.experiment.claims.load_claims`): an unknown kind,
 quantity,
 direction, side or key is refused with the claim's id named, before anything is computed.
@@ -28,7 +33,7 @@ direction, side or key is refused with the claim's id named, before anything is 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -42,8 +47,16 @@ from mcng.experiment.claims import (
     load_claims,
     load_figure3,
 )
+from mcng.experiment.multiplicity import holm_adjusted
 from mcng.experiment.net_names import NET_ORDER
-from mcng.experiment.seedstats import bootstrap_mean_interval, seed_test, wilson_interval
+from mcng.experiment.power import detectable_effect, seeds_needed
+from mcng.experiment.seedstats import (
+    INTERVAL,
+    SeedTest,
+    bootstrap_mean_interval,
+    seed_test,
+    wilson_interval,
+)
 from mcng.experiment.trial_path import TrialPath, split_trials
 from mcng.experiment.trials import trial_metrics
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
@@ -198,24 +211,48 @@ def claim_verdicts(
     confidence: float = 0.95,
     n_bootstrap: int = 2000,
     seed: int = 0,
+    family: str | None = "behaviour",
 ) -> pd.DataFrame:
     """One row per claim in the columns of :data:`mcng.experiment.verdicts.VERDICT_COLUMNS`: the
-    test,
-    the unit (seed) and how many, the observed values, the effect with its interval, the
-    one-sided p-value and the verdict.  Every bootstrap draws from ``default_rng(seed)``."""
-    rows = []
+    test, the unit (seed) and how many, the observed values, the effect with its interval, the
+    one-sided p-value, its Holm adjustment over the claims given (the ``family``; None judges
+    each claim alone), the verdict on the adjusted p-value and, for a "not decidable", the
+    power columns of :func:`_power`.  Every bootstrap draws from ``default_rng(seed)``."""
+    judged = []
     sides = [*SIDE_ORDER, *sorted(set(metrics["side"]) - set(SIDE_ORDER))]
     for claim in claims:
         check_claim(claim, sides)
-        if claim["kind"] == "rate":
-            result = _rate_claim(metrics, claim, confidence, n_bootstrap, seed)
-        else:
-            result = _compare_claim(metrics, claim, confidence, n_bootstrap, seed)
-        rows.append({"id": claim["id"], "section": claim.get("section", ""),
-                     "status": claim.get("status", "stated"),
-                     "claim": " ".join(str(claim.get("text", "")).split()),
-                     "paper": _paper_text(claim.get("paper")), "unit": "seed", **result})
+        judge = _rate_claim if claim["kind"] == "rate" else _compare_claim
+        result, decide, weakest = judge(metrics, claim, confidence, n_bootstrap, seed)
+        judged.append(({"id": claim["id"], "section": claim.get("section", ""),
+                        "status": claim.get("status", "stated"),
+                        "claim": " ".join(str(claim.get("text", "")).split()),
+                        "paper": _paper_text(claim.get("paper")), "unit": "seed", **result},
+                       decide, weakest))
+    raw = [row["p_value"] for row, _, _ in judged]
+    adjusted = holm_adjusted(raw) if family else np.asarray(raw, dtype=float)
+    # Holm rejects at least what Bonferroni does: the power is stated at Bonferroni's level.
+    level = (1.0 - confidence) / 2.0 / max(1, int(np.sum(~np.isnan(adjusted)))
+                                           if family else 1)
+    rows = []
+    for (row, decide, weakest), p_adjusted in zip(judged, adjusted, strict=True):
+        row = {**row, "family": family or "", "p_adjusted": float(p_adjusted),
+               "verdict": decide(float(p_adjusted))}
+        rows.append({**row, **_power(weakest, level, row["verdict"])})
     return pd.DataFrame(rows)
+
+
+def _power(result: SeedTest, level: float, verdict: str) -> dict[str, float]:
+    """For a claim left undecided: the effect its seeds detect at 80 % power at ``level`` (a
+    distance from the null in the claimed direction) and the seeds the observed effect
+    would need (:mod:`mcng.experiment.power`); nan for a decided claim."""
+    if verdict != UNDECIDABLE:
+        return {"detectable_effect": np.nan, "seeds_needed": np.nan}
+    values = np.asarray(result.values, dtype=float)
+    sd = float(values.std(ddof=1)) if values.size > 1 else np.nan
+    toward = (result.effect - result.null) * (1.0 if result.direction == "greater" else -1.0)
+    return {"detectable_effect": detectable_effect(sd, result.n, level),
+            "seeds_needed": seeds_needed(toward, sd, level)}
 
 
 def _paper_text(paper: Any) -> str:
@@ -236,7 +273,7 @@ def _values(frame: pd.DataFrame, quantity: str) -> np.ndarray:
 
 
 def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
-                n_bootstrap: int, seed: int) -> dict:
+                n_bootstrap: int, seed: int) -> tuple[dict, Callable[[float], str], SeedTest]:
     quantity, direction = claim["quantity"], claim["direction"]
     threshold = float(claim.get("threshold", 0.5))
     parts, results = [], []
@@ -257,12 +294,21 @@ def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: flo
     verdicts = [r.verdict for r in results]
     verdict = (NOT_SUPPORTED if NOT_SUPPORTED in verdicts
                else SUPPORTED if all(v == SUPPORTED for v in verdicts) else UNDECIDABLE)
+
+    def decide(p_adjusted: float) -> str:
+        # Every part was supported at its own p-value; at the claim's adjusted one the claim
+        # may not be, and then each part is judged again at that p-value.
+        if verdict != SUPPORTED or p_adjusted < (1.0 - confidence) / 2.0:
+            return verdict
+        again = [r.judged_at(p_adjusted) for r in results]
+        return NOT_SUPPORTED if NOT_SUPPORTED in again else UNDECIDABLE
+
     # The combination closest to failing carries the claim's effect.
     weakest = max(results, key=lambda r: -np.inf if np.isnan(r.p_value) else r.p_value) \
         if any(not np.isnan(r.p_value) for r in results) else results[0]
     return {
         "test": f"per-seed rate vs {threshold:g}: exact sign-flip test over seeds, one-sided "
-                f"(max over {len(results)}); bootstrap interval over seeds",
+                f"(max over {len(results)}); {INTERVAL} over seeds",
         "unit_count": min(r.n for r in results),
         "group": ", ".join(f"{n} {s}" for n in claim["nets"] for s in claim["sides"]),
         "reference": f"rate {'>' if direction == 'greater' else '<'} {threshold:g}",
@@ -271,7 +317,7 @@ def _rate_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: flo
         "p_value": float(np.nanmax([r.p_value for r in results]))
         if any(not np.isnan(r.p_value) for r in results) else np.nan,
         "verdict": verdict,
-    }
+    }, decide, weakest
 
 
 def _interval_text(low: float, high: float, n_seeds: int) -> str:
@@ -282,7 +328,8 @@ def _interval_text(low: float, high: float, n_seeds: int) -> str:
 
 
 def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
-                   n_bootstrap: int, seed: int) -> dict:
+                   n_bootstrap: int, seed: int
+                   ) -> tuple[dict, Callable[[float], str], SeedTest]:
     quantity, direction, sides = claim["quantity"], claim["direction"], claim["sides"]
     group = _select(metrics, claim["nets"], sides)
     reference = _select(metrics, claim["reference"], sides)
@@ -314,15 +361,15 @@ def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: 
                     f"delta > 0 in {sum(e > 0 for e in effects)}, < 0 in "
                     f"{sum(e < 0 for e in effects)} of {len(effects)} seeds")
     return {
-        "test": f"{test}: exact sign-flip test over seeds, one-sided; bootstrap interval over "
-                f"seeds; margin {margin:g}",
+        "test": f"{test}: exact sign-flip test over seeds, one-sided; {INTERVAL} over seeds; "
+                f"margin {margin:g}",
         "unit_count": result.n,
         "group": f"{'+'.join(claim['nets'])} ({side_text})",
         "reference": f"{'+'.join(claim['reference'])} ({side_text})",
         "observed": observed,
         "effect": result.effect, "effect_low": result.low, "effect_high": result.high,
         "p_value": result.p_value, "verdict": result.verdict,
-    }
+    }, result.judged_at, result
 
 
 def _median_text(values: np.ndarray) -> str:

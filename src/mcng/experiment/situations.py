@@ -182,10 +182,17 @@ def more_units_near_verdict(by_seed: pd.DataFrame, net: str, reference: str = "n
                 "p_value": np.nan, "verdict": UNDECIDABLE}
     _, p_value = stats.fisher_exact([[k1, n1 - k1], [k2, n2 - k2]], alternative="greater")
     low, high = newcombe_interval(k1, n1, k2, n2, confidence)
-    alpha = (1.0 - confidence) / 2.0
-    verdict = SUPPORTED if p_value < alpha else NOT_SUPPORTED if high < margin else UNDECIDABLE
     return {**out, "effect": k1 / n1 - k2 / n2, "effect_low": low, "effect_high": high,
-            "p_value": float(p_value), "verdict": verdict}
+            "p_value": float(p_value),
+            "verdict": _near_units_verdict(float(p_value), high, confidence, margin)}
+
+
+def _near_units_verdict(p_value: float, high: float, confidence: float, margin: float) -> str:
+    if np.isnan(p_value):
+        return UNDECIDABLE
+    if p_value < (1.0 - confidence) / 2.0:
+        return SUPPORTED
+    return NOT_SUPPORTED if high < margin else UNDECIDABLE
 
 
 def sensory_table(scenario: Scenario, walks: Mapping[int, Mapping[str, np.ndarray]],
@@ -221,7 +228,13 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
                          confidence: float = 0.95, margin: float = 0.05) -> pd.DataFrame:
     """Per net over seeds: units coding near views against the data's share, the quantisation
     errors, and for a controlled net (``references[net]`` its plain net of the same size, None
-    for a plain net) the verdict on "more units on the rare, critical views than NG"."""
+    for a plain net) the verdict on "more units on the rare, critical views than NG".
+
+    The controlled nets' claims are one family (``family`` "representation"): the verdict is
+    decided on the p-value Holm-adjusted over them (``p_adjusted``).
+    """
+    from mcng.experiment.multiplicity import holm_adjusted
+
     rows = []
     for net, reference in references.items():
         mine = by_seed[by_seed["net"] == net]
@@ -241,7 +254,15 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
                                                    "effect_low", "effect_high", "p_value",
                                                    "verdict")}
         rows.append({**row, **verdict})
-    return pd.DataFrame(rows)
+    frame = pd.DataFrame(rows)
+    judged = frame["verdict"] != ""
+    frame["p_adjusted"] = np.nan
+    frame.loc[judged, "p_adjusted"] = holm_adjusted(frame.loc[judged, "p_value"].to_numpy())
+    frame.loc[judged, "verdict"] = [
+        _near_units_verdict(p, high, confidence, margin)
+        for p, high in zip(frame.loc[judged, "p_adjusted"], frame.loc[judged, "effect_high"],
+                           strict=True)]
+    return frame
 
 
 def representation_verdicts(table: pd.DataFrame) -> list[dict[str, Any]]:
@@ -266,6 +287,7 @@ def representation_verdicts(table: pd.DataFrame) -> list[dict[str, Any]]:
                          f"near views are {row['data_share_near']:.3f} of the frames"),
             "effect": row["effect"], "effect_low": row["effect_low"],
             "effect_high": row["effect_high"], "p_value": row["p_value"],
+            "family": "representation", "p_adjusted": row["p_adjusted"],
             "verdict": row["verdict"],
         })
     return rows

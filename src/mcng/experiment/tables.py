@@ -127,9 +127,10 @@ def entropy_verdicts(by_seed: pd.DataFrame, table: pd.DataFrame,
     the per-seed difference controlled minus plain (the two share initial prototypes and input
     order, a paired design), tested with the exact sign-flip test over seeds.
     """
-    from mcng.experiment.seedstats import seed_test
+    from mcng.experiment.multiplicity import holm_adjusted
+    from mcng.experiment.seedstats import INTERVAL, seed_test
 
-    rows = []
+    rows, results = [], []
     for row in table.itertuples(index=False):
         if not row.compared_with:
             continue
@@ -137,6 +138,7 @@ def entropy_verdicts(by_seed: pd.DataFrame, table: pd.DataFrame,
             by_seed[by_seed["net"] == row.compared_with], on="seed", suffixes=("_mc", "_ng"))
         result = seed_test((paired["entropy_mc"] - paired["entropy_ng"]).to_numpy(), 0.0,
                            "greater", 0.0, confidence)
+        results.append(result)
         rows.append({
             "id": f"entropy_{row.net_controlled}_above_{row.compared_with}", "section": "Table 1",
             "claim": f"Magnification control raises the winner entropy ({row.net_controlled}, "
@@ -147,12 +149,18 @@ def entropy_verdicts(by_seed: pd.DataFrame, table: pd.DataFrame,
                       f"H_max {row.h_max:.4f}" if pd.notna(row.paper_entropy_controlled)
                       else f"no value for the {row.control} rule; H_max {row.h_max:.4f}"),
             "test": "per-seed entropy difference (paired: same initial prototypes and inputs): "
-                    "exact sign-flip test over seeds, one-sided; bootstrap interval",
+                    f"exact sign-flip test over seeds, one-sided; {INTERVAL}",
             "unit": "seed", "unit_count": result.n,
             "group": row.net_controlled, "reference": row.compared_with,
             "observed": f"higher in {row.seeds_controlled_above} of {row.n_seeds} seeds; "
                         f"controlled {row.entropy_controlled_mean:.4f}, m = {row.m_mean:.3f}",
             "effect": result.effect, "effect_low": result.low, "effect_high": result.high,
-            "p_value": result.p_value, "verdict": result.verdict,
+            "p_value": result.p_value,
         })
+    # Table 1's claims are one family of their own (a question about the map, not the
+    # behaviour): Holm over them, the verdict on the adjusted p-value.
+    adjusted = holm_adjusted([r.p_value for r in results])
+    for row, result, p_adjusted in zip(rows, results, adjusted, strict=True):
+        row.update({"family": "entropy", "p_adjusted": float(p_adjusted),
+                    "verdict": result.judged_at(float(p_adjusted))})
     return rows

@@ -13,6 +13,7 @@ stays light.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -43,8 +44,12 @@ VERDICT_COLUMNS = (
     "effect",
     "effect_low",
     "effect_high",
-    "p_value",
+    "p_value",     # one-sided, raw
+    "family",      # the claims Holm's correction runs over (empty: a family of one)
+    "p_adjusted",  # p_value Holm-adjusted over the family; the verdict is decided on it
     "verdict",
+    "detectable_effect",  # for a "not decidable": the effect the units detect at 80 % power
+    "seeds_needed",       # ... and the units the observed effect would need (mcng.experiment.power)
 )
 
 
@@ -60,7 +65,9 @@ def verdict_frame(source: str, rows: Iterable[Mapping[str, Any]]) -> pd.DataFram
         if row.get("status", "stated") not in STATUSES:
             raise ValueError(f"verdict row {row.get('id')!r}: status must be one of "
                              f"{STATUSES}, got {row['status']!r}")
-        records.append({"status": "stated", **row, "source": source})
+        # A stage that judges one claim at a time is its own family: nothing to adjust.
+        records.append({"status": "stated", "family": "",
+                        "p_adjusted": row.get("p_value", math.nan), **row, "source": source})
     return pd.DataFrame(records, columns=list(VERDICT_COLUMNS))
 
 

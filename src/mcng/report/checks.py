@@ -116,6 +116,17 @@ def _verdict_problems(claims: pd.DataFrame, name: str = "claims") -> list[str]:
         f"one of {list(VERDICTS)}"]
 
 
+def _adjustment_problems(claims: pd.DataFrame, name: str) -> list[str]:
+    """An adjusted p-value is never below its raw one, and exists exactly where it does."""
+    if not {"p_value", "p_adjusted"} <= set(claims.columns):
+        return []
+    raw, adjusted = (claims[c].astype(float) for c in ("p_value", "p_adjusted"))
+    bad = (adjusted < raw - _TOLERANCE) | (raw.isna() != adjusted.isna())
+    ids = claims["id"][bad].tolist() if "id" in claims.columns else claims.index[bad].tolist()
+    return [f"{name}.p_adjusted: below p_value or missing where it is not in claims {ids}"] \
+        if bad.any() else []
+
+
 def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
     """Violations of what any correct run satisfies."""
     problems: list[str] = []
@@ -151,8 +162,10 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
                                  f"{prefix}_high")
     for name in ("claims", "sensitivity"):
         if name in tables:
-            problems += _in_unit_interval(tables[name], name, ["p_value"])
+            problems += _in_unit_interval(tables[name], name, [
+                c for c in ("p_value", "p_adjusted") if c in tables[name].columns])
             problems += _verdict_problems(tables[name], name)
+            problems += _adjustment_problems(tables[name], name)
     if "sensory" in tables:
         frame = tables["sensory"]
         shares = [c for c in frame.columns if c.endswith("_share") or c.startswith("share_")]

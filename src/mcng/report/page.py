@@ -187,7 +187,8 @@ def claims_from_table(claims: pd.DataFrame) -> list[Claim]:
         status = f" [{row['status']}]" if row.get("status") == "implied" else ""
         unit = _units(row.get("unit_count", ""), row.get("unit", ""))
         evidence = "; ".join(part for part in (str(row.get("observed", "")), unit,
-                                              str(row.get("test", ""))) if part)
+                                              str(row.get("test", "")), _p_text(row),
+                                              _power_text(row)) if part)
         out.append(Claim(claim=f"{row.get('claim') or row['id']}{status}",
                          verdict=str(row["verdict"]), evidence=evidence))
     return out
@@ -195,6 +196,28 @@ def claims_from_table(claims: pd.DataFrame) -> list[Claim]:
 
 def _claims_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
     return {"claims": claims_from_table(_read(inputs, "claims"))}
+
+
+def _p_text(row: Mapping[str, Any]) -> str:
+    """The raw p-value and, in a family, the adjusted one the verdict is decided on."""
+    if row.get("p_value", "") == "":
+        return ""
+    text = f"p = {float(row['p_value']):.2g}"
+    if row.get("family") and row.get("p_adjusted", "") != "":
+        text += (f", Holm-adjusted over the {row['family']} claims "
+                 f"{float(row['p_adjusted']):.2g}")
+    return text
+
+
+def _power_text(row: Mapping[str, Any]) -> str:
+    """For a claim left undecided: what its seeds detect and what its observed effect needs."""
+    parts = []
+    if row.get("detectable_effect", "") != "":
+        parts.append(f"the seeds detect an effect of {_fmt(row['detectable_effect'], 3)} at "
+                     f"80 % power")
+    if row.get("seeds_needed", "") != "":
+        parts.append(f"the observed effect needs {_seeds(str(row['seeds_needed']))} seeds")
+    return ", ".join(parts)
 
 
 def claim_details(rows: Sequence[Mapping[str, str]]) -> list[ClaimDetail]:
@@ -212,13 +235,26 @@ def claim_details(rows: Sequence[Mapping[str, str]]) -> list[ClaimDetail]:
                   ("compared", " against ".join(name for name in (cell("group"),
                                                                   cell("reference")) if name)),
                   ("observed", cell("observed")), ("effect [interval]", effect),
-                  ("p-value", cell("p_value")))
+                  ("p-value, one-sided", cell("p_value")),
+                  (f"p-value, Holm-adjusted over the {cell('family')} claims"
+                   if cell("family") else "", cell("p_adjusted") if cell("family") else ""),
+                  ("effect detectable at 80 % power",
+                   _fmt(cell("detectable_effect"), 3) if cell("detectable_effect") else ""),
+                  ("seeds the observed effect needs", _seeds(cell("seeds_needed"))))
         out.append(ClaimDetail(
             id=row["id"], heading=tuple(part for part in (cell("source"), cell("section"),
                                                           cell("status")) if part),
             claim=cell("claim") or row["id"], verdict=row["verdict"],
             fields=tuple((label, value) for label, value in fields if value)))
     return out
+
+
+def _seeds(value: str) -> str:
+    # Written as a float column (nan where a claim is decided); a count reads as one.
+    if not value:
+        return ""
+    number = float(value)
+    return f"{number:.0f}" if math.isfinite(number) else "more than can be run"
 
 
 def _claims_detail(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:

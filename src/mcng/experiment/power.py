@@ -1,0 +1,78 @@
+"""What a run's seeds can detect: power of the seed-level test, as a normal-theory estimate.
+
+The exact sign-flip test of a mean over n seeds (:func:`mcng.experiment.seedstats.sign_flip_p`)
+has no closed-form power.  For its power this module uses the one-sample t-test's
+(``statsmodels.stats.power.TTestPower``, one-sided), an approximation stated as such: the
+permutation test of a mean and the t-test agree in large samples (Fisher's randomisation
+argument), and the per-seed spread ``sd`` is the observed one, taken as the truth.  One
+exact bound is added: with n seeds the smallest sign-flip p-value is 2^-n, so below
+:func:`min_seeds` seeds no effect at all can be detected, whatever the t-test says.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+POWER = 0.8
+# Beyond this many seeds the search stops: the effect is too small to be worth seeds.
+MAX_SEEDS = 10**6
+# A spread this small relative to the effect is rounding (the same rate in every seed).
+_NO_SPREAD = 1e-12
+
+
+def min_seeds(level: float) -> int:
+    """The fewest seeds at which the exact sign-flip test can reach ``p < level`` (2^-n)."""
+    if not 0 < level < 1:
+        raise ValueError(f"level must lie in (0, 1), got {level!r}")
+    n = 2
+    while 2.0 ** -n >= level:
+        n += 1
+    return n
+
+
+def detectable_effect(sd: float, n: int, level: float, power: float = POWER) -> float:
+    """The smallest mean effect (distance from the null, in the claimed direction) that a
+    one-sided test at ``level`` detects with ``power`` over ``n`` seeds of spread ``sd``.
+
+    nan below :func:`min_seeds` seeds (no effect can be detected) or without a spread
+    (``n < 2``); 0 when the seeds do not vary (any effect shows in every seed).
+    """
+    if n < max(2, min_seeds(level)) or not np.isfinite(sd):
+        return np.nan
+    if sd <= _NO_SPREAD:
+        return 0.0
+    from statsmodels.stats.power import TTestPower
+
+    d = TTestPower().solve_power(effect_size=None, nobs=n, alpha=level, power=power,
+                                 alternative="larger")
+    return float(d) * float(sd)
+
+
+def seeds_needed(effect: float, sd: float, level: float, power: float = POWER) -> float:
+    """The seeds a one-sided test at ``level`` needs to detect ``effect`` (the observed
+    distance from the null, positive in the claimed direction) with ``power`` at spread ``sd``.
+
+    nan when the effect is not in the claimed direction (no number of seeds helps) or the
+    spread is unknown; at least :func:`min_seeds`; inf beyond :data:`MAX_SEEDS`.
+    """
+    if not (np.isfinite(effect) and np.isfinite(sd)) or effect <= 0:
+        return np.nan
+    floor = min_seeds(level)
+    if sd <= _NO_SPREAD * effect:
+        return float(floor)
+    from statsmodels.stats.power import TTestPower
+
+    def enough(n: int) -> bool:
+        return float(TTestPower().power(effect_size=effect / sd, nobs=float(n), alpha=level,
+                                        alternative="larger")) >= power
+
+    # The power grows with n: double up to enough seeds, then bisect to the fewest.
+    low, high = floor - 1, floor
+    while not enough(high):
+        if high > MAX_SEEDS:
+            return np.inf
+        low, high = high, 2 * high
+    while high - low > 1:
+        middle = (low + high) // 2
+        low, high = (low, middle) if enough(middle) else (middle, high)
+    return float(high)
