@@ -87,7 +87,11 @@ def test_only_undecided_claims_get_the_power_columns():
     assert out.loc["open", "seeds_needed"] == seeds_needed(rates.mean() - 0.5,
                                                            rates.std(ddof=1), level)
     assert 10 < out.loc["open", "seeds_needed"] < 1000
-    # The direction counts: claimed "less", the same rates lie on the wrong side.
-    against = claim_verdicts(metrics, [rate_claim(["ng"], ["left"], "less", claim_id="x")],
-                             n_bootstrap=300)
-    assert math.isnan(against.set_index("id").loc["x", "seeds_needed"])
+    # The direction counts: claimed "less" than 0.5, a mean of 0.53 lies on the wrong side;
+    # the claim stays undecided, with a detectable effect but no seeds that would help.
+    wrong_side = seed_trials("ng", "left", [0.7, 0.4, 0.8, 0.3, 0.5, 0.6, 0.2, 0.7, 0.6, 0.5],
+                             10)
+    against = claim_verdicts(wrong_side, [rate_claim(["ng"], ["left"], "less", claim_id="x")],
+                             n_bootstrap=300).set_index("id").loc["x"]
+    assert against["verdict"] == UNDECIDABLE and against["detectable_effect"] > 0
+    assert math.isnan(against["seeds_needed"])
