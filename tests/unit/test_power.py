@@ -16,7 +16,7 @@ import pytest
 from test_behaviour import rate_claim, seed_trials
 
 from mcng.experiment.behaviour import claim_verdicts
-from mcng.experiment.power import detectable_effect, min_seeds, seeds_needed
+from mcng.experiment.power import detectable_effect, min_seeds, seeds_for_power, seeds_needed
 from mcng.experiment.seedstats import sign_flip_p
 from mcng.experiment.verdicts import SUPPORTED, UNDECIDABLE
 
@@ -95,3 +95,21 @@ def test_only_undecided_claims_get_the_power_columns():
                              n_bootstrap=300).set_index("id").loc["x"]
     assert against["verdict"] == UNDECIDABLE and against["detectable_effect"] > 0
     assert math.isnan(against["seeds_needed"])
+
+
+def test_the_power_overlay_takes_the_most_any_material_undecided_claim_needs():
+    """Guards the rule behind config/power.yaml's seeds: the largest seeds_needed over the
+    undecided claims whose observed distance from the null is at least their margin; a
+    smaller effect (0.05 against a margin of 0.1), a row without seeds and a row of another
+    stage do not count."""
+    claims = [{"id": "big", "kind": "compare", "margin": 0.1},
+              {"id": "small", "kind": "compare", "margin": 0.1},
+              {"id": "rate", "kind": "rate", "threshold": 0.5},
+              {"id": "decided", "kind": "compare"}]
+    verdicts = pd.DataFrame({
+        "id": ["big", "small", "rate", "decided", "entropy_x"],
+        "effect": [-0.2, 0.05, 0.3, 0.4, 0.1],
+        "seeds_needed": [40.0, 500.0, 12.0, np.nan, 999.0]})
+    assert seeds_for_power(verdicts, claims) == 40
+    assert seeds_for_power(verdicts[verdicts["id"] == "rate"], claims) == 12
+    assert seeds_for_power(verdicts.iloc[:0], claims) == 0

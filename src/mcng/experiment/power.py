@@ -11,7 +11,13 @@ exact bound is added: with n seeds the smallest sign-flip p-value is 2^-n, so be
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 POWER = 0.8
 # Beyond this many seeds the search stops: the effect is too small to be worth seeds.
@@ -76,3 +82,24 @@ def seeds_needed(effect: float, sd: float, level: float, power: float = POWER) -
         middle = (low + high) // 2
         low, high = (low, middle) if enough(middle) else (middle, high)
     return float(high)
+
+
+def seeds_for_power(verdicts: pd.DataFrame, claims: Iterable[Mapping[str, Any]]) -> int:
+    """The seeds a run needs so that every undecided claim whose observed effect matters
+    would be detected at 80 % power: the largest ``seeds_needed`` of the ``verdicts`` rows
+    (a claims table) whose distance from the claim's null (a rate claim's ``threshold``, a
+    comparison's 0) is at least its ``margin`` (the smallest effect that matters; 0 for a rate
+    claim).  Claims with a smaller observed effect, or none in the claimed direction, would
+    need seeds out of proportion to what they say; 0 when no claim qualifies.
+    """
+    bounds = {c["id"]: (float(c.get("threshold", 0.5)), 0.0) if c["kind"] == "rate"
+              else (0.0, float(c.get("margin", 0.1))) for c in claims}
+    needed = [0.0]
+    for row in verdicts.to_dict("records"):
+        if row["id"] not in bounds or not np.isfinite(row.get("seeds_needed", np.nan)):
+            continue
+        null, margin = bounds[row["id"]]
+        # The effects are written rounded: a margin met to 1e-9 is met.
+        if abs(float(row["effect"]) - null) >= margin - 1e-9:
+            needed.append(float(row["seeds_needed"]))
+    return int(max(needed))

@@ -128,7 +128,20 @@ SECTIONS: tuple[Section, ...] = (
              "(<code>reports/tables/claims.csv</code>). Claims marked [implied] follow from what "
              "the paper says rather than being said. The unit of every behavioural test is the "
              "seed (a seed's trials share its trained maps); where the replication disagrees "
-             "with the paper, the verdict says so; that is a result.</p>"),
+             "with the paper, the verdict says so; that is a result.</p>"
+             "<p>How a verdict is reached: each claim's one-sided p-value (the exact sign-flip "
+             "test over seeds) is Holm-adjusted over its family, the claims its stage judges "
+             "together (the behavioural claims; Table 1's entropy claims; the representation "
+             "claims, each a family of its own), and <em>supported</em> needs the adjusted "
+             "p-value below 2.5 %; both p-values are shown. Intervals over seeds are BCa "
+             "bootstrap intervals at Hesterberg's expanded level (98.3 % at ten seeds for a "
+             "nominal 95 %): a percentile interval covers the true mean in only about 90 % of "
+             "replications at ten seeds. <em>Not supported</em> needs that interval to exclude "
+             "every effect of at least the claim's margin. For a claim left <em>not "
+             "decidable</em>, the effect its seeds detect at 80 % power and the seeds its "
+             "observed effect would need (the t-test's power as an approximation, at "
+             "Bonferroni's level over the family; <code>config/power.yaml</code> runs that many "
+             "seeds).</p>"),
         View("claims_summary", tables=("claims",)),
     )),
     Section("Table 1: winner entropy", (
@@ -215,12 +228,12 @@ SECTIONS: tuple[Section, ...] = (
              "trials (side <em>safe</em>: the scenario's safe starts).</p>"),
         Table("behaviour_by_seed"),
         Heading("Behaviour over seeds"),
-        Text("<p>Per net and side, the mean of the per-seed rates with a bootstrap 95 % "
-             "interval over seeds.</p>"),
+        Text("<p>Per net and side, the mean of the per-seed rates with a 95 % interval over "
+             "seeds (BCa bootstrap at the expanded level).</p>"),
         Table("behaviour"),
         Figure("behaviour_stats.png",
-               "Collision rates (mean over seeds) with bootstrap 95 % intervals over seeds, per "
-               "net and start side.",
+               "Collision rates (mean over seeds) with 95 % intervals over seeds (expanded BCa "
+               "bootstrap), per net and start side.",
                draw="mcng.report.figures.behaviour:figure_behaviour_stats", tables=("behaviour",)),
         Heading("Every claim in detail"),
         View("claims_detail", tables=("claims",)),
