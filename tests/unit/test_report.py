@@ -1,13 +1,14 @@
 """The report: the section list, and the page rendered from it."""
 
 import importlib
+import math
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, verdict_frame
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE, verdict_frame
 from mcng.pipeline.config import load_config
 from mcng.report.page import TEMPLATE_DIR, VIEWS, ReportInputs, caption_text, render_report
 from mcng.report.sections import (
@@ -84,23 +85,53 @@ def test_the_summary_renders_the_stages_verdicts_without_deciding(config, tmp_pa
     assert '<span class="verdict undecided">a word no stage writes</span>' in html
 
 
+def test_the_summary_gives_both_p_values_and_the_power_of_an_open_claim(config, tmp_path):
+    """Guards the summary's numbers: the raw p-value, the adjusted one the verdict rests on
+    with its family, and for an open claim what its seeds detect and what it would need."""
+    claims = verdict_frame("behaviour", [
+        {"id": "a", "claim": "decided", "verdict": SUPPORTED, "unit": "seed", "unit_count": 10,
+         "p_value": 0.001, "family": "behaviour", "p_adjusted": 0.02},
+        {"id": "b", "claim": "open", "verdict": UNDECIDABLE, "unit": "seed", "unit_count": 10,
+         "p_value": 0.0039, "family": "behaviour", "p_adjusted": 0.066,
+         "detectable_effect": 0.3673, "seeds_needed": 13.0},
+        {"id": "c", "claim": "alone", "verdict": UNDECIDABLE, "unit": "seed", "unit_count": 10,
+         "p_value": 0.2, "seeds_needed": math.inf}])
+    html = page(config, tmp_path, View("claims_summary", ("claims",)),
+                tables={"claims": claims})
+    assert "p = 0.001, Holm-adjusted over the behaviour claims 0.02" in html
+    assert ("p = 0.0039, Holm-adjusted over the behaviour claims 0.066; the seeds detect an "
+            "effect of 0.367 at 80 % power, the observed effect needs 13 seeds") in html
+    # A claim judged alone shows one p-value; no finite number of seeds is said as such.
+    assert "p = 0.2; the observed effect needs more seeds than can be run" in html
+    assert "Holm-adjusted over the  claims" not in html
+
+
 def test_the_detail_shows_every_claim_with_its_non_empty_columns_as_written(config, tmp_path):
     claims = ("source,id,section,status,claim,paper,test,unit,unit_count,group,reference,"
-              "observed,effect,effect_low,effect_high,p_value,verdict\n"
+              "observed,effect,effect_low,effect_high,p_value,family,p_adjusted,verdict,"
+              "detectable_effect,seeds_needed\n"
               "behaviour,ng_left,5.2,implied,NG passes from the left,pass,sign-flip,seed,10,"
-              "ng,,0.9 of seeds,0.250000,0.1,0.4,0.0625,not supported\n"
-              "magnification,alpha_1d,3,stated,,,,replicate,3,,,0.354,,,,,supported\n")
+              "ng,,0.9 of seeds,0.250000,0.1,0.4,0.0625,behaviour,0.5,not supported,,\n"
+              "behaviour,open,5.2,stated,A claim left open,,sign-flip,seed,10,ng,,,0.1,-0.1,"
+              "0.3,0.2,behaviour,1.0,not decidable at this sample size,0.31234,41.0\n"
+              "magnification,alpha_1d,3,stated,,,,replicate,3,,,0.354,,,,,,,supported,,\n")
     html = page(config, tmp_path, View("claims_detail", ("claims",)),
                 tables={"claims": claims})
-    first, second = (part.split("</article>")[0]
-                     for part in html.split('<article class="claim-detail"')[1:3])
+    first, open_claim, second = (part.split("</article>")[0]
+                                 for part in html.split('<article class="claim-detail"')[1:4])
     assert ('<span class="verdict not-supported">not supported</span> <code>ng_left</code>'
             " · behaviour · 5.2 · implied") in first
     assert '<p class="claim-text">NG passes from the left</p>' in first
     # The file's strings, not re-formatted: 0.250000 stays, the interval beside it.
     assert "<dt>effect [interval]</dt><dd>0.250000 [0.1, 0.4]</dd>" in first
     assert "<dt>unit</dt><dd>10 seeds</dd>" in first and "<dt>compared</dt><dd>ng</dd>" in first
-    assert "<dt>p-value</dt><dd>0.0625</dd>" in first
+    # Both p-values, the adjusted one with its family; the power only for an open claim.
+    assert "<dt>p-value, one-sided</dt><dd>0.0625</dd>" in first
+    assert ("<dt>p-value, Holm-adjusted over the behaviour claims</dt><dd>0.5</dd>"
+            in first)
+    assert "power" not in first
+    assert "<dt>effect detectable at 80 % power</dt><dd>0.312</dd>" in open_claim
+    assert "<dt>seeds the observed effect needs</dt><dd>41</dd>" in open_claim
     # No claim text: the id stands in; empty columns are left out.
     assert '<p class="claim-text">alpha_1d</p>' in second
     assert "<dt>test</dt>" not in second and "effect" not in second

@@ -216,7 +216,9 @@ def _power_text(row: Mapping[str, Any]) -> str:
         parts.append(f"the seeds detect an effect of {_fmt(row['detectable_effect'], 3)} at "
                      f"80 % power")
     if row.get("seeds_needed", "") != "":
-        parts.append(f"the observed effect needs {_seeds(str(row['seeds_needed']))} seeds")
+        seeds = float(row["seeds_needed"])
+        parts.append(f"the observed effect needs {seeds:.0f} seeds" if math.isfinite(seeds)
+                     else "the observed effect needs more seeds than can be run")
     return ", ".join(parts)
 
 
