@@ -36,6 +36,7 @@ def test_file_sources_include_the_script_and_what_it_imports(tmp_path):
     script.write_text("import json\nfrom mcng.experiment.tables import entropy_table\n"
                       "from mcng.common import io\n")
     names = {path.name for path in file_sources(script)}
-    # tables.py imports mcng.experiment.seedstats inside a function: still a source of the stage.
+    # tables.py imports mcng.experiment.seedstats and .multiplicity inside a function: still
+    # sources of the stage.
     assert names == {"stage.py", "__init__.py", "tables.py", "entropy.py", "seedstats.py",
-                     "verdicts.py", "io.py"}
+                     "multiplicity.py", "verdicts.py", "io.py"}
