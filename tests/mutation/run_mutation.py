@@ -66,12 +66,17 @@ class Target:
 TARGETS: dict[str, Target] = {
     "seedstats": Target(
         "src/mcng/experiment/seedstats.py",
-        ("tests/unit/test_seedstats.py", "tests/unit/test_seeding_sources.py"),
+        ("tests/unit/test_seedstats.py", "tests/unit/test_seeding_sources.py",
+         "tests/unit/test_interval_coverage.py", "tests/unit/test_power.py"),
     ),
     "verdicts": Target(
         "src/mcng/experiment/verdicts.py",
         ("tests/unit/test_seedstats.py", "tests/unit/test_behaviour.py",
          "tests/unit/test_situations.py"),
+    ),
+    "multiplicity": Target(
+        "src/mcng/experiment/multiplicity.py",
+        ("tests/unit/test_multiplicity.py", "tests/unit/test_behaviour.py"),
     ),
     "claims": Target(
         "src/mcng/experiment/claims.py",
