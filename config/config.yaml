@@ -91,8 +91,11 @@ sensorimotor:
 
 trials:
   max_steps: 150             # a trial ends at a collision, the far end, or this many steps
-  safe_steps: 20             # trials from the scenario's safe_starts (free space, between
-                             # obstacles) run this many steps; a straight run stays clear longer
+  safe_margin: 10            # trials from the scenario's safe_starts (free space, between
+                             # obstacles) run as many steps as the longest straight run from a
+                             # safe start takes to collide (47 in paper.yaml), plus this many: a
+                             # net that keeps straight collides in every safe trial, also one
+                             # whose few turns delay the collision by up to 10 steps (21 cm)
   jitter:                    # further trials from perturbed starts, for statistics
     per_side: 20
     position_std: 0.02       # m
@@ -109,6 +112,10 @@ behaviour:                   # the representation along a trial (the paper's acc
                              # of the point a straight run from the start would hit
   free_space_front_max: 0.3  # an assembly codes free space if the mean of its prototype's
                              # front receptive fields (|azimuth| < 45 deg) is below this
+  onset_turns: 3             # the heading-based onset of an avoidance: the step by which the robot
+                             # has turned a net this many steps (36 deg) away from the obstacle
+                             # ahead. From the left start 3 turns begun at step 7 clear C1, 2
+                             # do not (one never does): a twitch is not yet an avoidance
 
 magnification:               # the theory check on inputs of known density (no robot data)
   replicates: 3              # seeds per case, for the spread; the schedule is gas: above

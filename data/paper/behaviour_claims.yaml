@@ -15,13 +15,23 @@
 #                       side listed (all must agree)
 #              compare: `nets` (pooled) against `reference` (pooled), over `sides` (pooled)
 #   sides      left, right (the nominal runs and their jittered starts), safe (the scenario's
-#              safe_starts: free space and between obstacles, trials.safe_steps steps each)
+#              safe_starts: free space and between obstacles; each trial as many steps as the
+#              longest straight run from a safe start takes to collide, plus
+#              trials.safe_margin, so that driving straight collides in every safe trial)
 #   quantity   collided, reached_goal (rate or compare); for compare also a column of the
-#              trial metrics: first_avoidance_step (first turn away from the obstacle a
-#              straight run would hit, on the first approach), first_turn_step, n_turns,
-#              turn_fraction, curvature (before any collision), cumulative_evaluation,
-#              near_free_space_share (share of the approach's steps near the hit point whose
-#              winning assembly codes free space)
+#              trial metrics: n_turns, turn_fraction, curvature (before any collision),
+#              cumulative_evaluation, near_free_space_share (share of the approach's steps
+#              near the hit point whose winning assembly codes free space), or onset (when the
+#              avoidance starts, on the metric named by onset_metric)
+#   onset_metric  (quantity onset, required there and nowhere else) which onset of the trial
+#              metrics the claim is judged on, stated here before any result:
+#              first_turn_step (the first turn of any kind), first_avoidance_step (the first
+#              turn away from the obstacle a straight run would hit, on the first approach:
+#              an isolated twitch counts), heading_onset_step (the step by which the robot has
+#              turned a net behaviour.onset_turns steps away from that obstacle, turns towards
+#              it cancelling turns away).  The paper's "first avoidance motion" is a motion that
+#              takes the robot off the obstacle, so its claims use heading_onset_step; the
+#              other two stay in the trial metrics and the behaviour tables.
 #   direction  less | greater: the claimed direction of `nets` relative to `reference`
 #              (compare) or of the rate relative to `threshold` (rate)
 #   threshold  (rate) the rate that separates "collides" from "does not collide"
@@ -86,7 +96,8 @@ claims:
       "The first avoidance motion is executed in step 11 (from start), while the system with
       mcNG1 starts avoiding in step 7 (cf. figure 3 middle)."
     kind: compare
-    quantity: first_avoidance_step
+    quantity: onset
+    onset_metric: heading_onset_step
     nets: [mcng1]
     reference: [ng]
     sides: [right]
@@ -133,7 +144,8 @@ claims:
       [...] uses an assembly representing free space during the following three steps. [...]
       mcNG2 is too late to initiate an avoidance movement"
     kind: compare
-    quantity: first_avoidance_step
+    quantity: onset
+    onset_metric: heading_onset_step
     nets: [mcng2]
     reference: [mcng1]
     sides: [right]
@@ -315,8 +327,10 @@ claims:
     section: "5.2"
     text: >-
       "all systems are able to navigate without collisions in safe situations such as between
-      obstacles or free space (not depicted)" (trials of trials.safe_steps steps from the
-      scenario's safe starts; "without collisions" read as a collision rate below 0.1, every net)
+      obstacles or free space (not depicted)" (trials from the scenario's safe starts, each as
+      long as the longest straight run from a safe start takes to collide plus
+      trials.safe_margin steps, so that a net which keeps straight collides within every safe
+      trial; "without collisions" read as a collision rate below 0.1, every net)
     kind: rate
     quantity: collided
     nets: [ng, mcng1, mcng2]

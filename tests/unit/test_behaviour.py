@@ -21,6 +21,7 @@ from mcng.experiment.behaviour import (
     trial_metrics_frame,
     wilson_interval,
 )
+from mcng.experiment.claims import ONSET, ONSET_METRICS
 from mcng.experiment.verdicts import (
     NOT_SUPPORTED,
     SUPPORTED,
@@ -59,6 +60,8 @@ def seed_trials(net, side, rates, per_seed=20, first=8.0, curvature=2.0, shift=0
             "net": net, "side": side, "seed": seed, "start": np.arange(per_seed),
             "collided": collided, "reached_goal": ~collided, "steps": 40,
             "first_avoidance_step": first + k / per_seed + shift,
+            # Two more turns away after the first: the heading-based onset follows it.
+            "heading_onset_step": first + 2 + k / per_seed + shift,
             "n_turns": 5, "turn_fraction": 0.2 + 0.01 * k,
             "curvature": curvature + 0.1 * k / per_seed + shift,
             "cumulative_evaluation": 30.0 - 10.0 * collided,
@@ -86,9 +89,13 @@ def paper_like_metrics(n_seeds=10, per_seed=12):
 
 def compare_claim(quantity, direction="less", nets=("mcng1",), reference=("ng",),
                   sides=("right",), margin=0.1):
+    """A compare claim on ``quantity``; an onset metric is named as the claims file names it
+    (quantity ``onset`` with its ``onset_metric``)."""
+    onset = {"quantity": ONSET, "onset_metric": quantity} if quantity in ONSET_METRICS else {}
     return {"id": f"{quantity}_{direction}", "kind": "compare", "quantity": quantity,
             "nets": list(nets), "reference": list(reference), "sides": list(sides),
-            "direction": direction, "margin": margin, "text": "t", "paper": {"ng": 11}}
+            "direction": direction, "margin": margin, "text": "t", "paper": {"ng": 11},
+            **onset}
 
 
 def rate_claim(nets, sides, direction="greater", threshold=0.5, claim_id=None):

@@ -144,10 +144,11 @@ properties:
   trials:
     type: object
     additionalProperties: false
-    required: [max_steps, safe_steps, jitter]
+    required: [max_steps, safe_margin, jitter]
     properties:
       max_steps: {type: integer, minimum: 1, maximum: 100000}
-      safe_steps: {type: integer, minimum: 1, maximum: 100000}
+      # Steps beyond the longest straight run from a safe start (mcng.experiment.approach).
+      safe_margin: {type: integer, minimum: 0, maximum: 100000}
       jitter:
         type: object
         additionalProperties: false
@@ -176,10 +177,12 @@ properties:
     description: how the behaviour stage reads the representation along a trial
     type: object
     additionalProperties: false
-    required: [near, free_space_front_max]
+    required: [near, free_space_front_max, onset_turns]
     properties:
       near: {type: number, exclusiveMinimum: 0, maximum: 1}
       free_space_front_max: {type: number, exclusiveMinimum: 0, maximum: 1}
+      # A net turn of 15 steps (180 degrees) already points the robot back where it came from.
+      onset_turns: {type: integer, minimum: 1, maximum: 15}
 
   magnification:
     description: the check of the magnification theory on inputs of known density

@@ -70,6 +70,9 @@ tables:
       goal_high: float?
       median_first_avoidance_step: float?
       n_never_avoided: int
+      median_first_turn_step: float?
+      median_heading_onset_step: float?
+      n_no_heading_onset: int
       mean_n_turns: float
       mean_curvature: float?
       mean_cumulative_evaluation: float
@@ -90,6 +93,9 @@ tables:
       goal_high: float
       median_first_avoidance_step: float?
       n_never_avoided: int
+      median_first_turn_step: float?
+      median_heading_onset_step: float?
+      n_no_heading_onset: int
       mean_n_turns: float
       mean_curvature: float?
       mean_cumulative_evaluation: float
@@ -132,6 +138,7 @@ tables:
       steps: int
       first_turn_step: float?
       first_avoidance_step: float?
+      heading_onset_step: float?    # the step by which it turned behaviour.onset_turns away
       n_turns: int
       turn_fraction: float?
       path_length: float

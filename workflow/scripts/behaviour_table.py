@@ -33,9 +33,10 @@ with stage_log(snakemake.log[0]) as log:
                                              azimuths, params.behaviour["free_space_front_max"])
                   for key, path in zip(keys, snakemake.input.gases, strict=True)}
     robot = {"step_length": params.robot["step_length"],
-             "radius": params.robot["body_diameter"] / 2.0}
+             "radius": params.robot["body_diameter"] / 2.0, "turn_deg": params.robot["turn_deg"]}
     metrics = trial_metrics_frame(trials, load_scenario(snakemake.input.scenario), robot,
-                                  free_space, params.behaviour["near"])
+                                  free_space, params.behaviour["near"],
+                                  params.behaviour["onset_turns"])
     table = behaviour_table(metrics)
     by_seed = behaviour_table(metrics, by=("net", "side", "seed"))
     counts = figure3_counts(metrics, figure3)

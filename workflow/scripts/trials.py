@@ -6,6 +6,7 @@ import numpy as np
 from mcng.common.io import write_columns_csv
 from mcng.common.progress import Progress
 from mcng.common.seeding import stream_int, stream_rng
+from mcng.experiment.approach import safe_trial_steps
 from mcng.experiment.trials import trial_outcomes, trial_set_columns, trial_starts
 from mcng.learning.gas import NeuralGas
 from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas
@@ -26,9 +27,12 @@ with stage_log(snakemake.log[0]) as log:
               for side in ("left", "right")}
     max_steps = {side: settings["max_steps"] for side in starts}
     if env.scenario.safe_starts:
-        # "Safe situations" (free space, between obstacles): short trials, one per safe start.
+        # "Safe situations" (free space, between obstacles): one trial per safe start, long
+        # enough that driving straight collides from every one.
         starts["safe"] = np.array(list(env.scenario.safe_starts.values()))
-        max_steps["safe"] = settings["safe_steps"]
+        max_steps["safe"] = safe_trial_steps(env.scenario, env.robot_config.step_length,
+                                             env.robot_config.radius, settings["safe_margin"])
+        log.write(f"safe trials: {max_steps['safe']} steps\n")
     n_trials = sum(len(poses) for poses in starts.values())
     for net, gas_path, sensorimotor_path, trials_path in zip(
             snakemake.params.nets, snakemake.input.gases, snakemake.input.sensorimotor,

@@ -17,9 +17,10 @@ start poses with the same noise seeds.  So (see :mod:`mcng.experiment.seedstats`
   - ``compare`` on a yes/no quantity (collided, reached_goal): the seed's rate difference,
     group minus reference (paired: the same starts and noise seeds);
   - ``compare`` on a numeric quantity: the seed's Cliff's delta P(X > Y) - P(X < Y) of the
-    group's trials X against the reference's Y.  A trial that never avoided has no first
-    avoidance step: it counts as avoiding later than any trial that did (+inf); other missing
-    values are dropped.
+    group's trials X against the reference's Y.  A claim on the onset of the avoidance
+    (quantity ``onset``) is judged on the onset metric its ``onset_metric`` names.  A trial
+    that never avoided has no onset: it counts as avoiding later than any trial that did
+    (+inf); other missing values are dropped.
 
 Claims are checked when loaded (:func:`mcng.experiment.claims.load_claims`): an unknown kind,
 quantity,
@@ -28,6 +29,7 @@ direction, side or key is refused with the claim's id named, before anything is 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
@@ -37,6 +39,8 @@ import pandas as pd
 from mcng.experiment import approach
 from mcng.experiment.claims import (
     BINARY_QUANTITIES,
+    ONSET,
+    ONSET_METRICS,
     SIDE_ORDER,
     check_claim,
     load_claims,
@@ -47,11 +51,15 @@ from mcng.experiment.seedstats import bootstrap_mean_interval, seed_test, wilson
 from mcng.experiment.trial_path import TrialPath, split_trials
 from mcng.experiment.trials import trial_metrics
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.world.robot import RobotConfig
 
 __all__ = ["check_claim", "load_claims", "load_figure3", "wilson_interval"]
 
-# A trial without any turn avoided "never": later than every trial that turned.
-_MISSING_AS = {"first_avoidance_step": np.inf, "first_turn_step": np.inf}
+# A trial without an onset avoided "never": later than every trial that had one.
+_MISSING_AS = dict.fromkeys(ONSET_METRICS, np.inf)
+# The heading-based onset: a net turn of this many steps away from the obstacle ahead (the
+# config's behaviour.onset_turns; see docs/method.md for why three).
+ONSET_TURNS = 3
 TRIAL_KEYS = ("net", "side", "seed", "start")
 
 
@@ -73,18 +81,22 @@ def trial_metrics_frame(
     robot: Mapping[str, float] | None = None,
     free_space: Mapping[tuple[int, str], np.ndarray] | None = None,
     near: float = 0.1,
+    onset_turns: int = ONSET_TURNS,
 ) -> pd.DataFrame:
     """Metrics of every trial in a long frame of trials (one row per step).
 
     ``trials`` has the trial columns of :func:`mcng.experiment.trials.run_trial` plus the keys
     ``net``,
     ``side``, ``seed`` and ``start`` that identify a trial; returns one row per trial.  With a
-    ``scenario`` and the ``robot``'s ``step_length`` and ``radius`` the geometry of
+    ``scenario`` and the ``robot``'s ``step_length``, ``radius`` (and ``turn_deg``, the robot's default if absent) the geometry of
     :mod:`mcng.experiment.approach` is added: ``approached`` (what a straight run from the start
-    would hit), ``hit`` (what the collision hit), and ``first_avoidance_step`` becomes the first
-    turn away from the approached obstacle.  With ``free_space[(seed, net)]`` (per assembly: does it
-    code free space) ``near_free_space_share`` is the share of the first approach's steps within
-    ``near`` metres of the hit point whose winning assembly codes free space.
+    would hit), ``hit`` (what the collision hit), ``first_avoidance_step`` becomes the first
+    turn away from the approached obstacle and ``heading_onset_step`` the step by which its
+    heading has turned ``onset_turns`` turns away from the obstacle's face
+    (:func:`mcng.experiment.approach.heading_onset_step`; ``first_turn_step`` stays the first
+    turn of any kind).  With ``free_space[(seed, net)]`` (per assembly: does it code free space)
+    ``near_free_space_share`` is the share of the first approach's steps within ``near`` metres
+    of the hit point whose winning assembly codes free space.
     """
     keys = [k for k in TRIAL_KEYS if k in trials.columns]
     runs: dict[tuple[float, float, float], approach.StraightRun] = {}
@@ -93,14 +105,14 @@ def trial_metrics_frame(
         row = {**dict(zip(keys, key, strict=True)), **trial_metrics(path)}
         if scenario is not None:
             row.update(_approach_metrics(path, row, scenario, robot or {}, runs, free_space,
-                                         near))
+                                         near, onset_turns))
         rows.append(row)
     return pd.DataFrame(rows)
 
 
 def _approach_metrics(path: TrialPath, row: Mapping[str, Any], scenario: Any,
                       robot: Mapping[str, float], runs: dict, free_space: Any,
-                      near: float) -> dict[str, Any]:
+                      near: float, onset_turns: int) -> dict[str, Any]:
     step_length, radius = float(robot["step_length"]), float(robot["radius"])
     pose = (float(path.x[0]), float(path.y[0]), float(path.heading[0]))
     if pose not in runs:  # the nets of a seed share their starts
@@ -108,7 +120,10 @@ def _approach_metrics(path: TrialPath, row: Mapping[str, Any], scenario: Any,
     run = runs[pose]
     out = {"approached": run.hit, "straight_steps": run.steps,
            "hit": approach.collision_hit(scenario, path, step_length),
-           "first_avoidance_step": approach.first_avoidance_step(path, run)}
+           "first_avoidance_step": approach.first_avoidance_step(path, run),
+           "heading_onset_step": approach.heading_onset_step(
+               path, run, onset_turns,
+               math.radians(float(robot.get("turn_deg", RobotConfig.turn_deg))))}
     if free_space is not None and (row.get("seed"), row.get("net")) in free_space:
         codes_free = np.asarray(free_space[(row["seed"], row["net"])], dtype=bool)
         mask = approach.near_steps(path, run, near)
@@ -130,7 +145,8 @@ def behaviour_table(metrics: pd.DataFrame,
     the seed's trials.  Otherwise a rate is the mean of the per-seed rates and its interval a
     bootstrap over seeds (the unit of replication); ``n_seeds`` counts them.
     ``median_first_avoidance_step`` is over the trials that avoided at all;
-    ``n_never_avoided`` counts those that did not.
+    ``n_never_avoided`` counts those that did not; likewise ``median_first_turn_step`` and,
+    where the metrics have it, ``median_heading_onset_step`` with ``n_no_heading_onset``.
     """
     per_seed = "seed" in by
     rows = []
@@ -154,6 +170,14 @@ def behaviour_table(metrics: pd.DataFrame,
         row["median_first_avoidance_step"] = float(first.median()) if first.notna().any() \
             else np.nan
         row["n_never_avoided"] = int(first.isna().sum())
+        for column, count in (("first_turn_step", None),
+                              ("heading_onset_step", "n_no_heading_onset")):
+            if column in group:
+                values = group[column].astype(float)
+                row[f"median_{column}"] = float(values.median()) if values.notna().any() \
+                    else np.nan
+                if count is not None:
+                    row[count] = int(values.isna().sum())
         for column in ("n_turns", "curvature", "cumulative_evaluation", "near_free_space_share"):
             if column in group:
                 row[f"mean_{column}"] = float(group[column].astype(float).mean())
@@ -228,10 +252,15 @@ def _select(metrics: pd.DataFrame, nets: Sequence[str], sides: Sequence[str]) ->
     return metrics[metrics["net"].isin(list(nets)) & metrics["side"].isin(list(sides))]
 
 
-def _values(frame: pd.DataFrame, quantity: str) -> np.ndarray:
-    values = frame[quantity].astype(float).to_numpy()
-    if quantity in _MISSING_AS:
-        return np.where(np.isnan(values), _MISSING_AS[quantity], values)
+def _column(claim: Mapping[str, Any]) -> str:
+    """The trial-metrics column a claim is judged on: an onset claim's stated onset metric."""
+    return claim["onset_metric"] if claim["quantity"] == ONSET else claim["quantity"]
+
+
+def _values(frame: pd.DataFrame, column: str) -> np.ndarray:
+    values = frame[column].astype(float).to_numpy()
+    if column in _MISSING_AS:
+        return np.where(np.isnan(values), _MISSING_AS[column], values)
     return values[~np.isnan(values)]
 
 
@@ -283,7 +312,7 @@ def _interval_text(low: float, high: float, n_seeds: int) -> str:
 
 def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: float,
                    n_bootstrap: int, seed: int) -> dict:
-    quantity, direction, sides = claim["quantity"], claim["direction"], claim["sides"]
+    quantity, direction, sides = _column(claim), claim["direction"], claim["sides"]
     group = _select(metrics, claim["nets"], sides)
     reference = _select(metrics, claim["reference"], sides)
     binary = quantity in BINARY_QUANTITIES
@@ -308,7 +337,8 @@ def _compare_claim(metrics: pd.DataFrame, claim: Mapping[str, Any], confidence: 
                     f"{reference[quantity].astype(float).mean():.2f}; per seed "
                     + (", ".join(texts) if texts else "none"))
     else:
-        test = "per-seed Cliff's delta of the trials"
+        stated = " (the claim's onset_metric)" if claim["quantity"] == ONSET else ""
+        test = f"per-seed Cliff's delta of the trials' {quantity}{stated}"
         observed = (f"median {_median_text(_values(group, quantity))} vs "
                     f"{_median_text(_values(reference, quantity))}; "
                     f"delta > 0 in {sum(e > 0 for e in effects)}, < 0 in "

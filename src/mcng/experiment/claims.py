@@ -17,8 +17,12 @@ from mcng.experiment.verdicts import STATUSES
 # The trials' sides: the nominal runs with their jittered starts, and the safe starts.
 SIDE_ORDER = ("left", "right", "safe")
 BINARY_QUANTITIES = {"collided": "collision", "reached_goal": "goal"}
-NUMERIC_QUANTITIES = ("first_avoidance_step", "first_turn_step", "n_turns", "turn_fraction",
-                      "curvature", "cumulative_evaluation", "near_free_space_share")
+# A claim on when the avoidance starts has quantity ONSET and names, in its `onset_metric`,
+# which of the trial metrics' onsets it is judged on: stated with the claim, before any result.
+ONSET = "onset"
+ONSET_METRICS = ("first_turn_step", "first_avoidance_step", "heading_onset_step")
+NUMERIC_QUANTITIES = (ONSET, "n_turns", "turn_fraction", "curvature", "cumulative_evaluation",
+                      "near_free_space_share")
 FIGURE3_OUTCOMES = ("collision", "pass")
 # Figure 3 shows the nominal runs from the two starts.
 FIGURE3_SIDES = ("left", "right")
@@ -27,7 +31,7 @@ FIGURE3_SIDES = ("left", "right")
 KINDS = ("rate", "compare")
 _COMMON_KEYS = {"id", "section", "status", "text", "kind", "quantity", "nets", "sides",
                 "direction", "paper"}
-_KIND_KEYS = {"rate": {"threshold"}, "compare": {"reference", "margin"}}
+_KIND_KEYS = {"rate": {"threshold"}, "compare": {"reference", "margin", "onset_metric"}}
 _REQUIRED = {"rate": {"id", "kind", "quantity", "nets", "sides", "direction"},
              "compare": {"id", "kind", "quantity", "nets", "sides", "direction", "reference"}}
 
@@ -94,6 +98,7 @@ def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER,
     if claim["quantity"] not in quantities:
         raise ValueError(f"{where}: quantity must be one of {quantities}, "
                          f"got {claim['quantity']!r}")
+    _check_onset_metric(claim, where)
     if claim.get("status", "stated") not in STATUSES:
         raise ValueError(f"{where}: status must be one of {STATUSES}, got {claim['status']!r}")
     for key in ("nets", "sides") + (("reference",) if kind == "compare" else ()):
@@ -116,3 +121,18 @@ def check_claim(claim: Mapping[str, Any], sides: Sequence[str] = SIDE_ORDER,
     margin = claim.get("margin", 0.1)
     if kind == "compare" and not (isinstance(margin, int | float) and margin >= 0):
         raise ValueError(f"{where}: margin must be a non-negative number, got {margin!r}")
+
+
+def _check_onset_metric(claim: Mapping[str, Any], where: str) -> None:
+    """An onset claim names its onset metric; no other claim names one."""
+    metric = claim.get("onset_metric")
+    if claim["quantity"] != ONSET:
+        if "onset_metric" in claim:
+            raise ValueError(f"{where}: onset_metric is for quantity {ONSET!r}, not "
+                             f"{claim['quantity']!r}")
+        return
+    if metric is None:
+        raise ValueError(f"{where}: missing key 'onset_metric' (quantity {ONSET!r} names the "
+                         f"onset it is judged on: one of {ONSET_METRICS})")
+    if metric not in ONSET_METRICS:
+        raise ValueError(f"{where}: onset_metric must be one of {ONSET_METRICS}, got {metric!r}")

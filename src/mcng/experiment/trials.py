@@ -173,11 +173,12 @@ def jittered_starts(
     noise = rng.normal(size=(n, 3)) * np.array(
         [position_std, position_std, np.deg2rad(heading_std_deg)])
     poses = nominal + noise
-    poses[:, 2] = _wrap(poses[:, 2])
+    poses[:, 2] = wrap_angles(poses[:, 2])
     return poses
 
 
-def _wrap(angle: np.ndarray) -> np.ndarray:
+def wrap_angles(angle: np.ndarray) -> np.ndarray:
+    """Angles (rad) wrapped to [-pi, pi)."""
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
@@ -206,7 +207,7 @@ def trial_metrics(trial: TrialPath | pd.DataFrame) -> dict[str, Any]:
     kept = slice(0, len(path) - 1) if collided else slice(None)
     xy = path.xy[kept]
     path_length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())
-    heading_change = float(np.abs(_wrap(np.diff(path.heading[kept]))).sum())
+    heading_change = float(np.abs(wrap_angles(np.diff(path.heading[kept]))).sum())
     first = float(first_turn[0]) if first_turn.size else np.nan
     return {
         "collided": collided,
