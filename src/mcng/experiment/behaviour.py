@@ -86,10 +86,10 @@ def trial_metrics_frame(
     """Metrics of every trial in a long frame of trials (one row per step).
 
     ``trials`` has the trial columns of :func:`mcng.experiment.trials.run_trial` plus the keys
-    ``net``,
-    ``side``, ``seed`` and ``start`` that identify a trial; returns one row per trial.  With a
-    ``scenario`` and the ``robot``'s ``step_length``, ``radius`` (and ``turn_deg``, the robot's default if absent) the geometry of
-    :mod:`mcng.experiment.approach` is added: ``approached`` (what a straight run from the start
+    ``net``, ``side``, ``seed`` and ``start`` that identify a trial; returns one row per trial.
+    With a ``scenario`` and the ``robot``'s ``step_length``, ``radius`` (and ``turn_deg``, the
+    robot's default if absent) the geometry of :mod:`mcng.experiment.approach` is added:
+    ``approached`` (what a straight run from the start
     would hit), ``hit`` (what the collision hit), ``first_avoidance_step`` becomes the first
     turn away from the approached obstacle and ``heading_onset_step`` the step by which its
     heading has turned ``onset_turns`` turns away from the obstacle's face

@@ -212,7 +212,8 @@ SECTIONS: tuple[Section, ...] = (
         Heading("Per seed"),
         Text("<p>The seed is the unit of replication: its trials share its trained gas and "
              "weights. Rates per net, side and seed, with Wilson 95 % intervals over the seed's "
-             "trials (side <em>safe</em>: the scenario's safe starts).</p>"),
+             "trials (side <em>safe</em>: the scenario's safe starts, each trial long enough "
+             "that driving straight collides).</p>"),
         Table("behaviour_by_seed"),
         Heading("Behaviour over seeds"),
         Text("<p>Per net and side, the mean of the per-seed rates with a bootstrap 95 % "
