@@ -57,8 +57,8 @@ __all__ = ["check_claim", "load_claims", "load_figure3", "wilson_interval"]
 
 # A trial without an onset avoided "never": later than every trial that had one.
 _MISSING_AS = dict.fromkeys(ONSET_METRICS, np.inf)
-# The heading-based onset: a net turn of this many steps away from the obstacle ahead (the
-# config's behaviour.onset_turns; see docs/method.md for why three).
+# The heading-based onset: the heading this many turns further from the face of the obstacle
+# ahead than at the start (the config's behaviour.onset_turns; docs/method.md says why three).
 ONSET_TURNS = 3
 TRIAL_KEYS = ("net", "side", "seed", "start")
 
@@ -89,10 +89,10 @@ def trial_metrics_frame(
     ``net``, ``side``, ``seed`` and ``start`` that identify a trial; returns one row per trial.
     With a ``scenario`` and the ``robot``'s ``step_length``, ``radius`` (and ``turn_deg``, the
     robot's default if absent) the geometry of :mod:`mcng.experiment.approach` is added:
-    ``approached`` (what a straight run from the start
-    would hit), ``hit`` (what the collision hit), ``first_avoidance_step`` becomes the first
-    turn away from the approached obstacle and ``heading_onset_step`` the step by which its
-    heading has turned ``onset_turns`` turns away from the obstacle's face
+    ``approached`` (what a straight run from the start would hit), ``hit`` (what the collision
+    hit), ``first_avoidance_step`` becomes the first turn away from the approached obstacle and
+    ``heading_onset_step`` the step by which its heading has turned ``onset_turns`` turns away
+    from the obstacle's face
     (:func:`mcng.experiment.approach.heading_onset_step`; ``first_turn_step`` stays the first
     turn of any kind).  With ``free_space[(seed, net)]`` (per assembly: does it code free space)
     ``near_free_space_share`` is the share of the first approach's steps within ``near`` metres
