@@ -74,6 +74,13 @@ BAD_EDITS = [
      lambda c: (c["nets"].update(ng_n10={**c["nets"]["ng"], "n_units": 20}),
                 c["sweep"].update(n_units=[10], nets=["ng"])),
      "nets.ng_n10: the neuron sweep names its copy of ng at sweep.n_units[0] = 10 so too"),
+    ("sensitivity grid of one axis",
+     lambda c: c.update(sensitivity={"grid": {"depth": {"sensorimotor.depth": [1, 2]}}}),
+     "sensitivity.grid"),
+    ("sensitivity grid of words",
+     lambda c: c.update(sensitivity={"grid": {"depth": {"sensorimotor.depth": ["one"]},
+                                              "collision": {"reward.collision": [-1.0]}}}),
+     "sensitivity.grid.depth.sensorimotor.depth[0]"),
     ("robot too large for its starts", lambda c: c["robot"].update(body_diameter=0.3),
      "robot.body_diameter: the robot does not fit at"),
 ]

@@ -101,7 +101,7 @@ set-resources:
   report:              {mem_mb: 900, runtime: 5}
   animation:           {mem_mb: 1000, runtime: 5}
   sensory_statistics:  {mem_mb: 1100, runtime: 5}
-  # The sensitivity run (config/sensitivity.yaml): each variant's stage is its default rule's
+  # The sensitivity run (config/sensitivity.yaml, config/contrast.yaml): each variant's stage is its default rule's
   # (the same script on the same amount of data), so it gets that rule's figures; the
   # sensitivity table reads small tables, as the report does.
   sensitivity_collect:             {mem_mb: 900, runtime: 10}
@@ -114,6 +114,9 @@ set-resources:
   sensitivity_sensory_statistics:  {mem_mb: 1100, runtime: 5}
   sensitivity_claims:              {mem_mb: 900, runtime: 5}
   sensitivity_table:               {mem_mb: 900, runtime: 5}
+  # The contrast (config/contrast.yaml): its variants' stages are the ones above; its table
+  # reads one small behaviour table per variant.
+  contrast_table:                  {mem_mb: 900, runtime: 5}
 
 # Every stage is single-threaded (src/ and workflow/scripts/ use no numba
 # parallel=True, multiprocessing or thread pools), so one core each. The rules

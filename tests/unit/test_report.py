@@ -147,6 +147,14 @@ def test_the_rule_inputs_are_every_file_the_page_embeds(config):
         {**config, "sensitivity": {"axes": {"depth": {"depth3": {"sensorimotor": {"depth": 3}}}}}})
     assert "reports/tables/sensitivity_summary.csv" in sensitivity["tables"]
     assert "reports/figures/sensitivity.png" in sensitivity["figures"]
+    assert "reports/tables/contrast.csv" not in sensitivity["tables"]  # only with a grid
+    # The contrast section only with a grid, and the sensitivity section not for a grid alone.
+    contrast = report_inputs({**config, "sensitivity": {"grid": {
+        "depth": {"sensorimotor.depth": [1, 3]}, "collision": {"reward.collision": [-1]}}}})
+    assert {"reports/tables/contrast.csv", "reports/tables/contrast_summary.csv"} <= set(
+        contrast["tables"])
+    assert "reports/figures/contrast.png" in contrast["figures"]
+    assert "reports/tables/sensitivity.csv" not in contrast["tables"]
 
 
 def test_every_view_has_a_template_and_every_drawn_figure_a_function():
@@ -155,7 +163,8 @@ def test_every_view_has_a_template_and_every_drawn_figure_a_function():
     assert views == set(VIEWS)
     assert all((TEMPLATE_DIR / "views" / f"{name}.html.j2").is_file() for name in views)
     drawn = table_figures()
-    assert set(drawn) == {"magnification", "behaviour_stats", "sweep", "sensitivity"}
+    assert set(drawn) == {"magnification", "behaviour_stats", "sweep", "sensitivity",
+                           "contrast"}
     for figure in drawn.values():
         module, _, function = figure.draw.partition(":")
         assert module.startswith("mcng.report.figures.")

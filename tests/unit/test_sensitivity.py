@@ -259,3 +259,106 @@ def test_the_figure_is_a_figure_with_a_cell_per_claim_and_variant(two_variants):
     assert [t.get_text() for t in ax.get_xticklabels()] == [sens.DEFAULT, "depth3", "turn0.8"]
     assert ax.images[0].get_array().shape == (2, 3)
 
+
+
+# ---------------------------------------------------------------------- the grid
+
+GRID = {"depth": {"sensorimotor.depth": [1, 3, 5]}, "collision": {"reward.collision": [-1.0, -5]}}
+
+
+def with_grid(config: dict, grid: dict = GRID, axes: dict | None = None) -> dict:
+    section: dict = {"grid": grid}
+    if axes is not None:
+        section["axes"] = axes
+    return merge(config, {"sensitivity": section})
+
+
+def test_the_grid_expands_to_every_combination_named_from_its_values(config):
+    """Guards the expansion: the product of the two axes, the first varying slowest, each
+    variant's overlay the dotted keys' values, its name generated from them."""
+    found = sens.variants(with_grid(config))
+    assert list(found) == ["depth1_collision-1", "depth1_collision-5", "depth3_collision-1",
+                           "depth3_collision-5", "depth5_collision-1", "depth5_collision-5"]
+    variant = found["depth3_collision-5"]
+    assert variant.overlay == {"sensorimotor": {"depth": 3}, "reward": {"collision": -5}}
+    assert variant.config["sensorimotor"]["depth"] == 3
+    assert variant.config["reward"]["collision"] == -5
+    assert variant.config["reward"]["turn"] == config["reward"]["turn"]
+    assert variant.coordinates == (("depth", 3), ("collision", -5))
+    assert variant.where == "sensitivity.grid.depth3_collision-5"
+    assert sens.grid_coordinates(with_grid(config))["depth1_collision-1"] == [
+        ("sensorimotor.depth", 1), ("reward.collision", -1.0)]
+
+
+def test_the_config_files_grid_is_valid_and_has_the_24_settings(config, schema):
+    run = load_config([REPO / "config/config.yaml", REPO / "config/contrast.yaml"])
+    assert sens.sensitivity_problems(run, schema, str(REPO)) == []
+    found = sens.variants(run)
+    assert len(found) == 24 and sens.axis_variants(run) == []
+    assert {v.config["sensorimotor"]["depth"] for v in found.values()} == set(range(1, 13))
+
+
+def test_the_sensitivity_table_takes_the_axes_variants_only(config):
+    both = with_grid(config, axes={"turn": {"turn0.8": {"reward": {"turn": 0.8}}}})
+    assert [v.name for v in sens.axis_variants(both)] == ["turn0.8"]
+    assert len(sens.variants(both)) == 7
+
+
+def test_a_grid_variant_named_like_an_axis_variant_is_refused_naming_it(config, schema):
+    """Guards the name clash: both would write data/sensitivity/<name>/."""
+    clash = with_grid(config, axes={"d": {"depth3_collision-5": {"sensorimotor": {"depth": 8}}}})
+    problems = sens.sensitivity_problems(clash, schema, str(REPO))
+    assert any(p.startswith("sensitivity.grid.depth3_collision-5: the grid's generated variant "
+                            "name is also a variant of sensitivity.axes.d") for p in problems), \
+        problems
+
+
+BAD_GRIDS = [
+    ("unknown key", {"d": {"sensorimotor.dept": [1]}, "c": {"reward.collision": [-1.0]}},
+     "sensitivity.grid.d1_c-1.sensorimotor.dept: unknown key"),
+    ("bad value", {"d": {"sensorimotor.depth": [0, 3]}, "c": {"reward.collision": [-1.0]}},
+     "sensitivity.grid.d0_c-1.sensorimotor.depth:"),
+    ("the seeds", {"s": {"seeds": [3]}, "c": {"reward.collision": [-1.0]}},
+     "sensitivity.grid.s3_c-1.seeds: a variant cannot change it"),
+    ("non-integer depth", {"d": {"sensorimotor.depth": [2.5]}, "c": {"reward.collision": [-1]}},
+     "sensitivity.grid.d2.5_c-1.sensorimotor.depth: 2.5 is not of type 'integer'"),
+]
+
+
+@pytest.mark.parametrize(("kind", "grid", "message"), BAD_GRIDS,
+                         ids=[kind for kind, _, _ in BAD_GRIDS])
+def test_a_bad_grid_variant_is_refused_naming_its_key(config, schema, kind, grid, message):
+    """Guards that every generated variant's merged config is checked like an axis's."""
+    problems = sens.sensitivity_problems(with_grid(config, grid), schema, str(REPO))
+    assert any(message in problem for problem in problems), problems
+
+
+def test_the_grid_shares_a_penaltys_sensorimotor_learning_over_its_depths(config):
+    """Guards result_owners: the depths of one collision penalty replay the default's online
+    steps once (the first such variant's result), every depth runs its own trials, and the grid
+    point at the default's depth and penalty is the default run."""
+    run = with_grid(config)
+    found = list(sens.variants(run).values())
+    owners = sens.result_owners(sens.default_config(run), found)
+    learning = {name: owner[("train_sensorimotor", None)] for name, owner in owners.items()}
+    assert learning == {"depth1_collision-1": sens.DEFAULT, "depth3_collision-1": sens.DEFAULT,
+                        "depth5_collision-1": sens.DEFAULT,
+                        "depth1_collision-5": "depth1_collision-5",
+                        "depth3_collision-5": "depth1_collision-5",
+                        "depth5_collision-5": "depth1_collision-5"}
+    trials = {name: owner[("trials", None)] for name, owner in owners.items()}
+    assert trials == {name: sens.DEFAULT if name == "depth5_collision-1" else name
+                      for name in owners}
+    assert all(owner[("train_gas", None)] == sens.DEFAULT for owner in owners.values())
+
+
+def test_variants_share_no_result_whose_upstream_differs(config):
+    """Two variants with the same trials settings but different sensorimotor learning (another
+    penalty) must not share their trials."""
+    run = with_axes(config, {"a": {"p5": {"reward": {"collision": -5.0},
+                                          "sensorimotor": {"depth": 3}}},
+                             "b": {"p2": {"reward": {"collision": -2.0},
+                                          "sensorimotor": {"depth": 3}}}})
+    owners = sens.result_owners(sens.default_config(run), list(sens.variants(run).values()))
+    assert owners["p2"][("trials", None)] == "p2"
+    assert owners["p2"][("train_sensorimotor", None)] == "p2"

@@ -118,3 +118,62 @@ def test_a_sensitivity_run_gives_every_claims_verdict_per_variant_and_a_report_s
     assert "Sensitivity: the choices the paper leaves open" in page
     assert all(str(escape(row["summary"])) in page for row in summary)
     assert (workspace / "reports/figures/sensitivity.png").stat().st_size > 0
+
+
+# The contrast's grid in little: two depths (the default's 5 and 3) by two collision penalties
+# (the default's -1 and -5).
+GRID = {"depth": {"sensorimotor.depth": [3, 5]}, "collision": {"reward.collision": [-1.0, -5.0]}}
+GRID_VARIANTS = ("depth3_collision-1", "depth3_collision-5", "depth5_collision-1",
+                 "depth5_collision-5")
+
+
+def grid_overlay(workspace: Path) -> list[str]:
+    """The --configfile arguments of the small config with the little grid."""
+    (workspace / "config/contrast-test.yaml").write_text(
+        yaml.safe_dump({"sensitivity": {"grid": GRID}}))
+    return ["--configfile", "config/small.yaml", "config/contrast-test.yaml"]
+
+
+def test_the_grid_plans_only_the_trials_and_one_replay_per_penalty(copy_of_small_run):
+    """Guards the grid's plan on a finished run: every depth runs only its trials (and its
+    behaviour table); the penalty -5 replays the default's online steps once, for both depths;
+    the grid point at the default's depth and penalty is the default run; no claims per variant
+    and no sensitivity table."""
+    planned = planned_jobs(copy_of_small_run, *grid_overlay(copy_of_small_run))
+    own = [name for name in GRID_VARIANTS if name != "depth5_collision-1"]
+    expected = (variant_jobs("train_sensorimotor", "depth3_collision-5")
+                + [job for name in own for job in variant_jobs("trials", name)]
+                + [job for name in own for job in variant_jobs("behaviour_table", name,
+                                                               seeds=None)]
+                + [("contrast_table", ""), ("table_figure", "figure=contrast"),
+                   ("report", ""), ("all", "")])
+    assert planned == sorted(expected)
+
+
+def test_a_contrast_run_writes_the_contrast_table_and_its_report_section(copy_of_small_run):
+    workspace = copy_of_small_run
+    snakemake(workspace, "-j2", *grid_overlay(workspace))
+    tables = workspace / "reports/tables"
+    assert table_problems(tables, workspace / "workflow/schemas/tables.yaml") == []
+    rows = read_csv(tables / "contrast.csv")
+    assert {row["variant"] for row in rows} == set(GRID_VARIANTS)
+    assert {(row["net"], row["reference"]) for row in rows} == {("mcng1", "ng"), ("mcng2", "ng")}
+    assert {row["side"] for row in rows} == {"left", "right"}
+    assert len(rows) == len(GRID_VARIANTS) * 2 * 2
+    # The depth-5 penalty -1 point is the default run's own behaviour.
+    default = {(row["net"], row["side"]): float(row["collision_rate"])
+               for row in read_csv(tables / "behaviour.csv")}
+    point = [row for row in rows if row["variant"] == "depth5_collision-1"]
+    assert all(abs(float(row["net_rate"]) - default[(row["net"], row["side"])]) < 1e-6
+               for row in point)
+    # The penalty's depths learned along one replayed path: depth 5's trials read depth 3's
+    # sensorimotor learning, and it has none of its own.
+    assert not (workspace / "data/sensitivity/depth5_collision-5/interim").exists()
+    assert not (workspace / "data/sensitivity/depth3_collision-1/interim").exists()
+    summary = read_csv(tables / "contrast_summary.csv")
+    assert len(summary) == 2 * 2 * 2
+    page = (workspace / "reports/report.html").read_text(encoding="utf-8")
+    assert "The contrast over the planner" in page
+    assert "Sensitivity: the choices the paper leaves open" not in page
+    assert all(str(escape(row["summary"])) in page for row in summary)
+    assert (workspace / "reports/figures/contrast.png").stat().st_size > 0

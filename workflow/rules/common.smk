@@ -16,13 +16,17 @@ from mcng.experiment.claims import load_claims, load_figure3
 from mcng.pipeline.config import (
     ConfigError,
     base_net,
+    plain_counterparts,
     sweep_nets,
     swept_nets,
     validate_config,
 )
 from mcng.pipeline.sensitivity import (
+    DEFAULT,
     Reuse,
+    axis_variants,
     default_config,
+    result_owners,
     reuse_plan,
     validate_sensitivity,
     variants,
@@ -134,13 +138,19 @@ def report_files(wildcards):
 
 # ---- The sensitivity run (config/sensitivity.yaml; workflow/rules/sensitivity.smk) --------
 # A variant's job reads the default's file wherever the variant reuses it: the stage reads
-# nothing the variant changes, nor any result that does (mcng.pipeline.sensitivity.reuse_plan).
+# nothing the variant changes, nor any result that does (mcng.pipeline.sensitivity.reuse_plan);
+# and an earlier variant's where the two compute the same result (result_owners: a grid's
+# depths at one collision penalty learn its sensorimotor weights once).
 
 VARIANTS = variants(config)
 REUSE = {
     name: reuse_plan(default_config(config), variant.config)
     for name, variant in VARIANTS.items()
 }
+OWNERS = result_owners(default_config(config), list(VARIANTS.values()))
+# The one-axis variants (the sensitivity table's) and the grid's (the contrast's).
+AXIS_VARIANTS = [variant.name for variant in axis_variants(config)]
+GRID_VARIANTS = [name for name, variant in VARIANTS.items() if variant.coordinates]
 # Which stage writes each source's verdicts; the theory check's are always the default's
 # (a variant may not change what it reads).
 VERDICT_STAGES = {
@@ -184,10 +194,12 @@ def variant_named_paths(outputs):
 
 def variant_file(variant, path, stage, part=None, **wildcards):
     """The file a variant's job reads: the default's where the variant reuses the result of the
-    stage that writes it, else the variant's own."""
-    if REUSE[variant][(stage, part)] is Reuse.REUSE:
+    stage that writes it, an earlier variant's where that one computes the same, else the
+    variant's own."""
+    owner = OWNERS[variant][(stage, part)]
+    if owner == DEFAULT:
         return path.format(**wildcards)
-    return in_variant(path).format(variant=variant, **wildcards)
+    return in_variant(path).format(variant=owner, **wildcards)
 
 
 def variant_config(wildcards):
@@ -273,3 +285,10 @@ def variant_verdicts(variant, source):
 
 def variant_claims(variant):
     return variant_file(variant, "reports/tables/claims.csv", "claims")
+
+
+def variant_by_seed(variant):
+    """A variant's behaviour per net, side and seed (the contrast's input)."""
+    return variant_file(
+        variant, "reports/tables/behaviour_by_seed.csv", "behaviour_table"
+    )

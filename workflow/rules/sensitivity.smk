@@ -2,8 +2,9 @@
 # (`use rule`) with the variant as a wildcard, their results under data/sensitivity/{variant}/
 # and their logs under logs/sensitivity/{variant}/. A variant's job reads the default's file
 # wherever the variant reuses it (the stage's params and files are the default's, and so is
-# every result it reads: the rule by which Snakemake reruns an edited config's jobs), so only
-# the stages that differ run. A stage the plan replays (a reward variant's sensorimotor
+# every result it reads: the rule by which Snakemake reruns an edited config's jobs), or an
+# earlier variant's where the two compute the same result (the grid's variants of one collision
+# penalty share their sensorimotor learning), so only the stages that differ run. A stage the plan replays (a reward variant's sensorimotor
 # learning under the exploration policy) runs, but reads the default's results as its input
 # replay= and learns the default's recorded paths again instead of simulating them. Without a
 # sensitivity section nothing here is planned. The functions are in common.smk.
@@ -151,7 +152,7 @@ use rule claims as sensitivity_claims with:
 rule sensitivity_table:
     input:
         default=rules.claims.output[0],
-        variants=[variant_claims(variant) for variant in VARIANTS],
+        variants=[variant_claims(variant) for variant in AXIS_VARIANTS],
         code=code("sensitivity_table"),
     output:
         table="reports/tables/sensitivity.csv",
@@ -164,3 +165,24 @@ rule sensitivity_table:
         sensitivity=config.get("sensitivity", {}),
     script:
         "../scripts/sensitivity_table.py"
+
+
+# The contrast over the planner (config/contrast.yaml): per grid variant, side and controlled
+# net, the seed-paired difference in collision rate against its plain net, and per difference
+# the range of the grid's first axis over which it is below zero (mcng.experiment.contrast).
+rule contrast_table:
+    input:
+        by_seed=[variant_by_seed(variant) for variant in GRID_VARIANTS],
+        code=code("contrast_table"),
+    output:
+        table="reports/tables/contrast.csv",
+        summary="reports/tables/contrast_summary.csv",
+    log:
+        "logs/contrast_table.log",
+    benchmark:
+        "logs/benchmarks/contrast_table.tsv"
+    params:
+        grid=config.get("sensitivity", {}).get("grid", {}),
+        counterparts=plain_counterparts(config),
+    script:
+        "../scripts/contrast_table.py"

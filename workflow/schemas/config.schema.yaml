@@ -138,7 +138,7 @@ properties:
     properties:
       online_steps: {type: integer, minimum: 0, maximum: 10000000}
       policy: {enum: [exploration, reactive]}
-      depth: {type: integer, minimum: 1, maximum: 10}
+      depth: {type: integer, minimum: 1, maximum: 20}
       discount: {type: number, exclusiveMinimum: 0, maximum: 1}
 
   trials:
@@ -238,8 +238,9 @@ properties:
     description: >
       the sensitivity run (config/sensitivity.yaml sets it; optional): named axes, each with
       named variants, each variant an overlay of config keys merged onto this config (one axis
-      at a time around the default). A variant's merged config is checked like this one, its
-      problems named under sensitivity.axes.<axis>.<variant>.
+      at a time around the default), and a grid (the product of two axes). A variant's merged
+      config is checked like this one, its problems named under
+      sensitivity.axes.<axis>.<variant>.
     type: object
     additionalProperties: false
     properties:
@@ -251,3 +252,24 @@ properties:
           # A variant's name is a path component (data/sensitivity/<variant>/) and a wildcard.
           propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"}
           additionalProperties: {type: object}
+      grid:
+        description: >
+          the product of two axes (config/contrast.yaml sets it): each axis a name with one
+          config key (dotted, sensorimotor.depth) and its values; one variant per combination,
+          named <axis><value>_<axis><value> (depth3_collision-5), checked like an axis's
+          variant, its problems named under sensitivity.grid.<variant>. The first axis is the
+          contrast figure's x, the second its lines.
+        type: object
+        minProperties: 2
+        maxProperties: 2
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        additionalProperties:
+          type: object
+          minProperties: 1
+          maxProperties: 1
+          propertyNames: {pattern: "^[A-Za-z0-9_]+(\\.[A-Za-z0-9_]+)*$"}
+          additionalProperties:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number}

@@ -185,6 +185,41 @@ tables:
       flipped_by: str?
       flipping_axes: str?
       summary: str
+  contrast:           # the contrast over the planner (only with a sensitivity.grid, config/
+    optional: true    # contrast.yaml): per grid variant, side and controlled net against its plain
+    columns:          # net, the seed-paired difference in collision rate
+      variant: str
+      x_key: str        # the grid's first axis's config key (the figure's x)
+      x: float
+      line_key: str     # the second axis's (the figure's lines)
+      line: float
+      side: str
+      net: str
+      reference: str
+      n_seeds: int
+      net_rate: float
+      reference_rate: float
+      difference: float   # mean over seeds of net's rate less reference's
+      low: float?
+      high: float?
+      p_value: float?     # one-sided: the net collides less
+      verdict: str
+      below_zero: bool    # the interval lies below zero
+      above_zero: bool    # the interval lies above zero
+  contrast_summary:   # per difference, side and line: where the claim holds (the range of x)
+    optional: true
+    columns:
+      net: str
+      reference: str
+      side: str
+      line_key: str
+      line: float
+      x_key: str
+      n_points: int
+      holds_at: str?      # the x values with the interval below zero, e.g. "3–8, 10"
+      n_holds: int
+      reversed_at: str?   # the x values with the interval above zero
+      summary: str
   sensory:            # per seed's random walk: near, far, collisions, kinds of situation
     columns:
       seed: int

@@ -4,12 +4,12 @@ claim whether it is robust or which choices flip it (mcng.pipeline.sensitivity).
 import pandas as pd
 
 from mcng.common.io import write_csv
-from mcng.pipeline.sensitivity import DEFAULT, sensitivity_summary, sensitivity_table, variants
+from mcng.pipeline.sensitivity import DEFAULT, axis_variants, sensitivity_summary, sensitivity_table
 from mcng.pipeline.stagelog import stage_log
 
 with stage_log(snakemake.log[0]) as log:
     # Only the axes, names and overlays are needed here, not the variants' merged configs.
-    run_variants = list(variants({"sensitivity": snakemake.params.sensitivity}).values())
+    run_variants = axis_variants({"sensitivity": snakemake.params.sensitivity})
     paths = [snakemake.input.default, *snakemake.input.variants]
     names = [DEFAULT] + [variant.name for variant in run_variants]
     claims = {name: pd.read_csv(path, keep_default_na=False, na_values=[""])

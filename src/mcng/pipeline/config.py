@@ -14,6 +14,7 @@ offending key, so that a user fixes the file in one go.
 from __future__ import annotations
 
 import copy
+import functools
 import itertools
 import math
 import os
@@ -128,10 +129,25 @@ def _net_problems(nets: Any) -> list[str]:
     return problems
 
 
+@functools.lru_cache(maxsize=8)
+def _scenario_at(path: str, stamp: tuple[int, int]) -> Any:
+    from mcng.world.scenario import load_scenario
+
+    return load_scenario(path)
+
+
+def _checked_scenario(path: Path) -> Any:
+    """The scenario at ``path``, loaded (and its reachability checked) once per version of the
+    file: a sensitivity grid's variants name the same world, and each of their configs is
+    checked like the run's (a load is a quarter of a second)."""
+    stat = path.stat()
+    return _scenario_at(str(path.resolve()), (stat.st_mtime_ns, stat.st_size))
+
+
 def semantic_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = ".") -> list[str]:
     """Problems a schema cannot express: the scenario file must exist and load; a net's
     settings must fit its control rule."""
-    from mcng.world.scenario import ScenarioError, load_scenario
+    from mcng.world.scenario import ScenarioError
 
     problems = _net_problems(config.get("nets"))
     scenario = config.get("scenario")
@@ -141,7 +157,7 @@ def semantic_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = 
             problems.append(f"scenario: file not found: {scenario}")
         else:
             try:
-                load_scenario(path)
+                _checked_scenario(path)
             except (ScenarioError, yaml.YAMLError) as error:
                 problems.append(f"scenario: {scenario} is not a valid scenario: {error}")
     return problems
@@ -155,7 +171,6 @@ def world_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = "."
     from mcng.world.camera import CameraConfig
     from mcng.world.reward import RewardConfig
     from mcng.world.robot import Robot, RobotConfig
-    from mcng.world.scenario import load_scenario
 
     problems = []
     for section, cls in (("robot", RobotConfig), ("camera", CameraConfig),
@@ -166,7 +181,7 @@ def world_problems(config: Mapping[str, Any], root: str | os.PathLike[str] = "."
             problems.append(str(error))
     if problems:
         return problems
-    scenario = load_scenario(Path(root) / config["scenario"])
+    scenario = _checked_scenario(Path(root) / config["scenario"])
     try:
         robot = Robot(scenario, config["robot"])
     except ValueError as error:

@@ -2,11 +2,17 @@
 
 The ``sensitivity:`` section (``config/sensitivity.yaml``) names axes, each with named variants;
 a variant is an overlay of config keys merged onto the run's config, one axis at a time around
-the default (not the product of the axes).  This module
+the default (not the product of the axes).  Where the product is the question (the contrast
+over the planner, ``config/contrast.yaml``), ``sensitivity.grid`` names two axes, each one
+config key with its values, and stands for every combination of them: one variant per
+combination, named from its values (:func:`grid_name`: ``depth3_collision-5``), so that the
+product need not be written out.  This module
 
 * reads the variants and checks them (:func:`sensitivity_problems`: an unknown key or a bad
-  value is refused naming ``sensitivity.axes.<axis>.<variant>.<key>``; each variant's merged
-  config passes the same validator as the main one);
+  value is refused naming ``sensitivity.axes.<axis>.<variant>.<key>`` or
+  ``sensitivity.grid.<variant>.<key>``; each variant's merged config passes the same validator
+  as the main one; a grid variant whose generated name another variant has is refused naming
+  the grid's key);
 * decides which of the default's results a variant reuses (:func:`reuse_plan`): a stage's
   result is the default's when the variant's config does not differ in anything the stage
   reads (:func:`mcng.pipeline.stages.stage_reads`: the params the rules take, and the files
@@ -14,7 +20,9 @@ the default (not the product of the axes).  This module
   reruns a job of any edited config, applied to the variant's directory; a stage whose config
   differs only in what its recorded path does not read (:func:`mcng.pipeline.stages.path_reads`:
   a reward variant's sensorimotor learning under the exploration policy) replays the default's
-  path under the variant's config instead of simulating it (:class:`Reuse`);
+  path under the variant's config instead of simulating it (:class:`Reuse`); and where two
+  variants compute the same result (every grid variant of one collision penalty learns the same
+  sensorimotor weights), which one computes it for both (:func:`result_owners`);
 * puts the default's and every variant's verdicts side by side (:func:`sensitivity_table`) and
   says per claim whether it is robust or which choices flip it (:func:`sensitivity_summary`).
 
@@ -25,6 +33,7 @@ can import this module when it loads.
 from __future__ import annotations
 
 import copy
+import itertools
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
@@ -52,18 +61,26 @@ SOURCES = ("entropy", "behaviour", "representation")
 CLAIM_COLUMNS = ("verdict", "effect", "effect_low", "effect_high", "p_value")
 
 
+# The axis of every grid variant in the sensitivity table's terms.
+GRID = "grid"
+
+
 @dataclass(frozen=True)
 class Variant:
-    """One variant: its axis, its name (a path component), its overlay and the merged config."""
+    """One variant: its axis, its name (a path component), its overlay and the merged config;
+    a grid variant also its value on each grid axis (``coordinates``, in the grid's order)."""
 
     axis: str
     name: str
     overlay: Mapping[str, Any]
     config: Mapping[str, Any]
+    coordinates: tuple[tuple[str, Any], ...] = ()
 
     @property
     def where(self) -> str:
         """The variant's key in the config, as problems name it."""
+        if self.coordinates:
+            return f"sensitivity.{GRID}.{self.name}"
         return f"sensitivity.axes.{self.axis}.{self.name}"
 
     @property
@@ -90,12 +107,76 @@ def axes(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     return dict((config.get("sensitivity") or {}).get("axes") or {})
 
 
-def variants(config: Mapping[str, Any]) -> dict[str, Variant]:
-    """Every variant of the config, by name, in the config's order (axis by axis)."""
+def grid(config: Mapping[str, Any]) -> dict[str, tuple[str, list[Any]]]:
+    """The ``sensitivity.grid`` axes (empty without a grid): per axis its config key (dotted,
+    ``sensorimotor.depth``) and its values."""
+    section = (config.get("sensitivity") or {}).get(GRID) or {}
+    return {axis: next(iter(keyed.items())) for axis, keyed in section.items() if keyed}
+
+
+def value_name(value: Any) -> str:
+    """A grid value as it appears in a variant's name: -5.0 as ``-5``, 0.8 as ``0.8``."""
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return str(value)
+
+
+def grid_name(coordinates: Sequence[tuple[str, Any]]) -> str:
+    """A grid variant's name: each axis's name and value, joined by ``_`` in the grid's order
+    (``depth3_collision-5``)."""
+    return "_".join(f"{axis}{value_name(value)}" for axis, value in coordinates)
+
+
+def _overlay_of(key: str, value: Any) -> dict[str, Any]:
+    """``sensorimotor.depth``, 3 as the overlay ``{"sensorimotor": {"depth": 3}}``."""
+    overlay: Any = value
+    for part in reversed(key.split(".")):
+        overlay = {part: overlay}
+    return overlay
+
+
+def grid_variants(config: Mapping[str, Any]) -> list[Variant]:
+    """The grid's variants: every combination of its axes' values, the first axis varying
+    slowest."""
+    axes_ = grid(config)
+    if not axes_:
+        return []  # the product of no axes would be one variant, the default
     default = default_config(config)
-    return {name: Variant(axis, name, overlay, merge(default, overlay))
-            for axis, members in axes(config).items()
-            for name, overlay in (members or {}).items()}
+    found = []
+    for values in itertools.product(*(values for _, values in axes_.values())):
+        coordinates = tuple(zip(axes_, values, strict=True))
+        overlay: dict[str, Any] = {}
+        for (key, _), value in zip(axes_.values(), values, strict=True):
+            overlay = merge(overlay, _overlay_of(key, value))
+        found.append(Variant(GRID, grid_name(coordinates), overlay, merge(default, overlay),
+                             coordinates))
+    return found
+
+
+def grid_coordinates(config: Mapping[str, Any]) -> dict[str, list[tuple[str, Any]]]:
+    """Every grid variant's values as ``(config key, value)`` pairs, in the grid's order."""
+    keys = {axis: key for axis, (key, _) in grid(config).items()}
+    return {variant.name: [(keys[axis], value) for axis, value in variant.coordinates]
+            for variant in grid_variants(config)}
+
+
+def variants(config: Mapping[str, Any]) -> dict[str, Variant]:
+    """Every variant of the config, by name, in the config's order (axis by axis, then the
+    grid's)."""
+    default = default_config(config)
+    found = {name: Variant(axis, name, overlay, merge(default, overlay))
+             for axis, members in axes(config).items()
+             for name, overlay in (members or {}).items()}
+    # A generated name an axis variant also has is refused (_naming_problems); the axis's
+    # variant keeps it here.
+    for variant in grid_variants(config):
+        found.setdefault(variant.name, variant)
+    return found
+
+
+def axis_variants(config: Mapping[str, Any]) -> list[Variant]:
+    """The variants of the axes, one choice changed each: what the sensitivity table shows."""
+    return [variant for variant in variants(config).values() if not variant.coordinates]
 
 
 def _prefixed(where: str, problem: str) -> str:
@@ -118,9 +199,27 @@ def _naming_problems(config: Mapping[str, Any]) -> list[str]:
                 problems.append(f"{where}: the variant name is also used in axis {seen[name]!r} "
                                 "(a variant's results live under data/sensitivity/<variant>/)")
             seen.setdefault(name, axis)
-    if seen and config.get("sweep", {}).get("n_units"):
+    problems += _grid_naming_problems(config, seen)
+    if (seen or grid(config)) and config.get("sweep", {}).get("n_units"):
         problems.append("sensitivity: cannot be combined with a neuron sweep (sweep.n_units): "
                         "every variant would retrain every size")
+    return problems
+
+
+def _grid_naming_problems(config: Mapping[str, Any], axis_names: Mapping[str, str]) -> list[str]:
+    """A grid variant whose generated name another variant has (its values are numbers, so
+    the name is a path component)."""
+    problems = []
+    seen: dict[str, str] = {}
+    for variant in grid_variants(config):
+        if variant.name in axis_names:
+            problems.append(f"{variant.where}: the grid's generated variant name is also a "
+                            f"variant of sensitivity.axes.{axis_names[variant.name]}; rename "
+                            "the axis or its variant")
+        elif variant.name in seen:
+            problems.append(f"{variant.where}: the grid generates this name twice "
+                            f"({seen[variant.name]}; {variant.setting})")
+        seen.setdefault(variant.name, variant.setting)
     return problems
 
 
@@ -211,6 +310,42 @@ def reuse_plan(default: Mapping[str, Any],
         "magnification_cases": list(variant["magnification"]["controls"])}
     return {(stage, part): plan(stage, part)
             for stage in STAGE_PARAMS for part in parts.get(stage, [None])}
+
+
+def result_owners(default: Mapping[str, Any], variants_: Sequence[Variant]
+                  ) -> dict[str, dict[tuple[str, Part], str]]:
+    """Per variant and stage (and part), whose result the variant reads: :data:`DEFAULT`
+    where :func:`reuse_plan` reuses the default's; else the first variant (in order) whose
+    stage reads the same of its config and whose every upstream result has the same owner (the
+    rule of :func:`reuse_plan`, between two variants); else the variant itself.  So the grid's
+    depths at one collision penalty learn that penalty's sensorimotor weights once."""
+    configs = {variant.name: variant.config for variant in variants_}
+    owners: dict[str, dict[tuple[str, Part], str]] = {}
+    for variant in variants_:
+        plan = reuse_plan(default, variant.config)
+        mine: dict[tuple[str, Part], str] = {}
+        for key in plan:
+            _owner(key, variant, plan, mine, owners, configs)
+        owners[variant.name] = mine
+    return owners
+
+
+def _owner(key: tuple[str, Part], variant: Variant, plan: Mapping[tuple[str, Part], Reuse],
+           mine: dict[tuple[str, Part], str], earlier: Mapping[str, Mapping[tuple[str, Part], str]],
+           configs: Mapping[str, Mapping[str, Any]]) -> str:
+    """One entry of :func:`result_owners`, its upstream entries first (memoised in ``mine``)."""
+    if key not in mine:
+        stage, part = key
+        upstream = {up: _owner(up, variant, plan, mine, earlier, configs)
+                    for up in UPSTREAM[stage](variant.config, part)}
+        mine[key] = DEFAULT if plan[key] is Reuse.REUSE else next(
+            (theirs[key] for theirs in earlier.values()
+             if theirs[key] != DEFAULT
+             and all(theirs[up] == name for up, name in upstream.items())
+             and stage_reads(configs[theirs[key]], stage, part)
+             == stage_reads(variant.config, stage, part)),
+            variant.name)
+    return mine[key]
 
 
 # ---------------------------------------------------------------------- tables

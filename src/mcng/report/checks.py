@@ -153,6 +153,12 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
         if name in tables:
             problems += _in_unit_interval(tables[name], name, ["p_value"])
             problems += _verdict_problems(tables[name], name)
+    if "contrast" in tables:
+        frame = tables["contrast"]
+        problems += _in_unit_interval(frame, "contrast", ["net_rate", "reference_rate",
+                                                          "p_value"])
+        problems += _ordered(frame, "contrast", "low", "difference", "high")
+        problems += _verdict_problems(frame, "contrast")
     if "sensory" in tables:
         frame = tables["sensory"]
         shares = [c for c in frame.columns if c.endswith("_share") or c.startswith("share_")]

@@ -113,6 +113,11 @@ def _has_sensitivity(config: Mapping[str, Any]) -> bool:
     return any(axes.values())
 
 
+def _has_grid(config: Mapping[str, Any]) -> bool:
+    # The contrast over the planner (config/contrast.yaml).
+    return bool((config.get("sensitivity") or {}).get("grid"))
+
+
 @dataclass(frozen=True)
 class Section:
     """A section of the page: its title, its items in order, and when it is shown."""
@@ -247,6 +252,28 @@ SECTIONS: tuple[Section, ...] = (
                draw="mcng.report.figures.sensitivity:figure_sensitivity", tables=("sensitivity",)),
         Table("sensitivity"),
     ), shown=_has_sensitivity),
+    Section("The contrast over the planner", (
+        Text("<p>The paper's claim is a difference between nets: mcNG1 passes where NG, turning "
+             "late, collides, and the controlled maps collide less. Our planner has settings the "
+             "paper does not fix, so the difference is shown over a grid of them "
+             "(<code>sensitivity.grid</code>, <code>config/contrast.yaml</code>): per start, the "
+             "seed-paired difference in collision rate of each controlled net and NG (the mean "
+             "over {{ n_seeds }} seeds of the per-seed differences, with its 95 % interval over "
+             "seeds; below zero the controlled net collides less). Each setting reruns only its "
+             "trials, or replays the default's online steps under its own reward.</p>"),
+        Heading("Where the claim holds"),
+        Text("<p>Per difference, start and penalty, the settings at which the difference is "
+             "below zero with its interval excluding zero, and those at which it is above zero "
+             "so (the controlled net collides more).</p>"),
+        Table("contrast_summary"),
+        Figure("contrast.png",
+               "The seed-paired difference in collision rate (controlled net less NG) against "
+               "the grid's first axis, one panel per start, one line per difference and penalty, "
+               "the 95 % interval over seeds shaded; below the zero line the controlled net "
+               "collides less.",
+               draw="mcng.report.figures.contrast:figure_contrast", tables=("contrast",)),
+        Table("contrast"),
+    ), shown=_has_grid),
     Section("The world and the camera", (
         Figure("scenario.png", "The scenario from above, with the start poses."),
         Figure("camera_pipeline.png",
