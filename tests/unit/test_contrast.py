@@ -56,10 +56,13 @@ def contrast(rate_of) -> pd.DataFrame:
 
 def paper_like(net, side, depth, _penalty, seed):
     """NG collides from the right at every depth; mcNG1 less so from depth 3 on (by 0.3, with a
-    seed's noise of +-0.05); mcNG2 as NG; from the left, all as NG."""
+    seed's noise of +-0.05), and at depth 2 a little less on average but not in every seed
+    (its interval spans zero); mcNG2 as NG; from the left, all as NG."""
     base = 0.6 + 0.05 * ((seed % 3) - 1)
     if net == "mcng1" and side == "right" and depth >= 3:
         return base - 0.3 + 0.02 * (seed % 2)
+    if net == "mcng1" and side == "right" and depth == 2:
+        return base + (0.3 if seed % 2 else -0.36)
     return base
 
 
@@ -77,11 +80,13 @@ def test_the_pairs_are_the_papers_controlled_nets_with_their_plain_net():
 def test_the_difference_is_paired_within_seeds():
     """Guards the pairing: a difference per seed, the net's rate less the reference's, on the
     seeds both have (shuffled rows change nothing)."""
-    table = by_seed({("ng", "right"): [0.5] * 10, ("mcng1", "right"): [0.1 * s for s in SEEDS]})
+    rates = [(7 * s % 10) / 10 for s in SEEDS]  # not in the seeds' order
+    table = by_seed({("ng", "right"): [0.5 - 0.01 * s for s in SEEDS],
+                     ("mcng1", "right"): rates})
     differences = seed_differences(table.sample(frac=1.0, random_state=1), "mcng1", "ng",
                                    "right")
     assert differences.index.tolist() == list(SEEDS)
-    assert np.allclose(differences.to_numpy(), [0.1 * s - 0.5 for s in SEEDS])
+    assert np.allclose(differences.to_numpy(), [rates[s] - 0.5 + 0.01 * s for s in SEEDS])
     with pytest.raises(ValueError, match="no collision rate of 'mcng2' from the right start"):
         seed_differences(table, "mcng2", "ng", "right")
 
@@ -106,10 +111,13 @@ def test_the_table_has_a_row_per_variant_side_and_pair_with_seedstats_interval()
 
 def test_the_range_is_the_depths_where_the_interval_lies_below_zero():
     """Guards the range: mcNG1 collides less from the right from depth 3 on, at both penalties;
-    nowhere else does any difference exclude zero."""
+    at depth 2 its mean difference is below zero but its interval is not; nowhere else does any
+    difference exclude zero."""
     ranges = contrast_ranges(paper_table()).set_index(["net", "side", "line"])
     for penalty in PENALTIES:
         right = ranges.loc[("mcng1", "right", penalty)]
+        mean_below = paper_table().query("net == 'mcng1' and side == 'right' and x == 2")
+        assert (mean_below["difference"] < 0).all() and (mean_below["high"] > 0).all()
         assert right["holds_at"] == "3–4" and right["n_holds"] == 2
         assert right["summary"] == (
             f"mcNG1 − NG, right start, reward.collision = {penalty:g}: below zero, its interval "

@@ -11,6 +11,7 @@ from matplotlib.figure import Figure
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 from mcng.pipeline import sensitivity as sens
 from mcng.pipeline.config import ConfigError, load_config, load_schema, merge
+from mcng.pipeline.stages import stage_reads
 from mcng.report.figures.sensitivity import figure_sensitivity
 
 REPO = Path(__file__).resolve().parents[2]
@@ -353,12 +354,14 @@ def test_the_grid_shares_a_penaltys_sensorimotor_learning_over_its_depths(config
 
 
 def test_variants_share_no_result_whose_upstream_differs(config):
-    """Two variants with the same trials settings but different sensorimotor learning (another
-    penalty) must not share their trials."""
-    run = with_axes(config, {"a": {"p5": {"reward": {"collision": -5.0},
-                                          "sensorimotor": {"depth": 3}}},
-                             "b": {"p2": {"reward": {"collision": -2.0},
-                                          "sensorimotor": {"depth": 3}}}})
-    owners = sens.result_owners(sens.default_config(run), list(sens.variants(run).values()))
-    assert owners["p2"][("trials", None)] == "p2"
-    assert owners["p2"][("train_sensorimotor", None)] == "p2"
+    """Guards the upstream condition of result_owners: two depths' behaviour tables read the
+    same settings, but of different trials, so each variant builds its own."""
+    run = with_axes(config, {"a": {"d3": {"sensorimotor": {"depth": 3}}},
+                             "b": {"d8": {"sensorimotor": {"depth": 8}}}})
+    found = list(sens.variants(run).values())
+    assert (stage_reads(found[0].config, "behaviour_table")
+            == stage_reads(found[1].config, "behaviour_table"))
+    owners = sens.result_owners(sens.default_config(run), found)
+    assert owners["d8"][("trials", None)] == "d8"
+    assert owners["d8"][("behaviour_table", None)] == "d8"
+    assert owners["d8"][("claims", None)] == "d8"
