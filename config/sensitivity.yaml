@@ -11,6 +11,8 @@
 # learning (simulated) and trials; the cramped world everything. Its results are under
 # data/sensitivity/<variant>/, and the report gains a section with every claim's verdict per
 # variant (reports/tables/sensitivity.csv, sensitivity_summary.csv).
+# Where the product of two choices is the question, a grid names it (sensitivity.grid;
+# config/contrast.yaml: the anticipation depth by the collision penalty).
 #
 # The control rule's form (the paper's literal eq. 4.9 against our smoothed estimator) is an
 # axis the default run already covers: the literal nets (mcng1, mcng2) and the smoothed ones

@@ -118,6 +118,11 @@ def _has_grid(config: Mapping[str, Any]) -> bool:
     return bool((config.get("sensitivity") or {}).get("grid"))
 
 
+def _has_no_grid(config: Mapping[str, Any]) -> bool:
+    # The default run's report says how to add the contrast.
+    return not _has_grid(config)
+
+
 @dataclass(frozen=True)
 class Section:
     """A section of the page: its title, its items in order, and when it is shown."""
@@ -274,6 +279,14 @@ SECTIONS: tuple[Section, ...] = (
                draw="mcng.report.figures.contrast:figure_contrast", tables=("contrast",)),
         Table("contrast"),
     ), shown=_has_grid),
+    Section("The contrast over the planner", (
+        Text("<p>Whether mcNG1 (mcNG2) collides less than NG depends on the planner's own "
+             "settings. This run has no grid of them; <code>snakemake -j2 --configfile "
+             "config/contrast.yaml</code> adds the seed-paired differences over the "
+             "anticipation depth 1 … 12 and two collision penalties, with the range of depths "
+             "at which each is below zero (<code>docs/method.md</code>, <em>The contrast over "
+             "the planner</em>).</p>"),
+    ), shown=_has_no_grid),
     Section("The world and the camera", (
         Figure("scenario.png", "The scenario from above, with the start poses."),
         Figure("camera_pipeline.png",
