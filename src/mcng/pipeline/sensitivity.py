@@ -11,8 +11,8 @@ product need not be written out.  This module
 * reads the variants and checks them (:func:`sensitivity_problems`: an unknown key or a bad
   value is refused naming ``sensitivity.axes.<axis>.<variant>.<key>`` or
   ``sensitivity.grid.<variant>.<key>``; each variant's merged config passes the same validator
-  as the main one; a grid variant whose generated name another variant has is refused naming
-  the grid's key);
+  as the main one; a grid variant whose generated name an axis's variant has is refused,
+  naming both);
 * decides which of the default's results a variant reuses (:func:`reuse_plan`): a stage's
   result is the default's when the variant's config does not differ in anything the stage
   reads (:func:`mcng.pipeline.stages.stage_reads`: the params the rules take, and the files
@@ -61,7 +61,7 @@ SOURCES = ("entropy", "behaviour", "representation")
 CLAIM_COLUMNS = ("verdict", "effect", "effect_low", "effect_high", "p_value")
 
 
-# The axis of every grid variant in the sensitivity table's terms.
+# The key of the grid under sensitivity:, and the axis a grid variant is filed under.
 GRID = "grid"
 
 
@@ -207,20 +207,11 @@ def _naming_problems(config: Mapping[str, Any]) -> list[str]:
 
 
 def _grid_naming_problems(config: Mapping[str, Any], axis_names: Mapping[str, str]) -> list[str]:
-    """A grid variant whose generated name another variant has (its values are numbers, so
-    the name is a path component)."""
-    problems = []
-    seen: dict[str, str] = {}
-    for variant in grid_variants(config):
-        if variant.name in axis_names:
-            problems.append(f"{variant.where}: the grid's generated variant name is also a "
-                            f"variant of sensitivity.axes.{axis_names[variant.name]}; rename "
-                            "the axis or its variant")
-        elif variant.name in seen:
-            problems.append(f"{variant.where}: the grid generates this name twice "
-                            f"({seen[variant.name]}; {variant.setting})")
-        seen.setdefault(variant.name, variant.setting)
-    return problems
+    """A grid variant whose generated name an axis's variant has.  (The grid's own names are
+    distinct path components: its values are numbers, distinct within an axis by the schema.)"""
+    return [f"{variant.where}: the grid's generated variant name is also a variant of "
+            f"sensitivity.axes.{axis_names[variant.name]}; rename the axis or its variant"
+            for variant in grid_variants(config) if variant.name in axis_names]
 
 
 def _variant_problems(variant: Variant, default: Mapping[str, Any],
