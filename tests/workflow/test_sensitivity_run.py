@@ -129,8 +129,9 @@ GRID_VARIANTS = ("depth3_collision-1", "depth3_collision-5", "depth5_collision-1
 
 def grid_overlay(workspace: Path) -> list[str]:
     """The --configfile arguments of the small config with the little grid."""
+    # In the grid's order: its first axis is the contrast's x.
     (workspace / "config/contrast-test.yaml").write_text(
-        yaml.safe_dump({"sensitivity": {"grid": GRID}}))
+        yaml.safe_dump({"sensitivity": {"grid": GRID}}, sort_keys=False))
     return ["--configfile", "config/small.yaml", "config/contrast-test.yaml"]
 
 
