@@ -163,7 +163,7 @@ def policy_trials(policy: str, side: str) -> pd.DataFrame:
     frames = []
     for start, pose in enumerate(starts(side)):
         # A fresh script per trial: the stand-in counts the commands of one trial.
-        frame = run_trial_set(env(), Scripted(POLICIES[policy][side]), lambda _observation, _pose: 0,
+        frame = run_trial_set(env(), Scripted(POLICIES[policy][side]), lambda _obs, _pose: 0,
                               {side: pose[None]}, max_steps(side), seed=start)
         frames.append(frame.assign(start=start))
     return pd.concat(frames, ignore_index=True)
