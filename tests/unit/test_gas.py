@@ -282,14 +282,29 @@ def test_figures_draw(robot):
     assert len(figure_magnification(table).axes) == 2
 
 
+def test_the_literal_rules_scale_needs_one_input_off_the_prototypes():
+    """The bracket's median is over the inputs that do not coincide with a prototype: one such
+    input is enough (its own bracket, -log N - d/2 log |v - w|^2), none is refused by name
+    rather than left to a median of nothing (nan)."""
+    from mcng.learning.gas import literal_reference_bracket
+
+    prototypes = np.array([[0.0, 0.0], [1.0, 0.0]])
+    one_off = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]])
+    expected = -math.log(2) - 0.5 * 2.0 * math.log(0.25)
+    assert literal_reference_bracket(one_off, prototypes, 2.0) == pytest.approx(expected)
+    with pytest.raises(ValueError, match="coincides with a prototype"):
+        literal_reference_bracket(prototypes.copy(), prototypes, 2.0)
+
+
 def test_information_optimal_exponent_gives_alpha_one():
     from mcng.experiment.magnification import alpha_theory
     from mcng.learning.gas import information_optimal_exponent
 
     for d in (1.0, 2.0, 3.3, 8.0):
         assert alpha_theory(d, information_optimal_exponent(d)) == pytest.approx(1.0)
-    with pytest.raises(ValueError, match="d_eff"):
-        information_optimal_exponent(0.0)
+    for bad in (0.0, -1.0, math.inf, math.nan):
+        with pytest.raises(ValueError, match="d_eff"):
+            information_optimal_exponent(bad)
 
 
 def test_from_prototypes_classifies_like_the_fitted_gas():
