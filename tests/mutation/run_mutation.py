@@ -80,7 +80,7 @@ TARGETS: dict[str, Target] = {
     ),
     "claims": Target(
         "src/mcng/experiment/claims.py",
-        ("tests/unit/test_behaviour.py",),
+        ("tests/unit/test_behaviour.py", "tests/unit/test_onset.py"),
     ),
     "dimension": Target(
         "src/mcng/learning/dimension.py",
