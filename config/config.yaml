@@ -84,9 +84,14 @@ nets:
 sensorimotor:
   online_steps: 6000         # steps in the simulator after the random transitions
   policy: exploration        # exploration (least-tried command) or reactive
-  depth: 5                   # anticipation depth: hypothetical sequences of this many steps are
+  depth: 9                   # anticipation depth: hypothetical sequences of this many steps are
                              # cumulated (1 = the one-step reactive rule of the paper's footnote).
-                             # 5 turns of 12 degrees take the heading 60 degrees off an obstacle.
+                             # Fixed by the planner criterion, a rule on the scene alone: the
+                             # smallest depth at which a planner with the simulator as its model
+                             # collides from no start the trials use that can be passed
+                             # (mcng.experiment.planner_criterion; docs/method.md). Edit the
+                             # scenario, robot, reward, discount, trials or seeds and the
+                             # criterion may move: tests/unit/test_planner_criterion.py says so.
   discount: 0.9              # weight of later steps in a hypothetical sequence
 
 trials:

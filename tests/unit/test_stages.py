@@ -27,7 +27,20 @@ def changed_stages(config: dict, overlay: dict) -> set[tuple[str, str | None]]:
 
 def test_a_reward_edit_reaches_only_the_stages_that_evaluate_steps(config):
     assert changed_stages(config, {"reward": {"collision": -2.0}}) == {
-        ("train_sensorimotor", None), ("trials", None)}
+        ("train_sensorimotor", None), ("trials", None), ("planner_criterion", None)}
+
+
+def test_no_net_and_not_the_depth_reach_the_planner_criterion(config):
+    """The planner's depth is fixed on the scene alone: an edit of a net, of the learning or of
+    the configured depth it is compared with does not rerun it (nor does the camera, which the
+    perfect planner does not read)."""
+    for overlay in ({"nets": {"ng": {"steps": 1000}}}, {"sensorimotor": {"depth": 3}},
+                    {"sensorimotor": {"online_steps": 10}}, {"camera": {"noise_std": 1.0}},
+                    {"trials": {"safe_steps": 5}}):
+        assert ("planner_criterion", None) not in changed_stages(config, overlay), overlay
+    assert ("planner_criterion", None) in changed_stages(config, {"seeds": [0, 1]})
+    assert ("planner_criterion", None) in changed_stages(
+        config, {"sensorimotor": {"discount": 0.8}})
 
 
 def net_settings_changed(config: dict, overlay: dict) -> set[str]:

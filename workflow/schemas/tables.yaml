@@ -121,6 +121,16 @@ tables:
       seeds_as_paper: int
       n_seeds: int
       summary: str
+  planner_criterion:  # the planner's depth by the rule on the scene: one row per depth and start side
+    columns:
+      depth: int
+      side: str
+      trials: int
+      lost_starts: int
+      collisions: int
+      avoidable_collisions: int
+      goals_reached: int
+      nominal_collided: bool
   trial_metrics:      # one row per trial
     columns:
       net: str

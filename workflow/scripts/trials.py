@@ -5,8 +5,8 @@ import numpy as np
 
 from mcng.common.io import write_columns_csv
 from mcng.common.progress import Progress
-from mcng.common.seeding import stream_int, stream_rng
-from mcng.experiment.trials import trial_outcomes, trial_set_columns, trial_starts
+from mcng.common.seeding import stream_int
+from mcng.experiment.trials import seed_trial_starts, trial_outcomes, trial_set_columns
 from mcng.learning.gas import NeuralGas
 from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas
 from mcng.pipeline.intermediates import GAS, SENSORIMOTOR, load_intermediate
@@ -15,15 +15,11 @@ from mcng.world.env import KheperaEnv
 
 seed = int(snakemake.wildcards.seed)
 settings = snakemake.params.settings
-jitter = settings["jitter"]
 with stage_log(snakemake.log[0]) as log:
     env = KheperaEnv(snakemake.input.scenario, terminate_on_collision=True,
                      **snakemake.params.world)
     # The starts depend on the seed only, so every net is tried from the same poses.
-    rng = stream_rng(seed, "trial starts")
-    starts = {side: trial_starts(env.scenario, side, jitter["per_side"], jitter["position_std"],
-                                 jitter["heading_std_deg"], env.robot_config.radius, rng)
-              for side in ("left", "right")}
+    starts = seed_trial_starts(env.scenario, settings["jitter"], env.robot_config.radius, seed)
     max_steps = {side: settings["max_steps"] for side in starts}
     if env.scenario.safe_starts:
         # "Safe situations" (free space, between obstacles): short trials, one per safe start.

@@ -20,8 +20,10 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from mcng.common.progress import ProgressLike
+from mcng.common.seeding import stream_rng
 from mcng.experiment.trial_path import TrialPath, as_path
 from mcng.world.commands import STRAIGHT
+from mcng.world.scenario import REQUIRED_STARTS
 
 if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics need none of it
     import pandas as pd
@@ -48,6 +50,12 @@ class TrialEnv(Protocol):
               ) -> tuple[np.ndarray, dict[str, Any]]: ...
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]: ...
+
+
+# What chooses a trial's next command: from the situation (assembly) the robot is in and the
+# environment's info of the last step or reset (its ``pose``). A learned architecture reads the
+# situation (reactive_chooser); a planner with the simulator as its model reads the pose.
+CommandChooser = Callable[[int, Mapping[str, Any]], int]
 
 
 class _TrialColumns:
@@ -117,20 +125,26 @@ def run_trial(
     terminates or truncates, or after ``max_steps`` commands -- whichever comes first.
     """
     rows = _TrialColumns()
-    _run_trial_into(rows, env, architecture, classify, options, max_steps, depth, seed)
+    _run_trial_into(rows, env, reactive_chooser(architecture, depth), classify, options,
+                    max_steps, seed)
     return rows.frame()
 
 
-def _run_trial_into(rows: _TrialColumns, env: TrialEnv, architecture: SensorimotorArchitecture,
+def reactive_chooser(architecture: SensorimotorArchitecture, depth: int) -> CommandChooser:
+    """The architecture's reactive selection at ``depth``, as a trial's command chooser."""
+    return lambda assembly, _info: architecture.select_reactive(assembly, depth)
+
+
+def _run_trial_into(rows: _TrialColumns, env: TrialEnv, choose: CommandChooser,
                     classify: Callable[[np.ndarray], int], options: Mapping[str, Any],
-                    max_steps: int, depth: int, seed: int | None) -> int:
+                    max_steps: int, seed: int | None) -> int:
     """Append one trial's rows to ``rows``; return how many rows it has."""
     observation, info = env.reset(seed=seed, options=dict(options))
     assembly = classify(observation)
     rows.append(0, _start_pose(info, options), None, assembly, np.nan, False, False,
                 observation)
     for step in range(1, max_steps + 1):
-        command = architecture.select_reactive(assembly, depth)
+        command = choose(assembly, info)
         observation, reward, terminated, truncated, info = env.step(command)
         assembly = classify(observation)
         collision = bool(info.get("collision", False))
@@ -254,6 +268,22 @@ def trial_starts(
     return np.array(starts)
 
 
+def seed_trial_starts(
+    scenario: Scenario,
+    jitter: Mapping[str, Any],
+    min_clearance: float,
+    seed: int,
+) -> dict[str, np.ndarray]:
+    """One seed's starts of the trials from each named start (:data:`REQUIRED_STARTS`), by
+    side: the nominal start and ``jitter["per_side"]`` jittered ones (:func:`trial_starts`,
+    ``jitter`` being the ``trials.jitter`` section of the config), drawn from the seed's own
+    stream, so that every net of a seed, and every planner, is tried from the same poses."""
+    rng = stream_rng(seed, "trial starts")
+    return {side: trial_starts(scenario, side, jitter["per_side"], jitter["position_std"],
+                               jitter["heading_std_deg"], min_clearance, rng)
+            for side in REQUIRED_STARTS}
+
+
 def run_trial_set(
     env: TrialEnv,
     architecture: SensorimotorArchitecture,
@@ -287,6 +317,20 @@ def trial_set_columns(
 ) -> dict[str, np.ndarray]:
     """:func:`run_trial_set`'s table as named columns (see :meth:`_TrialColumns.arrays`), in
     the frame's order: for writing it without pandas (:func:`mcng.common.io.write_columns_csv`)."""
+    return chosen_trial_columns(env, reactive_chooser(architecture, depth), classify,
+                                starts_by_side, max_steps, seed, progress)
+
+
+def chosen_trial_columns(
+    env: TrialEnv,
+    choose: CommandChooser,
+    classify: Callable[[np.ndarray], int],
+    starts_by_side: Mapping[str, np.ndarray],
+    max_steps: int | Mapping[str, int],
+    seed: int = 0,
+    progress: ProgressLike | None = None,
+) -> dict[str, np.ndarray]:
+    """:func:`trial_set_columns` with any command chooser in place of an architecture's."""
     rows = _TrialColumns()
     sides: list[str] = []
     start_numbers: list[int] = []
@@ -298,7 +342,7 @@ def trial_set_columns(
             if side in env.scenario.starts:
                 options["start"] = side
             steps = max_steps[side] if isinstance(max_steps, Mapping) else max_steps
-            n_rows = _run_trial_into(rows, env, architecture, classify, options, steps, depth,
+            n_rows = _run_trial_into(rows, env, choose, classify, options, steps,
                                      seed=seed + done)
             sides += [side] * n_rows
             start_numbers += [start] * n_rows
@@ -317,10 +361,17 @@ def trial_outcomes(columns: Mapping[str, np.ndarray]) -> tuple[int, int, int]:
 
     A trial's rows are consecutive, from its step 0.
     """
+    collided, reached = trial_endings(columns)
+    return collided.size, int(collided.sum()), int(reached.sum())
+
+
+def trial_endings(columns: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Of a trial table's columns: per trial, in order, whether it collided and whether it
+    reached the goal (two boolean arrays).  A trial's rows are consecutive, from its step 0."""
     trial = np.cumsum(np.asarray(columns["step"]) == 0) - 1
     n_trials = int(trial[-1]) + 1 if trial.size else 0
     collided = np.zeros(n_trials, dtype=bool)
     reached = np.zeros(n_trials, dtype=bool)
     np.logical_or.at(collided, trial, np.asarray(columns["collision"], dtype=bool))
     np.logical_or.at(reached, trial, np.asarray(columns["goal_reached"], dtype=bool))
-    return n_trials, int(collided.sum()), int(reached.sum())
+    return collided, reached

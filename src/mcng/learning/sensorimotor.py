@@ -67,7 +67,7 @@ from numba import njit
 
 from mcng.common.progress import ProgressLike
 from mcng.learning.gas import NeuralGas, winners
-from mcng.world.commands import N_COMMANDS
+from mcng.world.commands import N_COMMANDS, TIE_TOLERANCE
 
 if TYPE_CHECKING:
     from mcng.world.reward import RewardConfig
@@ -75,7 +75,6 @@ if TYPE_CHECKING:
 POLICIES = ("exploration", "reactive")
 # The online record's arrays in a saved architecture (mcng.pipeline.intermediates.SENSORIMOTOR).
 ONLINE_PREFIX = "online_"
-_TIE_TOLERANCE = 1e-12
 
 
 @njit(cache=True)
@@ -272,7 +271,7 @@ class SensorimotorArchitecture:
     def select_reactive(self, i: int, depth: int = 1) -> int:
         """The command with the best anticipated evaluation ``Q_depth(i, .)`` (seeded tie-break)."""
         values = self.action_values(i, depth).tolist()
-        good_enough = max(values) - _TIE_TOLERANCE
+        good_enough = max(values) - TIE_TOLERANCE
         return self._choose([a for a, value in enumerate(values) if value >= good_enough])
 
     def select(self, i: int, policy: str, depth: int = 1) -> int:

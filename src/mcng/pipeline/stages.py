@@ -67,6 +67,15 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     "trials": lambda config, _: {"nets": list(sweep_nets(config)), "world": world_params(config),
                                  "settings": config["trials"],
                                  "depth": config["sensorimotor"]["depth"]},
+    # The planner's depth by the rule on the scene alone (mcng.experiment.planner_criterion):
+    # the simulator's motion (no camera: the perfect planner reads the pose), the evaluation,
+    # the planner's discount and the trials' starts and length; nothing of a net, nor the
+    # configured depth, which the report compares with the result.
+    "planner_criterion": lambda config, _: {
+        "robot": config["robot"], "reward": config["reward"],
+        "discount": config["sensorimotor"]["discount"],
+        "trials": {key: config["trials"][key] for key in ("max_steps", "jitter")},
+        "seeds": [int(seed) for seed in config["seeds"]]},
     "entropy_table": lambda config, _: _seeds_and_nets(config),
     "behaviour_table": lambda config, _: {**_seeds_and_nets(config), "robot": config["robot"],
                                           "fields": config["camera"]["receptive_fields"],
@@ -89,6 +98,7 @@ STAGE_FILES: dict[str, tuple[str, ...]] = {
     "collect": ("scenario",),
     "train_sensorimotor": ("scenario",),
     "trials": ("scenario",),
+    "planner_criterion": ("scenario",),
     "behaviour_table": ("scenario",),
     "sensory_statistics": ("scenario",),
 }
@@ -144,6 +154,7 @@ UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
         [("dimension", None)] if reads_dimension(config) else []),
     "train_sensorimotor": lambda config, _: [("collect", None), ("train_gas", None)],
     "trials": lambda config, _: [("train_gas", None), ("train_sensorimotor", None)],
+    "planner_criterion": lambda config, _: [],
     "entropy_table": lambda config, _: [("train_gas", None)],
     "behaviour_table": lambda config, _: [("trials", None), ("train_gas", None)],
     "sensory_statistics": lambda config, _: [("collect", None), ("train_gas", None)],

@@ -26,6 +26,7 @@ from jinja2 import Environment, FileSystemLoader, StrictUndefined
 from markupsafe import Markup
 
 from mcng.experiment.magnification import THEORY_TOLERANCE
+from mcng.experiment.planner_criterion import MAX_DEPTH, chosen_depth
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED
 from mcng.pipeline import provenance
 from mcng.report.sections import (
@@ -276,6 +277,14 @@ def _sensitivity_summary(inputs: ReportInputs, _values: Mapping[str, Any]) -> di
                        for row in summary.itertuples(index=False)]}
 
 
+def _planner_criterion(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[str, Any]:
+    table = _read(inputs, "planner_criterion")
+    chosen = chosen_depth(table.to_dict("records"))
+    last = table[table["depth"] == table["depth"].max()]
+    return {"chosen": chosen, "max_depth": MAX_DEPTH, "matches": chosen == values["depth"],
+            "trials": int(last["trials"].sum()), "lost": int(last["lost_starts"].sum())}
+
+
 def _optional(value: float, spec: str) -> str:
     return "" if pd.isna(value) else format(value, spec)
 
@@ -309,5 +318,6 @@ VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = 
     "sensory_summary": _sensory_summary,
     "sweep_summary": _sweep_summary,
     "sensitivity_summary": _sensitivity_summary,
+    "planner_criterion": _planner_criterion,
     "provenance": _provenance,
 }

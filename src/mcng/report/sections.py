@@ -193,6 +193,10 @@ SECTIONS: tuple[Section, ...] = (
         Table("representation"),
         Table("representation_by_seed"),
     )),
+    Section("The planner's depth, fixed before any net is judged", (
+        View("planner_criterion", tables=("planner_criterion",)),
+        Table("planner_criterion"),
+    )),
     Section("Figure 3: behaviour", (
         Figure("trials.png",
                "Trials from the left and the right start for each net (seed {{ seed }}): "
@@ -274,6 +278,7 @@ def page_values(config: Mapping[str, Any]) -> dict[str, Any]:
         "n_units": " or ".join(str(size) for size in sizes),
         "n_fields": len(config["camera"]["receptive_fields"]),
         "near": config["situations"]["near"],
+        "depth": int(config["sensorimotor"]["depth"]),
     }
 
 

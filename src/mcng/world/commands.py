@@ -12,3 +12,6 @@ LEFT, STRAIGHT, RIGHT = 0, 1, 2
 COMMANDS = (LEFT, STRAIGHT, RIGHT)
 COMMAND_NAMES = ("left", "straight", "right")
 N_COMMANDS = len(COMMANDS)
+# Commands whose anticipated values differ by less than this are equally good: a planner
+# chooses among them by its tie rule (a seeded draw when learned, a fixed order when perfect).
+TIE_TOLERANCE = 1e-12

@@ -93,6 +93,9 @@ class KheperaEnv(gym.Env):
     here (no time limit of its own).
 
     ``info`` holds ``pose`` (x, y, heading), ``collision`` and ``goal_reached``.
+
+    **Blind** (``blind=True``): no camera; every observation is empty (zero fields) and
+    ``render`` returns None.  The same episodes, for a controller that reads the pose.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -105,6 +108,7 @@ class KheperaEnv(gym.Env):
         reward: Mapping[str, Any] | None = None,
         terminate_on_collision: bool = True,
         render_mode: str | None = None,
+        blind: bool = False,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} "
@@ -116,8 +120,10 @@ class KheperaEnv(gym.Env):
         self.terminate_on_collision = bool(terminate_on_collision)
         self.render_mode = render_mode
         self.robot = Robot(self.scenario, self.robot_config)
-        self.camera = OmniCamera(self.scenario, self.camera_config)
-        n_fields = len(self.camera_config.receptive_fields)
+        # Blind: no camera, empty observations. For a controller that reads the pose, not the
+        # view (mcng.world.perfect_planner): rendering is most of a step's cost.
+        self.camera = None if blind else OmniCamera(self.scenario, self.camera_config)
+        n_fields = 0 if blind else len(self.camera_config.receptive_fields)
         self.action_space = spaces.Discrete(N_COMMANDS)
         self.observation_space = spaces.Box(0.0, 1.0, (n_fields,), dtype=np.float32)
         self.start: str | None = None
@@ -163,8 +169,7 @@ class KheperaEnv(gym.Env):
         collision = self.robot.step(action)
         info = self._info(collision)
         reward, terminated = self.outcome(action, collision, info["goal_reached"])
-        observation = self.camera.observe(info["pose"], self.np_random)
-        return observation, reward, terminated, False, info
+        return self._observe_at(info["pose"]), reward, terminated, False, info
 
     def outcome(self, action: int, collision: bool, goal_reached: bool) -> tuple[float, bool]:
         """The reward and ``terminated`` of a step of ``action`` that ended as given."""
@@ -191,7 +196,7 @@ class KheperaEnv(gym.Env):
 
     def render(self) -> np.ndarray | None:
         """The current omnidirectional RGB image (``rgb_array`` mode), noise-free."""
-        if self.render_mode != "rgb_array":
+        if self.render_mode != "rgb_array" or self.camera is None:
             return None
         return self.camera.render(self.robot.pose).copy()
 
@@ -203,7 +208,12 @@ class KheperaEnv(gym.Env):
         return self.robot.pose
 
     def _observe(self) -> np.ndarray:
-        return self.camera.observe(self.robot.pose, self.np_random)
+        return self._observe_at(self.robot.pose)
+
+    def _observe_at(self, pose: np.ndarray) -> np.ndarray:
+        if self.camera is None:
+            return np.zeros(0, dtype=np.float32)
+        return self.camera.observe(pose, self.np_random)
 
     def _info(self, collision: bool) -> dict[str, Any]:
         pose = self.robot.pose

@@ -170,15 +170,25 @@ class Robot:
         """Execute a motor command (0 left, 1 straight, 2 right); return whether it collided."""
         if action not in (LEFT, STRAIGHT, RIGHT):
             raise ValueError(f"action must be 0 (left), 1 (straight) or 2 (right), got {action!r}")
+        (x, y, self._heading), collided = self.transition(
+            (self._x, self._y, self._heading), action)
+        if not collided:
+            self._move_to(x, y)
+        return collided
+
+    def transition(self, pose: tuple[float, float, float], action: int
+                   ) -> tuple[tuple[float, float, float], bool]:
+        """Where a command (0, 1 or 2, unchecked) would take the robot from ``pose`` (Python
+        floats, heading in (−π, π]), and whether it would collide, without moving it: the very
+        arithmetic and query of :meth:`step`, for a planner that looks ahead in the simulator."""
+        x, y, heading = pose
         # The same product as RobotConfig.heading_change, without its call per step.
-        self._heading = wrap_angle(self._heading + self._turn * (1 - action))
-        start = (self._x, self._y)
+        heading = wrap_angle(heading + self._turn * (1 - action))
         step = self.config.step_length
-        end = (start[0] + step * math.cos(self._heading), start[1] + step * math.sin(self._heading))
-        if self.path_blocked(start, end):
-            return True
-        self._move_to(*end)
-        return False
+        end = (x + step * math.cos(heading), y + step * math.sin(heading))
+        if self.path_blocked((x, y), end):
+            return (x, y, heading), True
+        return (end[0], end[1], heading), False
 
     def path_blocked(self, start: tuple[float, float], end: tuple[float, float]) -> bool:
         """Whether the disc, swept from ``start`` to ``end``, meets a wall or an obstacle."""
