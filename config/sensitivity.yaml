@@ -19,13 +19,16 @@
 # here. The number of neurons is config/sweep-neurons.yaml's (the two do not combine).
 sensitivity:
   axes:
-    # The anticipation depth of the trials (default 5): the paper's footnote rule is one step.
+    # The anticipation depth of the trials (default 9, the planner criterion's: docs/method.md):
+    # the paper's footnote rule is one step.
     depth:
       depth1: {sensorimotor: {depth: 1}}
       depth3: {sensorimotor: {depth: 3}}
       depth8: {sensorimotor: {depth: 8}}
     # The evaluation signal's values (default straight 1, turn 0.5, collision -1): with 0.5 a
-    # depth-5 planner prefers "four straight, then collide" to "three turns, then two straight".
+    # depth-5 planner prefers "four straight, then collide" to "three turns, then two straight"
+    # (the default depth 9 is fixed under the default signal: a reward variant may move the
+    # planner criterion's depth, and its report says so).
     # This axis and the next reuse the default's walks and gases and replay its online steps
     # (mcng.pipeline.stages.REPLAYABLE).
     turn_reward:

@@ -76,8 +76,12 @@ def test_a_depth_variant_runs_only_its_trials_and_what_reads_them(config):
                          ids=["turn reward", "collision reward", "reactive policy"])
 def test_a_reward_or_policy_variant_reuses_the_walks_and_the_gases(config, overlay):
     # The walk records no rewards and a plain gas no control constant: neither is recollected.
+    # The planner criterion evaluates its perfect planner's steps under the reward, not the
+    # policy (the sensitivity run has no rule for it: the variants vary around the default's).
+    criterion = {("planner_criterion", None)} if "reward" in overlay else set()
     assert rerun(plan(config, overlay)) == {("train_sensorimotor", None), ("trials", None),
-                                            ("behaviour_table", None), ("claims", None)}
+                                            ("behaviour_table", None), ("claims", None)
+                                            } | criterion
 
 
 @pytest.mark.parametrize("overlay", [{"reward": {"turn": 0.8}}, {"reward": {"collision": -5.0}}],
@@ -151,7 +155,8 @@ def test_the_control_bound_retrains_the_gases_but_no_walk(config):
 
 
 def test_a_variant_equal_to_the_default_reuses_everything(config):
-    assert rerun(plan(config, {"sensorimotor": {"depth": 5}})) == set()
+    same = {"sensorimotor": {"depth": config["sensorimotor"]["depth"]}}
+    assert rerun(plan(config, same)) == set()
 
 
 BAD_VARIANTS = [

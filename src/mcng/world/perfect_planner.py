@@ -11,7 +11,10 @@ the architecture plan.  It is the same finite-horizon recursion::
 
 with ``r`` the run's evaluation signal (:class:`~mcng.world.reward.RewardConfig`), ``s'`` the pose
 after the command and ``collided`` whether the command's move hit something (a hypothetical
-sequence ends there, as a trial does).  The command is ``argmax_a Q_D(s, a)``.
+sequence ends there, as a trial does).  The command is ``argmax_a Q_D(s, a)``.  The look-ahead
+is :meth:`Robot.transition <mcng.world.robot.Robot.transition>`, the arithmetic and collision
+query of :meth:`Robot.step <mcng.world.robot.Robot.step>` without moving the robot, so a trial's
+step from a pose lands exactly where the planner's look-ahead put it.
 
 Ties.  The learned planner takes every command within :data:`TIE_TOLERANCE` of the best and
 breaks the tie by a seeded draw.  A fixed model has no seed to draw from, so this planner
@@ -29,10 +32,9 @@ every pose is at most the computed ``U_d``, and ``Q_d(s, a) <= fl(r + gamma * U_
 move's reward ``r`` is known; no rounding margin is needed.  A node is searched with a
 threshold ``alpha`` and returns its exact ``V`` when ``V > alpha``, something ``<= alpha``
 otherwise.  A command is skipped when its bound is ``<= max(best so far, alpha)``: it cannot
-raise the maximum above that.  A child is searched with the largest threshold ``alpha_c`` for
-which ``fl(r + gamma * alpha_c) <= max(best, alpha)`` (found by stepping ``nextafter`` down
-from the quotient), so a child that fails its threshold gives a ``Q`` that cannot count
-either.  The first command that reaches the maximum is therefore always searched in full, with
+raise the maximum above that.  A child is searched with a threshold ``alpha_c`` for which
+``fl(r + gamma * alpha_c) <= max(best, alpha)`` (the quotient, stepped down by ``nextafter``
+until it holds), so a child that fails its threshold gives a ``Q`` that cannot count either.  The first command that reaches the maximum is therefore always searched in full, with
 exact children, and its ``Q`` is the very floating-point number the full ``3^D`` enumeration
 computes (same operations, same order); skipped commands only ever had values ``<=`` it.  At
 the root the tie set needs more than the maximum: a command is searched with the threshold
