@@ -23,26 +23,27 @@ right): straight first because it is the command the evaluation signal favours, 
 right by the commands' numbering.  The choice is a function of the pose alone.
 
 Branch and bound, and why it is exact.  The tree has ``3^D`` leaves; the search walks it depth
-first (straight first) and skips a branch that cannot beat what is already found.  Let
-``m = max(straight, turn, collision)``, ``U_0 = 0`` and ``U_d = m + gamma * max(U_{d-1}, 0)``.
-Every value computed here is built from the rewards by ``x + y`` and ``gamma * x``
-(``gamma >= 0``), and IEEE rounding is monotone: ``a <= b`` gives ``fl(a + c) <= fl(b + c)`` and
-``fl(gamma * a) <= fl(gamma * b)``.  So by induction over the depth, the computed ``V_d`` of
-every pose is at most the computed ``U_d``, and ``Q_d(s, a) <= fl(r + gamma * U_{d-1})`` once the
-move's reward ``r`` is known; no rounding margin is needed.  A node is searched with a
-threshold ``alpha`` and returns its exact ``V`` when ``V > alpha``, something ``<= alpha``
-otherwise.  A command is skipped when its bound is ``<= max(best so far, alpha)``: it cannot
-raise the maximum above that.  A child is searched with a threshold ``alpha_c`` for which
-``fl(r + gamma * alpha_c) <= max(best, alpha)`` (the quotient, stepped down by ``nextafter``
-until it holds), so a child that fails its threshold gives a ``Q`` that cannot count either.  The first command that reaches the maximum is therefore always searched in full, with
-exact children, and its ``Q`` is the very floating-point number the full ``3^D`` enumeration
-computes (same operations, same order); skipped commands only ever had values ``<=`` it.  At
-the root the tie set needs more than the maximum: a command is searched with the threshold
-``nextafter(best - TIE_TOLERANCE, -inf)``, so a command whose search fails it lies strictly below
-every tie threshold the final maximum can give, and the search stops early only once the
-current choice is within the tolerance of ``U_D``, which no later command can exceed.  The
-command chosen is exactly the unpruned argmax with the tie rule above
-(``tests/unit/test_perfect_planner.py`` checks it against the enumeration).
+first (straight first) and skips a branch that cannot beat what is already found.  Let ``m =
+max(straight, turn, collision)``, ``U_0 = 0`` and ``U_d = m + gamma * max(U_{d-1}, 0)``.  Every
+value computed here is built from the rewards by ``x + y`` and ``gamma * x`` (``gamma >= 0``),
+and IEEE rounding is monotone: ``a <= b`` gives ``fl(a + c) <= fl(b + c)`` and ``fl(gamma * a)
+<= fl(gamma * b)``.  So by induction over the depth, the computed ``V_d`` of every pose is at
+most the computed ``U_d``, and ``Q_d(s, a) <= fl(r + gamma * U_{d-1})`` once the move's reward
+``r`` is known; no rounding margin is needed.  A node is searched with a threshold ``alpha``
+and returns its exact ``V`` when ``V > alpha``, something ``<= alpha`` otherwise.  A command is
+skipped when its bound is ``<= max(best so far, alpha)``: it cannot raise the maximum above
+that.  A child is searched with a threshold ``alpha_c`` for which ``fl(r + gamma * alpha_c) <=
+max(best, alpha)`` (the quotient, stepped down by ``nextafter`` until it holds), so a child
+that fails its threshold gives a ``Q`` that cannot count either.  The first command that
+reaches the maximum is therefore always searched in full, with exact children, and its ``Q`` is
+the very floating-point number the full ``3^D`` enumeration computes (same operations, same
+order); skipped commands only ever had values ``<=`` it.  At the root the tie set needs more
+than the maximum: a command is searched with the threshold ``nextafter(best - TIE_TOLERANCE,
+-inf)``, so a command whose search fails it lies strictly below every tie threshold the final
+maximum can give, and the search stops early only once the current choice is within the
+tolerance of ``U_D``, which no later command can exceed.  The command chosen is exactly the
+unpruned argmax with the tie rule above (``tests/unit/test_perfect_planner.py`` checks it
+against the enumeration).
 """
 
 from __future__ import annotations
