@@ -211,8 +211,8 @@ RERUNS = {
     "the trials' step limit": (
         {"trials": {"max_steps": 70}},
         jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "summary", "report",
-                              "all")]
+        + [(r, "") for r in ("planner_criterion", "behaviour_table", "behaviour_figures",
+                              "claims", "summary", "report", "all")]
         + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     "the anticipation depth (the exploration policy's learning does not read it)": (
         {"sensorimotor": {"depth": 3}},
@@ -242,8 +242,8 @@ RERUNS = {
     "the collision reward": (
         {"reward": {"collision": -2.0}},
         SENSORIMOTOR + jobs("trials")
-        + [(r, "") for r in ("behaviour_table", "behaviour_figures", "claims", "summary",
-                              "report", "all")]
+        + [(r, "") for r in ("planner_criterion", "behaviour_table", "behaviour_figures",
+                              "claims", "summary", "report", "all")]
         + [BEHAVIOUR_FIGURE] + ANIMATIONS),
     # eps_max bounds a controlled local rate: the seed's gas job reruns (a plain NG's settings
     # in it do not change, tests/unit/test_stages.py), but no walk or dimension; the theory
