@@ -47,7 +47,7 @@ def nominal_collisions(config: dict, depth: int) -> np.ndarray:
                              config["sensorimotor"]["discount"], depth)
     starts = {side: np.array([env.scenario.starts[side]]) for side in ("left", "right")}
     columns = chosen_trial_columns(env, lambda _s, info: planner.select(info["pose"]),
-                                   lambda _view: -1, starts, config["trials"]["max_steps"])
+                                   lambda _view, _pose: -1, starts, config["trials"]["max_steps"])
     return trial_endings(columns)[0]
 
 

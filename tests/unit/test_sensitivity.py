@@ -342,8 +342,9 @@ def test_a_bad_grid_variant_is_refused_naming_its_key(config, schema, kind, grid
 def test_the_grid_shares_a_penaltys_sensorimotor_learning_over_its_depths(config):
     """Guards result_owners: the depths of one collision penalty replay the default's online
     steps once (the first such variant's result), every depth runs its own trials, and the grid
-    point at the default's depth and penalty is the default run."""
-    run = with_grid(config)
+    point at the default's depth and penalty is the default run (the grid's depth 5 made the
+    default's here, whatever the configured default)."""
+    run = with_grid(merge(config, {"sensorimotor": {"depth": 5}}))
     found = list(sens.variants(run).values())
     owners = sens.result_owners(sens.default_config(run), found)
     learning = {name: owner[("train_sensorimotor", None)] for name, owner in owners.items()}
