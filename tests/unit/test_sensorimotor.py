@@ -11,7 +11,7 @@ from mcng.learning import sensorimotor
 from mcng.learning.gas import NeuralGas
 from mcng.learning.sensorimotor import SensorimotorArchitecture, classifier_from_gas, train_online
 from mcng.world.collect import collect_random_walk
-from mcng.world.commands import LEFT, N_COMMANDS, RIGHT, STRAIGHT
+from mcng.world.commands import LEFT, N_COMMANDS, RIGHT, STRAIGHT, TIE_TOLERANCE
 from mcng.world.env import KheperaEnv
 from mcng.world.reward import RewardConfig
 
@@ -229,6 +229,34 @@ def test_selection_is_numpys_argmin_and_argmax_with_rng_choice_on_ties():
             ties += (arch.visits_[i] == arch.visits_[i].min()).sum() > 1
     assert ties > 500  # the generator was drawn, on ties of two and of three
 
+def test_a_best_value_too_large_for_the_tolerance_to_lower_is_still_chosen():
+    """Guards ``>=`` in the reactive tie rule: the tolerance is absolute, and once the values
+    are large (a reward of 1e5 is a valid config) ``best - TIE_TOLERANCE`` rounds back to
+    ``best``, so a strict ``>`` would leave no candidate at all."""
+    big = 1e5
+    assert big - TIE_TOLERANCE == big  # the case this test is about
+    arch = SensorimotorArchitecture(2, random_state=0)
+    arch.learn(0, STRAIGHT, 1, big)
+    # Q_1(0, straight) = 1 * 1e5; left and right are untried, valued at untried_value = 0.
+    assert arch.select_reactive(0) == STRAIGHT
+    arch.learn(1, LEFT, 0, big)
+    arch.learn(1, RIGHT, 0, big)
+    assert {arch.select_reactive(1) for _ in range(40)} == {LEFT, RIGHT}
+
+
+def test_the_default_depth_is_the_reactive_rule():
+    """Guards the ``depth = 1`` defaults: without a depth, Q and the choice are the reactive
+    rule's, ``Q_1``, which in the trap differs from any deeper anticipation."""
+    arch = trap_architecture()
+    # Q_1(0, .) = w^c w^r of the one transition learned per command.
+    expected = np.zeros(N_COMMANDS)
+    expected[[LEFT, STRAIGHT, RIGHT]] = [0.5, 1.0, 0.4]
+    np.testing.assert_array_equal(arch.q_values()[0], expected)
+    np.testing.assert_array_equal(arch.action_values(0), expected)
+    assert arch.select_reactive(0) == arch.select(0, "reactive") == STRAIGHT
+    assert arch.select_reactive(0, depth=2) == LEFT  # not vacuous: depth matters here
+
+
 def test_round_trip_through_arrays():
     arch = trap_architecture()
     copy = SensorimotorArchitecture.from_arrays(arch.to_arrays(), random_state=1)
@@ -246,6 +274,17 @@ def test_invalid_arguments_are_rejected():
         arch.select(0, "greedy")
     with pytest.raises(ValueError):
         arch.learn_batch([0, 1], [0], [1, 1], [1.0, 1.0])
+
+
+@pytest.mark.parametrize(("keyword", "value"), [
+    ("discount", -0.1), ("discount", np.nextafter(1.0, 2.0)), ("discount", 1.5),
+    ("eta_min", -0.1), ("eta_min", np.nextafter(1.0, 2.0)), ("eta_min", 1.5)])
+def test_rates_outside_zero_to_one_are_refused(keyword, value):
+    """Guards the ranges of ``discount`` and ``eta_min``: [0, 1], both ends included."""
+    with pytest.raises(ValueError, match=rf"{keyword} must lie in \[0, 1\]"):
+        SensorimotorArchitecture(2, **{keyword: value})
+    for allowed in (0.0, 1.0):
+        assert getattr(SensorimotorArchitecture(2, **{keyword: allowed}), keyword) == allowed
 
 
 def learn_as_written(arch: SensorimotorArchitecture, i, a, j, r, terminal) -> None:
@@ -286,6 +325,36 @@ def test_learning_refuses_situations_and_commands_out_of_range():
         with pytest.raises(IndexError):
             arch.learn_batch(*([v] for v in transition), [1.0])
     assert arch.visits_.sum() == 0  # nothing was learned from a refused batch
+
+
+@pytest.mark.parametrize("transition", [(5, 0, 0), (8, 0, 0), (0, 4, 0), (0, 6, 0),
+                                        (0, 0, 5), (0, 0, 8)])
+def test_learn_refuses_every_index_past_the_end(transition):
+    """Guards the range check of ``learn``: an index beyond the last one, not only the one
+    just past it, is refused before the compiled kernel (which does not check bounds)."""
+    arch = SensorimotorArchitecture(4, n_commands=3)
+    with pytest.raises(IndexError, match=r"outside the 4 assemblies and 3 commands"):
+        arch.learn(*transition, 1.0)
+    assert arch.visits_.sum() == 0
+
+
+def test_learn_batch_names_the_last_valid_index():
+    """Guards the message of the batch range check: it names the largest index allowed."""
+    arch = SensorimotorArchitecture(4, n_commands=3)
+    for name, transition in (("situations", (4, 0, 0)), ("commands", (0, 3, 0)),
+                             ("next_situations", (0, 0, 4))):
+        last = 2 if name == "commands" else 3
+        with pytest.raises(IndexError, match=rf"^{name} must lie in 0 … {last}$"):
+            arch.learn_batch(*([v] for v in transition), [1.0])
+
+
+def test_learn_batch_refuses_situations_that_are_not_one_dimensional():
+    """Guards the shape check of ``learn_batch``: a 2-D situations array used to pass it (only
+    the other arrays were compared with its first axis) and fail inside the compiled kernel."""
+    arch = SensorimotorArchitecture(3)
+    with pytest.raises(ValueError, match="all transition arrays must be 1-D"):
+        arch.learn_batch([[0, 1], [1, 0]], [0, 0], [1, 1], [1.0, 1.0])
+    assert arch.visits_.sum() == 0
 
 
 def test_cached_q_values_follow_learning():
@@ -351,6 +420,26 @@ def test_train_online_is_deterministic_given_seeds():
     for key in a:
         np.testing.assert_array_equal(a[key], b[key])
     np.testing.assert_array_equal(arch_a.competence_, arch_b.competence_)
+
+
+def test_train_online_continues_from_the_next_situation_and_resets_only_after_an_end():
+    """Guards the reset branch of ``train_online``: a step that did not end the episode is
+    followed from the situation it reached; only an ended one is followed by a reset."""
+    class CountingResets(CorridorEnv):
+        resets = 0
+
+        def reset(self, *, seed=None, options=None):
+            self.resets += 1
+            return super().reset(seed=seed, options=options)
+
+    env = CountingResets(5)
+    arch = SensorimotorArchitecture(5, random_state=0)
+    out = train_online(arch, env, corridor_classify(5), 200, "exploration", seed=2)
+    ended = out["episode_end"]
+    assert ended[:-1].any() and not ended[:-1].all()
+    go_on = np.flatnonzero(~ended[:-1])
+    np.testing.assert_array_equal(out["situation"][go_on + 1], out["next_situation"][go_on])
+    assert env.resets == 1 + ended.sum()  # the seeded reset, then one per episode end
 
 
 def test_train_online_reports_progress():

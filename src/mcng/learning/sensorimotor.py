@@ -200,7 +200,8 @@ class SensorimotorArchitecture:
         rewards = np.asarray(rewards, dtype=float)
         n = situations.shape[0]
         flags = np.zeros(n, bool) if terminals is None else np.asarray(terminals, dtype=bool)
-        if not (commands.shape == next_situations.shape == rewards.shape == flags.shape == (n,)):
+        if not (situations.shape == commands.shape == next_situations.shape == rewards.shape
+                == flags.shape == (n,)):
             raise ValueError("all transition arrays must be 1-D and of equal length")
         for name, values, bound in (("situations", situations, self.n_assemblies),
                                     ("commands", commands, self.n_commands),
