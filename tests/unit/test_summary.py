@@ -84,10 +84,11 @@ def test_readme_block_has_table1_and_headline_lines(tables: Path) -> None:
     lines = block.splitlines()
     assert lines[0] == "| net | rule | steps | winner entropy (10 seeds; H_max 3.4012) | paper |"
     assert "| mcng2 | literal, λ_f = 0.01 | 390700 | 3.3747 ± 0.0081 | 3.3881 |" in lines
-    assert lines[-2:] == [
+    assert lines[-3:] == [
         "- Verdicts on the 3 claims checked: 1 supported, 1 not supported, "
         "1 not decidable at this sample size (by source: entropy 1 supported; behaviour 1 not "
         "decidable at this sample size; magnification 1 not supported).",
+        "- The behavioural claims — not decidable at this sample size: `ng_collides_right`.",
         "- Collision rate from the left / right start: ng 0.714 / 0.448; mcng1 — / 0.133."]
     assert BEGIN not in block and END not in block
 

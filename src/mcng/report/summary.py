@@ -139,6 +139,17 @@ def verdicts_by_source(headline: Headline) -> str:
     return "; ".join(f"{source} {_counts_text(counts)}" for source, counts in by_source.items())
 
 
+def claims_by_verdict(headline: Headline, source: str) -> str:
+    """The ids of one source's claims grouped by verdict, in the verdicts' order: "supported:
+    a, b; not supported: c"."""
+    groups: dict[str, list[str]] = {}
+    for row in headline[CLAIMS.name]:
+        if row["source"] == source:
+            groups.setdefault(str(row["verdict"]), []).append(f"`{row['id']}`")
+    order = [v for v in VERDICTS if v in groups] + sorted(set(groups) - set(VERDICTS))
+    return "; ".join(f"{verdict}: {', '.join(groups[verdict])}" for verdict in order)
+
+
 def _sides(headline: Headline) -> list[str]:
     return list(dict.fromkeys(str(row["side"]) for row in headline[BEHAVIOUR.name]))
 
@@ -222,6 +233,7 @@ def render_readme_block(headline: Headline) -> str:
     return (table1(headline, details=False, h_max=True) + "\n"
             + f"- Verdicts on the {len(claims)} claims checked: {verdict_counts(headline)} "
             + f"(by source: {verdicts_by_source(headline)}).\n"
+            + f"- The behavioural claims — {claims_by_verdict(headline, 'behaviour')}.\n"
             + f"- Collision rate from the {' / '.join(sides)} start: {'; '.join(per_net)}.\n")
 
 
