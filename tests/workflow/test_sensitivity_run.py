@@ -122,9 +122,14 @@ def test_a_sensitivity_run_gives_every_claims_verdict_per_variant_and_a_report_s
 
 # The contrast's grid in little: two depths (the default's 5 and 3) by two collision penalties
 # (the default's -1 and -5).
-GRID = {"depth": {"sensorimotor.depth": [3, 5]}, "collision": {"reward.collision": [-1.0, -5.0]}}
-GRID_VARIANTS = ("depth3_collision-1", "depth3_collision-5", "depth5_collision-1",
-                 "depth5_collision-5")
+# The little grid's second depth is the run's own (the small config keeps the default's), so
+# one grid point is the default run.
+DEPTH = yaml.safe_load((Path(__file__).resolve().parents[2] / "config/config.yaml").read_text()
+                       )["sensorimotor"]["depth"]
+GRID = {"depth": {"sensorimotor.depth": [3, DEPTH]},
+        "collision": {"reward.collision": [-1.0, -5.0]}}
+GRID_VARIANTS = ("depth3_collision-1", "depth3_collision-5", f"depth{DEPTH}_collision-1",
+                 f"depth{DEPTH}_collision-5")
 
 
 def grid_overlay(workspace: Path) -> list[str]:
@@ -141,7 +146,7 @@ def test_the_grid_plans_only_the_trials_and_one_replay_per_penalty(copy_of_small
     the grid point at the default's depth and penalty is the default run; no claims per variant
     and no sensitivity table."""
     planned = planned_jobs(copy_of_small_run, *grid_overlay(copy_of_small_run))
-    own = [name for name in GRID_VARIANTS if name != "depth5_collision-1"]
+    own = [name for name in GRID_VARIANTS if name != f"depth{DEPTH}_collision-1"]
     expected = (variant_jobs("train_sensorimotor", "depth3_collision-5")
                 + [job for name in own for job in variant_jobs("trials", name)]
                 + [job for name in own for job in variant_jobs("behaviour_table", name,
@@ -161,15 +166,15 @@ def test_a_contrast_run_writes_the_contrast_table_and_its_report_section(copy_of
     assert {(row["net"], row["reference"]) for row in rows} == {("mcng1", "ng"), ("mcng2", "ng")}
     assert {row["side"] for row in rows} == {"left", "right"}
     assert len(rows) == len(GRID_VARIANTS) * 2 * 2
-    # The depth-5 penalty -1 point is the default run's own behaviour.
+    # The default depth's penalty -1 point is the default run's own behaviour.
     default = {(row["net"], row["side"]): float(row["collision_rate"])
                for row in read_csv(tables / "behaviour.csv")}
-    point = [row for row in rows if row["variant"] == "depth5_collision-1"]
+    point = [row for row in rows if row["variant"] == f"depth{DEPTH}_collision-1"]
     assert all(abs(float(row["net_rate"]) - default[(row["net"], row["side"])]) < 1e-6
                for row in point)
-    # The penalty's depths learned along one replayed path: depth 5's trials read depth 3's
+    # The penalty's depths learned along one replayed path: DEPTH's trials read depth 3's
     # sensorimotor learning, and it has none of its own.
-    assert not (workspace / "data/sensitivity/depth5_collision-5/interim").exists()
+    assert not (workspace / f"data/sensitivity/depth{DEPTH}_collision-5/interim").exists()
     assert not (workspace / "data/sensitivity/depth3_collision-1/interim").exists()
     summary = read_csv(tables / "contrast_summary.csv")
     assert len(summary) == 2 * 2 * 2
