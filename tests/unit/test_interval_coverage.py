@@ -50,6 +50,11 @@ def test_the_expanded_level_is_hesterbergs():
     assert levels == sorted(levels, reverse=True)
     assert 0.95 < levels[-1] < 0.951
     assert expanded_level(0.95, 1) == 0.95
+    # Two units are the first with an interval: t_1 = 12.71, so the level is 1 - 2 Phi(-17.97).
+    from scipy import special, stats
+
+    two = 1.0 - 2.0 * special.ndtr(-np.sqrt(2.0) * stats.t.ppf(0.975, 1))
+    assert expanded_level(0.95, 2) == pytest.approx(two) and two > 0.9999
 
 
 def test_equal_values_give_their_value_without_a_warning():
@@ -73,3 +78,13 @@ def test_an_undefined_bias_correction_falls_back_to_the_percentile_interval():
         low, high = bootstrap_mean_interval(values, 0.95, 5, np.random.default_rng(410))
     assert np.isfinite(low) and np.isfinite(high)
     assert 0.0 <= low <= high <= 2.0 / 3.0
+    # Exactly the percentile interval at the expanded level, of scipy's own resamples.
+    from scipy import stats
+
+    level = expanded_level(0.95, values.size)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        means = stats.bootstrap((values,), np.mean, n_resamples=5, confidence_level=level,
+                                method="BCa", vectorized=True,
+                                rng=np.random.default_rng(410)).bootstrap_distribution
+    assert (low, high) == tuple(np.quantile(means, [(1.0 - level) / 2.0, (1.0 + level) / 2.0]))
