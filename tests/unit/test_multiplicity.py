@@ -130,3 +130,23 @@ def test_the_representation_claims_are_a_family_of_their_own():
     assert adjusted["mc1"] == pytest.approx(2 * raw["mc1"])
     assert table.loc[controlled, "verdict"].tolist() == [UNDECIDABLE, UNDECIDABLE, SUPPORTED]
     assert math.isnan(table.loc["ng", "p_adjusted"])
+
+
+@pytest.mark.parametrize("bad", [np.array(0.01), np.array([[0.01, 0.02]])],
+                         ids=["scalar", "two-dimensional"])
+def test_holm_refuses_p_values_that_are_not_a_list(bad):
+    """Guards the shape check: a family is a one-dimensional list of p-values."""
+    with pytest.raises(ValueError, match="one-dimensional"):
+        holm_adjusted(bad)
+
+
+def test_holm_refuses_p_values_outside_zero_to_one_and_names_only_those():
+    """Guards the range check, at both ends: 0 and 1 are p-values, -0.1 and 1.1 are not, and
+    the message lists exactly the values outside [0, 1]."""
+    np.testing.assert_array_equal(holm_adjusted([0.0, 1.0]), [0.0, 1.0])
+    with pytest.raises(ValueError) as refused:
+        holm_adjusted([0.0, -0.1, 0.5, 1.0, 1.1])
+    assert str(refused.value) == "p-values must lie in [0, 1], got [-0.1, 1.1]"
+    for alone in (-0.1, 1.1):
+        with pytest.raises(ValueError, match=r"got \[" + str(alone)):
+            holm_adjusted([0.5, alone])
