@@ -14,8 +14,11 @@ from mcng.experiment.contrast import (
     contrast_pairs,
     contrast_ranges,
     contrast_table,
+    range_tests,
+    seed_difference_table,
     seed_differences,
 )
+from mcng.experiment.multiplicity import holm_adjusted
 from mcng.experiment.seedstats import seed_test
 from mcng.report.figures.contrast import figure_contrast
 
@@ -52,6 +55,14 @@ N_BOOTSTRAP = 400
 
 def contrast(rate_of) -> pd.DataFrame:
     return contrast_table(*grid_tables(rate_of), PAIRS, n_bootstrap=N_BOOTSTRAP)
+
+
+@functools.cache
+def ranges(rate_of) -> pd.DataFrame:
+    """:func:`contrast_ranges` of ``rate_of``'s grid, indexed by difference, side and line."""
+    differences = seed_difference_table(*grid_tables(rate_of), PAIRS)
+    return contrast_ranges(contrast(rate_of), differences,
+                           n_bootstrap=N_BOOTSTRAP).set_index(["net", "side", "line"])
 
 
 def paper_like(net, side, depth, _penalty, seed):
@@ -113,17 +124,18 @@ def test_the_range_is_the_depths_where_the_interval_lies_below_zero():
     """Guards the range: mcNG1 collides less from the right from depth 3 on, at both penalties;
     at depth 2 its mean difference is below zero but its interval is not; nowhere else does any
     difference exclude zero."""
-    ranges = contrast_ranges(paper_table()).set_index(["net", "side", "line"])
+    summary = ranges(paper_like)
     for penalty in PENALTIES:
-        right = ranges.loc[("mcng1", "right", penalty)]
+        right = summary.loc[("mcng1", "right", penalty)]
         mean_below = paper_table().query("net == 'mcng1' and side == 'right' and x == 2")
         assert (mean_below["difference"] < 0).all() and (mean_below["high"] > 0).all()
         assert right["holds_at"] == "3–4" and right["n_holds"] == 2
-        assert right["summary"] == (
+        assert right["summary"].startswith(
             f"mcNG1 − NG, right start, reward.collision = {penalty:g}: below zero, its interval "
-            "excluding zero, at sensorimotor.depth 3–4 (2 of 4).")
+            "excluding zero, at sensorimotor.depth 3–4 (2 of 4); supported at a single "
+            "sensorimotor.depth after Holm's correction over the 4: 3–4; averaged over 1–4, ")
         for key in [("mcng1", "left", penalty), ("mcng2", "right", penalty)]:
-            assert ranges.loc[key, "n_holds"] == 0 and pd.isna(ranges.loc[key, "holds_at"])
+            assert summary.loc[key, "n_holds"] == 0 and pd.isna(summary.loc[key, "holds_at"])
 
 
 def test_where_the_controlled_net_is_worse_the_range_excludes_it():
@@ -135,21 +147,67 @@ def test_where_the_controlled_net_is_worse_the_range_excludes_it():
         return paper_like(net, side, depth, penalty, seed) if depth != 2 else \
             paper_like(net, side, 3, penalty, seed)
 
-    ranges = contrast_ranges(contrast(worse_at_two)).set_index(["net", "side", "line"])
-    worse = ranges.loc[("mcng1", "right", -5.0)]
+    summary = ranges(worse_at_two)
+    worse = summary.loc[("mcng1", "right", -5.0)]
     assert worse["holds_at"] == "3–4" and worse["reversed_at"] == "2"
-    assert worse["summary"].endswith(
-        "; above zero (more collisions), its interval excluding zero, at 2.")
-    assert ranges.loc[("mcng1", "right", -1.0), "holds_at"] == "2–4"
+    assert "; above zero (more collisions), its interval excluding zero, at 2; " in \
+        worse["summary"]
+    assert summary.loc[("mcng1", "right", -1.0), "holds_at"] == "2–4"
 
 
 def test_an_interval_touching_zero_is_not_in_the_range():
     """Equal rates in every seed: the difference is exactly zero, not below it."""
-    ranges = contrast_ranges(contrast(lambda *_: 0.4))
-    assert (ranges["n_holds"] == 0).all() and ranges["reversed_at"].isna().all()
-    assert ranges["summary"].iloc[0] == (
+    summary = ranges(lambda *_: 0.4)
+    assert (summary["n_holds"] == 0).all() and summary["reversed_at"].isna().all()
+    assert summary["supported_adjusted_at"].isna().all()
+    assert (summary["range_verdict"] != "supported").all()
+    assert summary["summary"].iloc[0].startswith(
         "mcNG1 − NG, left start, reward.collision = -1: at no sensorimotor.depth of the 4 is it "
-        "below zero with its interval excluding zero.")
+        "below zero with its interval excluding zero; supported at a single sensorimotor.depth "
+        "after Holm's correction over the 4: none; averaged over 1–4, +0.000 [+0.000, +0.000]")
+
+
+def test_each_points_p_value_is_holm_adjusted_over_its_line():
+    """Guards the family of the per-setting correction: the line (pair, side, penalty), not the
+    whole table nor a single point; the adjusted verdict is judged at the adjusted value."""
+    table = paper_table()
+    for _, line in table.groupby(["net", "side", "line"]):
+        assert np.allclose(line["p_adjusted"], holm_adjusted(line["p_value"].to_numpy()))
+    assert (table["p_adjusted"] >= table["p_value"]).all()
+    assert (table["p_adjusted"] > table["p_value"]).any()
+    raw_only = table.loc[(table["verdict"] == "supported")
+                         & (table["verdict_adjusted"] != "supported")]
+    assert (raw_only["p_adjusted"] >= 0.025).all()
+
+
+def one_good_depth(net, side, depth, penalty, seed):
+    """mcNG1 collides less from the right at depth 4 only (by 0.3 in every seed); elsewhere it
+    collides more by 0.05 to 0.15, varying over seeds: a point holds, the range does not."""
+    base = paper_like("ng", side, depth, penalty, seed)
+    if net != "mcng1" or side != "right":
+        return base
+    return base - 0.3 if depth == 4 else base + 0.05 + 0.01 * seed
+
+
+def test_the_range_test_averages_each_seed_over_the_line_and_adjusts_over_lines():
+    """Guards the test over the range: the per-seed mean over x, tested once per line, Holm
+    over every line. A single good depth among worse ones holds at that point but fails over
+    the range; a difference at every depth from 3 on passes it."""
+    differences = seed_difference_table(*grid_tables(one_good_depth), PAIRS)
+    tests = range_tests(differences, n_bootstrap=N_BOOTSTRAP).set_index(
+        ["net", "side", "line"])
+    line = differences.query("net == 'mcng1' and side == 'right' and line == -1.0")
+    averaged = line.groupby("seed")["difference"].mean().to_numpy()
+    expected = seed_test(averaged, 0.0, "less", n_bootstrap=N_BOOTSTRAP)
+    got = tests.loc[("mcng1", "right", -1.0)]
+    assert (got["range_difference"], got["range_p_value"], got["range_x"]) == (
+        pytest.approx(expected.effect), expected.p_value, "1–4")
+    assert np.allclose(tests["range_p_adjusted"],
+                       holm_adjusted(tests["range_p_value"].to_numpy()))
+    assert len(tests) == len(PAIRS) * 2 * len(PENALTIES)
+    assert ranges(one_good_depth).loc[("mcng1", "right", -1.0), "holds_at"] == "4"
+    assert got["range_verdict"] != "supported"
+    assert ranges(paper_like).loc[("mcng1", "right", -1.0), "range_verdict"] == "supported"
 
 
 def test_no_pair_is_refused():

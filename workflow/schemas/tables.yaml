@@ -227,6 +227,8 @@ tables:
       verdict: str
       below_zero: bool    # the interval lies below zero
       above_zero: bool    # the interval lies above zero
+      p_adjusted: float?  # Holm over the row's line (its pair, side and line value)
+      verdict_adjusted: str
   contrast_summary:   # per difference, side and line: where the claim holds (the range of x)
     optional: true
     columns:
@@ -240,6 +242,15 @@ tables:
       holds_at: str?      # the x values with the interval below zero, e.g. "3–8, 10"
       n_holds: int
       reversed_at: str?   # the x values with the interval above zero
+      supported_adjusted_at: str?  # the x values supported after Holm over the line
+      range_x: str        # the test over the range: each seed's difference averaged over x
+      range_seeds: int
+      range_difference: float
+      range_low: float?
+      range_high: float?
+      range_p_value: float?
+      range_p_adjusted: float?     # Holm over every line of every pair and side
+      range_verdict: str
       summary: str
   sensory:            # per seed's random walk: near, far, collisions, kinds of situation
     columns:

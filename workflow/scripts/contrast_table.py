@@ -5,7 +5,12 @@ in collision rate against its plain net, and the range over which it is below ze
 import pandas as pd
 
 from mcng.common.io import write_csv
-from mcng.experiment.contrast import contrast_pairs, contrast_ranges, contrast_table
+from mcng.experiment.contrast import (
+    contrast_pairs,
+    contrast_ranges,
+    contrast_table,
+    seed_difference_table,
+)
 from mcng.pipeline.sensitivity import grid_coordinates
 from mcng.pipeline.stagelog import stage_log
 
@@ -14,8 +19,9 @@ with stage_log(snakemake.log[0]) as log:
     coordinates = grid_coordinates({"sensitivity": {"grid": snakemake.params.grid}})
     by_seed = {name: pd.read_csv(path)
                for name, path in zip(coordinates, snakemake.input.by_seed, strict=True)}
-    table = contrast_table(by_seed, coordinates, contrast_pairs(snakemake.params.counterparts))
-    ranges = contrast_ranges(table)
+    pairs = contrast_pairs(snakemake.params.counterparts)
+    table = contrast_table(by_seed, coordinates, pairs)
+    ranges = contrast_ranges(table, seed_difference_table(by_seed, coordinates, pairs))
     write_csv(snakemake.output.table, table)
     write_csv(snakemake.output.summary, ranges)
     log.write("\n".join(ranges["summary"]) + "\n")

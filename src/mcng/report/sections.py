@@ -288,9 +288,14 @@ SECTIONS: tuple[Section, ...] = (
              "seeds; below zero the controlled net collides less). Each setting reruns only its "
              "trials, or replays the default's online steps under its own reward.</p>"),
         Heading("Where the claim holds"),
-        Text("<p>Per difference, start and penalty, the settings at which the difference is "
+        Text("<p>Per difference, start and penalty: the settings at which the difference is "
              "below zero with its interval excluding zero, and those at which it is above zero "
-             "so (the controlled net collides more).</p>"),
+             "so (the controlled net collides more), each point read on its own; the settings "
+             "still supported after Holm's correction over the line's points; and the test of "
+             "the question the grid asks, whether the claim holds over the planner's range: "
+             "each seed's difference averaged over every setting of the line, tested once per "
+             "line and Holm-adjusted over all the lines (<code>docs/method.md</code>, <em>The "
+             "contrast over the planner</em>).</p>"),
         Table("contrast_summary"),
         Figure("contrast.png",
                "The seed-paired difference in collision rate (controlled net less NG) against "
