@@ -9,13 +9,15 @@ from pathlib import Path
 import pytest
 from headline_data import write_run_tables
 
-from mcng.report.headline import fixture_headline, headline_tables, write_fixture
+from mcng.report.headline import HeadlineError, fixture_headline, headline_tables, write_fixture
 from mcng.report.summary import (
     BEGIN,
     END,
     BlockError,
+    contrast_lines,
     has_block,
     main,
+    read_contrast_summary,
     readme_text,
     render_readme_block,
     render_summary,
@@ -24,6 +26,7 @@ from mcng.report.summary import (
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT_FIXTURE = REPO / "tests" / "regression" / "default"
+CONTRAST_FIXTURE = REPO / "tests" / "regression" / "contrast" / "contrast_summary.csv"
 # Whether README.md must have the results block; until it has one the test below skips.
 README_BLOCK_REQUIRED = True
 
@@ -158,10 +161,11 @@ def test_readme_block_is_the_default_fixture() -> None:
         if README_BLOCK_REQUIRED:
             pytest.fail(message)
         pytest.skip(message)
-    old, new = readme_text(readme, DEFAULT_FIXTURE)
+    old, new = readme_text(readme, DEFAULT_FIXTURE, CONTRAST_FIXTURE)
     assert old == new, ("README.md's results block is not the rendering of "
-                        "tests/regression/default: run `python -m mcng.report.summary readme "
-                        "README.md tests/regression/default`")
+                        "tests/regression/default and the contrast's: run `python -m "
+                        "mcng.report.summary readme README.md tests/regression/default "
+                        "--contrast tests/regression/contrast/contrast_summary.csv`")
 
 
 @pytest.mark.parametrize("name", ["default", "single-seed"])
@@ -172,3 +176,28 @@ def test_committed_fixtures_render(name: str) -> None:
     assert len(claims) == len(headline["claims.csv"]) > 0
     block = render_readme_block(headline)
     assert block.count("| ng | plain NG |") == 1
+
+
+def test_the_contrast_lines_name_each_difference_start_and_line() -> None:
+    """Guards the contrast's README lines: one bullet per difference and start, each line of
+    the grid with its range and verdict, from the committed contrast summary; a summary
+    without the range test's columns is refused by name."""
+    rows = read_contrast_summary(CONTRAST_FIXTURE)
+    text = contrast_lines(rows)
+    bullets = [line for line in text.splitlines() if line.startswith("  - ")]
+    assert len(bullets) == len({(r["net"], r["side"]) for r in rows})
+    right = next(b for b in bullets if b.startswith("  - mcng1 − ng, right start"))
+    first = next(r for r in rows if (r["net"], r["side"]) == ("mcng1", "right"))
+    assert f"below zero at {first['holds_at']}" in right
+    assert f"{float(first['range_difference']):+.3f}" in right
+    assert right.count(first["range_verdict"]) == sum(
+        (r["net"], r["side"]) == ("mcng1", "right") for r in rows)
+
+
+def test_a_contrast_summary_without_the_range_test_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "contrast_summary.csv"
+    path.write_text("net,reference,side\nmcng1,ng,right\n", encoding="utf-8")
+    with pytest.raises(HeadlineError, match=r"missing columns .*'line_key'"):
+        read_contrast_summary(path)
+    with pytest.raises(HeadlineError, match="no such file"):
+        read_contrast_summary(tmp_path / "none.csv")

@@ -4,12 +4,14 @@ by hand.
 :func:`render_summary` writes ``reports/summary.md`` (the workflow's ``summary`` rule): Table 1
 beside the paper's values, the verdict counts and every claim's verdict, and the collision rate
 per net and start.  :func:`render_readme_block` writes the README's results block (Table 1 and
-a few lines) from a regression fixture, and :func:`replace_block` puts it between the README's
+a few lines) from a regression fixture and, given one, the contrast run's summary
+(:func:`contrast_lines`), and :func:`replace_block` puts it between the README's
 marker lines.  Both render the headline tables of :mod:`mcng.report.headline`, at the decimals
 the fixture writes, so a run and its fixture render the same text.
 
     python -m mcng.report.summary run reports/tables reports/summary.md
-    python -m mcng.report.summary readme README.md tests/regression/default [--check]
+    python -m mcng.report.summary readme README.md tests/regression/default \
+        [--contrast tests/regression/contrast/contrast_summary.csv] [--check]
 
 ``readme --check`` exits with 1 and shows the difference when the README's block is not the
 fixture's rendering, with 2 when the README has no block or a table cannot be read.
@@ -18,6 +20,7 @@ fixture's rendering, with 2 when the README has no block or a table cannot be re
 from __future__ import annotations
 
 import argparse
+import csv
 import difflib
 import sys
 from collections import Counter
@@ -218,10 +221,55 @@ def render_summary(headline: Headline, source: str = "reports/tables") -> str:
     return "\n".join(lines)
 
 
-def render_readme_block(headline: Headline) -> str:
+def read_contrast_summary(path: str | Path) -> list[dict[str, str]]:
+    """The rows of a contrast run's ``contrast_summary.csv`` (``mcng.experiment.contrast``)."""
+    try:
+        with open(path, encoding="utf-8", newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    except FileNotFoundError:
+        raise HeadlineError(f"{path}: no such file") from None
+    needed = ("net", "reference", "side", "line_key", "line", "x_key", "holds_at",
+              "reversed_at", "range_x", "range_difference", "range_p_adjusted",
+              "range_verdict")
+    missing = [name for name in needed if not rows or name not in rows[0]]
+    if missing:
+        raise HeadlineError(f"{path}: no rows or missing columns {missing}")
+    return rows
+
+
+def _contrast_line(row: dict[str, str]) -> str:
+    """One line of the grid in a few words: where the interval lies below (above) zero, and
+    the test over the range."""
+    text = f"{row['line_key']} {float(row['line']):g}: below zero at {row['holds_at'] or 'none'}"
+    if row["reversed_at"]:
+        text += f", above at {row['reversed_at']}"
+    return (text + f"; over {row['range_x']} {float(row['range_difference']):+.3f}, "
+            f"Holm p {float(row['range_p_adjusted']):.3f}, {row['range_verdict']}")
+
+
+def contrast_lines(rows: Sequence[dict[str, str]]) -> str:
+    """The contrast run's result for the README: one bullet per difference and start, with
+    each line of the grid (:func:`_contrast_line`)."""
+    groups: dict[tuple[str, str, str], list[dict[str, str]]] = {}
+    for row in rows:
+        groups.setdefault((row["net"], row["reference"], row["side"]), []).append(row)
+    x_key = rows[0]["x_key"]
+    lines = [f"- The contrast over the planner (`config/contrast.yaml`; the seed-paired "
+             f"difference in collision rate, per {x_key}; below zero the controlled net "
+             "collides less; \"below zero at\": its interval excludes zero there, uncorrected; "
+             "\"over\": each seed's difference averaged over the range, Holm over the "
+             f"{len(rows)} lines):"]
+    for (net, reference, side), group in groups.items():
+        lines.append(f"  - {net} − {reference}, {side} start — "
+                     + "; ".join(_contrast_line(row) for row in group) + ".")
+    return "\n".join(lines) + "\n"
+
+
+def render_readme_block(headline: Headline,
+                        contrast: Sequence[dict[str, str]] | None = None) -> str:
     """The README's results block, short enough for the README: Table 1 (H_max in its header),
-    the verdict counts, in all and by source, and the collision rate of every net from every
-    start."""
+    the verdict counts, in all and by source, the collision rate of every net from every
+    start, and the contrast run's summary when given (:func:`contrast_lines`)."""
     claims = headline[CLAIMS.name]
     sides = _sides(headline)
     rates = {(str(r["net"]), str(r["side"])): r for r in headline[BEHAVIOUR.name]}
@@ -234,7 +282,8 @@ def render_readme_block(headline: Headline) -> str:
             + f"- Verdicts on the {len(claims)} claims checked: {verdict_counts(headline)} "
             + f"(by source: {verdicts_by_source(headline)}).\n"
             + f"- The behavioural claims — {claims_by_verdict(headline, 'behaviour')}.\n"
-            + f"- Collision rate from the {' / '.join(sides)} start: {'; '.join(per_net)}.\n")
+            + f"- Collision rate from the {' / '.join(sides)} start: {'; '.join(per_net)}.\n"
+            + (contrast_lines(contrast) if contrast else ""))
 
 
 def replace_block(text: str, block: str) -> str:
@@ -261,14 +310,17 @@ def has_block(text: str) -> bool:
     return True
 
 
-def readme_text(readme: str | Path, fixture: str | Path) -> tuple[str, str]:
-    """The README's text now, and with its block rendered from ``fixture``."""
+def readme_text(readme: str | Path, fixture: str | Path,
+                contrast: str | Path | None = None) -> tuple[str, str]:
+    """The README's text now, and with its block rendered from ``fixture`` (and the contrast
+    summary ``contrast``, if given)."""
     readme, fixture = Path(readme), Path(fixture)
     try:
         text = readme.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise BlockError(f"{readme}: no such file") from None
-    block = render_readme_block(fixture_headline(fixture))
+    block = render_readme_block(fixture_headline(fixture),
+                                None if contrast is None else read_contrast_summary(contrast))
     try:
         return text, replace_block(text, block)
     except BlockError as error:
@@ -286,6 +338,9 @@ def main(argv: list[str] | None = None) -> int:
     readme.add_argument("readme", metavar="README", help="README.md")
     readme.add_argument("fixture", metavar="FIXTURE_DIR",
                         help="the fixture it quotes (tests/regression/default)")
+    readme.add_argument("--contrast", metavar="CONTRAST_SUMMARY",
+                        help="a contrast run's contrast_summary.csv "
+                             "(tests/regression/contrast/contrast_summary.csv)")
     readme.add_argument("--check", action="store_true",
                         help="only compare: exit status 1 if the block differs")
     args = parser.parse_args(argv)
@@ -295,7 +350,7 @@ def main(argv: list[str] | None = None) -> int:
                                                    Path(args.tables_dir).as_posix()))
             print(f"wrote {args.output}")
             return 0
-        old, new = readme_text(args.readme, args.fixture)
+        old, new = readme_text(args.readme, args.fixture, args.contrast)
     except (HeadlineError, BlockError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
@@ -308,7 +363,8 @@ def main(argv: list[str] | None = None) -> int:
             fromfile=f"{args.readme} (now)", tofile=f"{args.readme} (from {args.fixture})"))
         print(f"{args.readme}: the results block is not the rendering of {args.fixture}; "
               f"rewrite it with `python -m mcng.report.summary readme {args.readme} "
-              f"{args.fixture}`")
+              f"{args.fixture}"
+              + (f" --contrast {args.contrast}" if args.contrast else "") + "`")
         return 1
     if old != new:
         write_text(args.readme, new)
