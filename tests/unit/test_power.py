@@ -16,7 +16,13 @@ import pytest
 from test_behaviour import rate_claim, seed_trials
 
 from mcng.experiment.behaviour import claim_verdicts
-from mcng.experiment.power import detectable_effect, min_seeds, seeds_for_power, seeds_needed
+from mcng.experiment.power import (
+    detectable_effect,
+    material_undecided,
+    min_seeds,
+    seeds_for_power,
+    seeds_needed,
+)
 from mcng.experiment.seedstats import sign_flip_p
 from mcng.experiment.verdicts import SUPPORTED, UNDECIDABLE
 
@@ -105,11 +111,30 @@ def test_the_power_overlay_takes_the_most_any_material_undecided_claim_needs():
     claims = [{"id": "big", "kind": "compare", "margin": 0.1},
               {"id": "small", "kind": "compare", "margin": 0.1},
               {"id": "rate", "kind": "rate", "threshold": 0.5},
+              {"id": "even_rate", "kind": "rate", "threshold": 0.5},
               {"id": "decided", "kind": "compare"}]
     verdicts = pd.DataFrame({
-        "id": ["big", "small", "rate", "decided", "entropy_x"],
-        "effect": [-0.2, 0.05, 0.3, 0.4, 0.1],
-        "seeds_needed": [40.0, 500.0, 12.0, np.nan, 999.0]})
+        "id": ["big", "small", "rate", "even_rate", "decided", "entropy_x"],
+        "effect": [-0.2, 0.05, 0.3, 0.47, 0.4, 0.1],
+        "seeds_needed": [40.0, 500.0, 12.0, 1632.0, np.nan, 999.0]})
     assert seeds_for_power(verdicts, claims) == 40
+    # A rate within the default margin of its threshold does not count.
+    assert [row[0] for row in material_undecided(verdicts, claims)] == ["big", "rate"]
     assert seeds_for_power(verdicts[verdicts["id"] == "rate"], claims) == 12
     assert seeds_for_power(verdicts.iloc[:0], claims) == 0
+
+
+def test_the_command_prints_the_count_and_the_claims_behind_it(tmp_path, capsys):
+    """Guards the command that derives config/power.yaml's seeds from a run's claims table."""
+    from mcng.experiment.power import main
+
+    claims = tmp_path / "claims.yaml"
+    claims.write_text(
+        "claims:\n"
+        "  - {id: x, kind: compare, quantity: collided, nets: [mcng1], sides: [right],\n"
+        "     direction: less, reference: [ng]}\n", encoding="utf-8")
+    table = tmp_path / "claims.csv"
+    pd.DataFrame({"id": ["x"], "effect": [-0.2], "seeds_needed": [33.0]}).to_csv(table)
+    assert main([str(table), str(claims)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "seeds: 33" and out[1].split()[:2] == ["x", "33"]

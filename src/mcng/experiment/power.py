@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mcng.experiment.claims import DEFAULT_MARGIN, DEFAULT_THRESHOLD
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -84,22 +86,61 @@ def seeds_needed(effect: float, sd: float, level: float, power: float = POWER) -
     return float(high)
 
 
-def seeds_for_power(verdicts: pd.DataFrame, claims: Iterable[Mapping[str, Any]]) -> int:
-    """The seeds a run needs so that every undecided claim whose observed effect matters
-    would be detected at 80 % power: the largest ``seeds_needed`` of the ``verdicts`` rows
-    (a claims table) whose distance from the claim's null (a rate claim's ``threshold``, a
-    comparison's 0) is at least its ``margin`` (the smallest effect that matters; 0 for a rate
-    claim).  Claims with a smaller observed effect, or none in the claimed direction, would
-    need seeds out of proportion to what they say; 0 when no claim qualifies.
+def material_undecided(verdicts: pd.DataFrame,
+                       claims: Iterable[Mapping[str, Any]]) -> list[tuple[str, float, float]]:
+    """The ``verdicts`` rows (a claims table) of the ``claims`` with a finite ``seeds_needed``
+    whose observed distance from the claim's null (a rate claim's ``threshold``, a
+    comparison's 0) is at least the smallest effect that matters, as ``(id, effect,
+    seeds_needed)``, most seeds first.
+
+    The smallest effect that matters is a comparison's ``margin`` and, for a rate claim, the
+    claims' default margin (:data:`mcng.experiment.claims.DEFAULT_MARGIN`): a rate observed
+    within it of its threshold (0.47 against 0.5) says no more than "about even", and would
+    need seeds out of proportion to it (1632 for that one).
     """
-    bounds = {c["id"]: (float(c.get("threshold", 0.5)), 0.0) if c["kind"] == "rate"
-              else (0.0, float(c.get("margin", 0.1))) for c in claims}
-    needed = [0.0]
+    bounds = {c["id"]: (float(c.get("threshold", DEFAULT_THRESHOLD)), DEFAULT_MARGIN)
+              if c["kind"] == "rate" else (0.0, float(c.get("margin", DEFAULT_MARGIN)))
+              for c in claims}
+    rows = []
     for row in verdicts.to_dict("records"):
         if row["id"] not in bounds or not np.isfinite(row.get("seeds_needed", np.nan)):
             continue
         null, margin = bounds[row["id"]]
         # The effects are written rounded: a margin met to 1e-9 is met.
         if abs(float(row["effect"]) - null) >= margin - 1e-9:
-            needed.append(float(row["seeds_needed"]))
-    return int(max(needed))
+            rows.append((str(row["id"]), float(row["effect"]), float(row["seeds_needed"])))
+    return sorted(rows, key=lambda item: -item[2])
+
+
+def seeds_for_power(verdicts: pd.DataFrame, claims: Iterable[Mapping[str, Any]]) -> int:
+    """The seeds a run needs so that every undecided claim whose observed effect matters
+    (:func:`material_undecided`) would be detected at 80 % power: their largest
+    ``seeds_needed``; 0 when no claim qualifies."""
+    return int(max([0.0, *(seeds for _, _, seeds in material_undecided(verdicts, claims))]))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the seeds a run's claims table asks for, and the claims behind the number."""
+    import argparse
+
+    import pandas as pd
+
+    from mcng.experiment.claims import load_claims
+
+    parser = argparse.ArgumentParser(
+        prog="python -m mcng.experiment.power",
+        description="The seeds for config/power.yaml, from a run's claims table.")
+    parser.add_argument("claims_table", help="the run's reports/tables/claims.csv")
+    parser.add_argument("claims_file",
+                        help="its behaviour claims (data/paper/behaviour_claims.yaml)")
+    args = parser.parse_args(argv)
+    verdicts = pd.read_csv(args.claims_table)
+    claims = load_claims(args.claims_file)
+    print(f"seeds: {seeds_for_power(verdicts, claims)}")
+    for claim_id, effect, seeds in material_undecided(verdicts, claims):
+        print(f"  {claim_id:45s} {seeds:8.0f}  (effect {effect:+.3f})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
