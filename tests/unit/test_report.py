@@ -202,3 +202,27 @@ def test_every_view_has_a_template_and_every_drawn_figure_a_function():
         module, _, function = figure.draw.partition(":")
         assert module.startswith("mcng.report.figures.")
         assert callable(getattr(importlib.import_module(module), function))
+
+
+def test_the_behaviour_in_words_lists_claims_by_verdict_and_places_the_perfect_map():
+    """Guards the behaviour section's sentences: only behavioural claims, grouped by their
+    verdict in the table's order; the perfect map's rate per start placed against the range
+    of the nets' (above, below, within), the control itself not counted among the nets."""
+    from mcng.report.page import behaviour_in_words
+
+    claims = pd.DataFrame({"source": ["behaviour", "entropy", "behaviour", "behaviour"],
+                           "id": ["a", "e", "b", "c"],
+                           "verdict": ["not supported", "supported", "supported", "not supported"]})
+    behaviour = pd.DataFrame({
+        "net": ["ng", "mcng1", "perfect"] * 3,
+        "side": ["left"] * 3 + ["right"] * 3 + ["safe"] * 3,
+        "collision_rate": [0.4, 0.5, 0.6, 0.3, 0.1, 0.05, 0.2, 0.6, 0.4]})
+    words = behaviour_in_words(claims, behaviour, ["perfect"])
+    assert words["n_claims"] == 3
+    assert list(words["by_verdict"].items()) == [("supported", ["b"]),
+                                                 ("not supported", ["a", "c"])]
+    assert [(c["side"], c["rate"], c["place"], c["nets"]) for c in words["comparisons"]] == [
+        ("left", "0.600", "above every net's", "0.400–0.500"),
+        ("right", "0.050", "below every net's", "0.100–0.300"),
+        ("safe", "0.400", "within the nets'", "0.200–0.600")]
+    assert behaviour_in_words(claims, behaviour, [])["comparisons"] == []

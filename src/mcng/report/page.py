@@ -27,7 +27,7 @@ from markupsafe import Markup
 
 from mcng.experiment.magnification import THEORY_TOLERANCE
 from mcng.experiment.planner_criterion import MAX_DEPTH, chosen_depth
-from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED
+from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, VERDICTS
 from mcng.pipeline import provenance
 from mcng.report.sections import (
     SECTIONS,
@@ -323,6 +323,43 @@ def _planner_criterion(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[
             "trials": int(last["trials"].sum()), "lost": int(last["lost_starts"].sum())}
 
 
+def _rate_range(rates: pd.Series) -> str:
+    """``0.405–0.567`` (or one value) from collision rates."""
+    low, high = rates.min(), rates.max()
+    return f"{low:.3f}" if low == high else f"{low:.3f}–{high:.3f}"
+
+
+def behaviour_in_words(claims: pd.DataFrame, behaviour: pd.DataFrame,
+                       controls: Sequence[str]) -> dict[str, Any]:
+    """What the behaviour section says before its figures: the behavioural claims by verdict
+    (supported, not supported, not decidable; ids in the claims table's order) and, per
+    start, each perfect-map control's collision rate beside the range of the nets'."""
+    rows = claims.loc[claims["source"] == "behaviour"]
+    by_verdict = {verdict: rows.loc[rows["verdict"] == verdict, "id"].tolist()
+                  for verdict in VERDICTS if (rows["verdict"] == verdict).any()}
+    nets = behaviour.loc[~behaviour["net"].isin(controls)]
+    comparisons = []
+    for control in controls:
+        for side, rate in behaviour.loc[behaviour["net"] == control].set_index("side")[
+                "collision_rate"].items():
+            others = nets.loc[nets["side"] == side, "collision_rate"]
+            if others.empty:
+                continue
+            place = ("above every net's" if rate > others.max() else
+                     "below every net's" if rate < others.min() else "within the nets'")
+            comparisons.append({"control": control, "side": side, "rate": f"{rate:.3f}",
+                                "nets": _rate_range(others), "place": place})
+    return {"n_claims": len(rows), "by_verdict": by_verdict, "comparisons": comparisons}
+
+
+def _behaviour_summary(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[str, Any]:
+    nets = inputs.config.get("nets", {})
+    controls = [name for name, spec in nets.items() if (spec or {}).get("map") == "perfect"]
+    return {**behaviour_in_words(_read(inputs, "claims"), _read(inputs, "behaviour"), controls),
+            "depth": values["depth"],
+            "has_grid": bool((inputs.config.get("sensitivity") or {}).get("grid"))}
+
+
 def _optional(value: float, spec: str) -> str:
     return "" if pd.isna(value) else format(value, spec)
 
@@ -357,5 +394,6 @@ VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = 
     "sweep_summary": _sweep_summary,
     "sensitivity_summary": _sensitivity_summary,
     "planner_criterion": _planner_criterion,
+    "behaviour_summary": _behaviour_summary,
     "provenance": _provenance,
 }

@@ -224,6 +224,7 @@ SECTIONS: tuple[Section, ...] = (
         Table("planner_criterion"),
     )),
     Section("Figure 3: behaviour", (
+        View("behaviour_summary", tables=("claims", "behaviour")),
         Figure("trials.png",
                "Trials from the left and the right start for each net (seed {{ seed }}): "
                "positions at every step, and the evaluation signal per step below; collisions "
