@@ -40,3 +40,18 @@ def test_file_sources_include_the_script_and_what_it_imports(tmp_path):
     # sources of the stage.
     assert names == {"stage.py", "__init__.py", "tables.py", "entropy.py", "seedstats.py",
                      "multiplicity.py", "verdicts.py", "io.py"}
+
+
+def test_the_dimension_stage_reads_no_code_of_the_sensorimotor_learning_or_trials():
+    """Guards what a code edit reruns: the dimension stage's code inputs are the modules its
+    script imports, and the intermediate files' layouts it reads must not pull in the trial
+    loop or the sensorimotor architecture (an edit of either would rerun every dimension and
+    gas job)."""
+    from pathlib import Path
+
+    from mcng.pipeline.sources import file_sources
+
+    script = Path(__file__).resolve().parents[2] / "workflow" / "scripts" / "dimension.py"
+    names = {Path(source).as_posix().split("src/mcng/")[-1] for source in file_sources(script)}
+    assert "pipeline/intermediates.py" in names
+    assert not names & {"experiment/trials.py", "learning/sensorimotor.py"}

@@ -16,6 +16,10 @@ import numpy as np
 if TYPE_CHECKING:  # frames are read through their columns: the trials stage imports no pandas
     import pandas as pd
 
+# The columns of a trial record that hold the step's sensory values: sensor_0 ... sensor_{F-1}
+# (here, not in mcng.experiment.trials, so that the intermediate files' layouts can name them
+# without importing the trial loop: the stages that read no trial would rerun on its edits).
+SENSORY_PREFIX = "sensor_"
 # The columns a path holds; reward and goal_reached may be absent (a hand-made trial).
 _COLUMNS = {"step": np.int64, "x": float, "y": float, "heading": float, "command": float,
             "assembly": np.int64, "reward": float, "collision": bool, "goal_reached": bool}

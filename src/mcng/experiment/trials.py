@@ -23,7 +23,7 @@ import numpy as np
 
 from mcng.common.progress import ProgressLike
 from mcng.common.seeding import stream_rng
-from mcng.experiment.trial_path import TrialPath, as_path
+from mcng.experiment.trial_path import SENSORY_PREFIX, TrialPath, as_path
 from mcng.world.commands import STRAIGHT
 from mcng.world.scenario import REQUIRED_STARTS
 
@@ -33,8 +33,6 @@ if TYPE_CHECKING:  # the architecture's module compiles kernels; the metrics nee
     from mcng.learning.sensorimotor import Classify, SensorimotorArchitecture
     from mcng.world.scenario import Scenario
 
-# The columns of a trial record that hold the step's sensory values: sensor_0 ... sensor_{F-1}.
-SENSORY_PREFIX = "sensor_"
 TRIAL_COLUMNS = ("step", "x", "y", "heading", "command", "assembly", "reward", "collision",
                  "goal_reached")
 # Columns sensor_0, sensor_1, ... after TRIAL_COLUMNS: the sensory vector of the step

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from mcng.common.io import load_npz
-from mcng.experiment.trials import SENSORY_PREFIX
+from mcng.experiment.trial_path import SENSORY_PREFIX
 
 # Sizes every pipeline intermediate shares: 8 receptive fields, 3 motor commands.
 KNOWN_DIMS = {"F": 8, "A": 3}
