@@ -57,8 +57,9 @@ WINNERS = "winners" if hasattr(gas, "winners") else "_winners"
 
 def baseline_train(X: np.ndarray, sample_idx: np.ndarray, W: np.ndarray, t_start: int,
                    t_stop: int, schedule: gas.Schedule, control: gas.ControlRule,
-                   state: gas.ControlState) -> tuple[int, float]:
-    """The frozen kernel behind the current kernel's arguments."""
+                   state: gas.ControlState, _weight: np.ndarray) -> tuple[int, float]:
+    """The frozen kernel behind the current kernel's arguments (it has no utility rule, so
+    no weights)."""
     return gas_baseline._train_kernel(X, sample_idx, W, t_start, t_stop, *schedule, *control,
                                       *state)
 
@@ -72,7 +73,7 @@ def train(kernel: Callable, X: np.ndarray, steps: int) -> tuple[np.ndarray, tupl
                             SCHEDULE["lambda_final"], SCHEDULE["eps_initial"],
                             SCHEDULE["eps_final"])
     rule = gas.ControlRule(gas._MODE["smoothed"], M, D_EFF, 0.9, 0.05, 0.0)
-    sums = kernel(X, sample_idx, W, 0, steps, schedule, rule, state)
+    sums = kernel(X, sample_idx, W, 0, steps, schedule, rule, state, gas._NO_WEIGHTS)
     return W, (sums, *state)
 
 

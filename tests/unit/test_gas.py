@@ -183,7 +183,8 @@ def test_predict_before_fit_raises():
         ({"control": "literal", "m": -1.0, "d_eff": 1.0}, r"^m must be .*> -1.*, got -1\.0$"),
         ({"control": "smoothed", "m": -3.0, "d_eff": 1.0}, r"^m must be .*, got -3\.0$"),
         ({"m": float("nan")}, r"^m must be a finite number .*, got nan$"),
-        ({"control": "maybe"}, r"^control must be one of none, literal, smoothed, got 'maybe'$"),
+        ({"control": "maybe"},
+         r"^control must be one of none, literal, smoothed, utility, got 'maybe'$"),
         ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": 0.0},
          r"^eps0 must be .*, got 0\.0$"),
         ({"control": "literal", "m": 0.5, "d_eff": 1.0, "eps0": -1.0},
@@ -323,8 +324,9 @@ def test_from_prototypes_classifies_like_the_fitted_gas():
 _WINNERS = "winners" if hasattr(gas_module, "winners") else "_winners"
 
 
-def _baseline_train(X, sample_idx, W, t_start, t_stop, schedule, control, state):
-    """The frozen baseline's kernel behind the current kernel's arguments."""
+def _baseline_train(X, sample_idx, W, t_start, t_stop, schedule, control, state, _weight):
+    """The frozen baseline's kernel behind the current kernel's arguments (it has no utility
+    rule, so no weights)."""
     return gas_baseline._train_kernel(X, sample_idx, W, t_start, t_stop, *schedule, *control,
                                       *state)
 
@@ -427,7 +429,7 @@ def test_kernel_state_is_bit_identical_in_segments(mode, robot):
         W = X[init_idx].copy()
         state = gas_module.ControlState.start(n_units)
         state.last_win[:] = -n_units if mode == 2 else -1
-        sums = [kernel(X, sample_idx, W, t0, t1, schedule, rule, state)
+        sums = [kernel(X, sample_idx, W, t0, t1, schedule, rule, state, gas_module._NO_WEIGHTS)
                 for t0, t1 in ((0, 2300), (2300, steps))]
         results.append((W, state, sums))
     (W_new, state_new, sums_new), (W_old, state_old, sums_old) = results

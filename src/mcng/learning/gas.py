@@ -17,7 +17,8 @@ exponent from α = d/(d+2) to α' = α(m+1) (eq. 4.7).  The paper estimates P(w_
 net already knows, P(w_s) ∝ p_s ρ_s (eq. 4.8): the winner probability p_s by 1/Δt_s (Δt_s =
 steps since s last won) and the receptive-field density ρ_s by 1/‖v − w_s‖^d_eff (eq. 4.9).
 
-Two rules are implemented (``control=``); ``"none"`` is the plain NG.
+Two rules are implemented (``control=``); ``"none"`` is the plain NG, and ``"utility"`` is no
+magnification control but the utility-weighted NG below.
 
 ``"literal"`` is eq. 4.9 as the paper writes it, with one sample of each factor: the
 instantaneous Δt_s (steps since s last won; a unit's first win counts from step −N, the
@@ -56,6 +57,17 @@ r_s, which the cap then bounds.  The fraction of steps at which the cap bound is
 as ``capped_fraction_``; with this estimator it is small, which is the point.  Without the
 smoothing and the relative scale (the literal rule), one sample's arbitrary scale lets the cap
 absorb steps; ``eps0`` above sets that scale.
+
+Clustering by utility
+---------------------
+``"utility"`` weights each input by the utility of the action in that situation
+(:mod:`mcng.learning.utility` says which): ``fit(X, sample_weight=u)`` gives every row a weight
+u ≥ 0, normalised to mean 1, and the step on row v learns at ``ε_s(t) = min(ε(t) · u(v),
+ε_max)``.  For small steps the stationary point of Σ u(v) h (v − w) is the one of plain NG on
+the density P(v) u(v): the units follow the utility-weighted density with NG's exponent.  A
+constant weight normalises to exactly 1, and the rule is then the plain NG bit for bit (the
+same multiply by 1.0; the cap bounds only rates above ε_max, which ε(t) ≤ ε_initial never is
+while ε_initial ≤ ε_max).
 
 Performance
 -----------
@@ -107,10 +119,12 @@ _INT64_MAX = np.iinfo(np.int64).max
 # How many of the first inputs calibrate the literal rule's ε₀ (see literal_reference_bracket).
 _CALIBRATION_INPUTS = 5000
 
-Control = Literal["none", "literal", "smoothed"]
+Control = Literal["none", "literal", "smoothed", "utility"]
 CONTROLS: tuple[str, ...] = get_args(Control)
 # The kernel's integer codes of the rules.
-_MODE = {"none": 0, "smoothed": 1, "literal": 2}
+_MODE = {"none": 0, "smoothed": 1, "literal": 2, "utility": 3}
+# No weights: what the kernel reads for every rule but the utility's.
+_NO_WEIGHTS = np.empty(0)
 
 
 class Schedule(NamedTuple):
@@ -173,9 +187,11 @@ def _train_kernel(
     schedule: Schedule,
     control: ControlRule,
     state: ControlState,
+    weight: np.ndarray,
 ) -> tuple[int, float]:
     """Train ``W`` in place on steps ``t_start … t_stop−1``.
 
+    ``weight`` is the utility rule's weight of every row of ``X`` (read in mode 3 only).
     Returns how many steps were capped and the sum over the steps of log(ε_s(t) / ε(t)).
     ``state`` carries the control's per-neuron arrays between calls, so training in segments
     gives the same result as training in one call.  (``log_p`` of a unit without an estimate
@@ -222,6 +238,11 @@ def _train_kernel(
                 s, t, dist2[s], eps_t, m, half_d, log_eps_max, log_eps0_scale, last_win,
             )
             capped += was_capped
+        elif mode == 3:
+            rate = eps_t * weight[row]
+            if rate > eps_max:
+                rate = eps_max
+                capped += 1
 
         # The weights exp(−k/λ) of ranks k = 0, 1, … as the running product of
         # q = exp(−1/λ), up to the first one below the cutoff: these ranks move.
@@ -504,7 +525,8 @@ class NeuralGas:
     steps : number of online training steps T (one input each).
     control : the magnification control rule: ``"none"`` (plain NG), ``"literal"`` (eq. 4.9
         with one sample of Δt_s and ‖v − w_s‖) or ``"smoothed"`` (per-neuron moving averages,
-        relative to their geometric mean); see the module docstring.
+        relative to their geometric mean); or ``"utility"``, the NG whose local rate is
+        weighted by ``fit``'s ``sample_weight``; see the module docstring.
     m : magnification control exponent (m > −1); must be 0 with ``control="none"``.
         α' = d/(d+2)·(m+1), so m = 2/d aims at α' = 1 (maximal winner entropy).
     d_eff : effective (intrinsic) dimension used in the density estimate; required with a
@@ -592,7 +614,7 @@ class NeuralGas:
                 f"m = {self.m!r} needs a control rule (control='literal' or 'smoothed'); "
                 "with control='none' m must be 0"
             )
-        if self.control != "none" and self.d_eff is None:
+        if self.control not in ("none", "utility") and self.d_eff is None:
             raise ValueError(
                 f"d_eff must be a finite number > 0 with control={self.control!r} (it is the "
                 "exponent of the receptive-field density estimate), got None"
@@ -638,10 +660,13 @@ class NeuralGas:
         *,
         X_eval: np.ndarray | None = None,
         progress: ProgressLike | None = None,
+        sample_weight: np.ndarray | None = None,
     ) -> NeuralGas:
         """Train on the rows of ``X``; win counts and entropies are taken on ``X_eval`` (or ``X``).
 
         ``y`` is ignored (there for scikit-learn's convention: NG is unsupervised).
+        ``sample_weight`` (one weight ≥ 0 per row, not all 0) is the utility rule's, required
+        with ``control="utility"`` and refused by the others (it would be ignored there).
         ``progress`` (e.g. :class:`mcng.common.progress.Progress`) gets ``update(steps_done)``
         calls.
         """
@@ -653,6 +678,12 @@ class NeuralGas:
                 "the prototypes are initialised on distinct points"
             )
         X_eval = X if X_eval is None else self._validate_data(X_eval, "X_eval", X.shape[1])
+        weight = _NO_WEIGHTS
+        if (self.control == "utility") != (sample_weight is not None):
+            raise ValueError("sample_weight is needed with control='utility' and only there "
+                             f"(control={self.control!r})")
+        if sample_weight is not None:
+            weight = normalised_weights(sample_weight, X.shape[0])
 
         init_idx, sample_idx = draw_indices(
             X.shape[0], self.n_units, self.steps, self.random_state
@@ -679,7 +710,7 @@ class NeuralGas:
         sum_log_ratio = 0.0
         for t0, t1, record in _segments(self.steps, self.entropy_checkpoints):
             seg_capped, seg_log_ratio = _train_kernel(X, sample_idx, W, t0, t1, schedule, rule,
-                                                      state)
+                                                      state, weight)
             capped += seg_capped
             sum_log_ratio += seg_log_ratio
             if record:
@@ -728,6 +759,21 @@ class NeuralGas:
     def _check_fitted(self) -> None:
         if not hasattr(self, "prototypes_"):
             raise RuntimeError("this NeuralGas is not fitted yet; call fit(X) first")
+
+
+def normalised_weights(sample_weight: np.ndarray, n_rows: int) -> np.ndarray:
+    """The utility rule's weights: ``sample_weight`` over its mean, so that the mean local rate
+    is the schedule's; a constant weight is exactly 1 (no rounding of w / mean(w)), which
+    makes the rule the plain NG."""
+    weight = np.asarray(sample_weight, dtype=np.float64)
+    if weight.shape != (n_rows,):
+        raise ValueError(f"sample_weight must have one weight per row of X ({n_rows}), got "
+                         f"shape {weight.shape}")
+    if not np.all(np.isfinite(weight)) or np.any(weight < 0) or not np.any(weight > 0):
+        raise ValueError("sample_weight must be finite, >= 0 and not all 0")
+    if np.all(weight == weight[0]):
+        return np.ones(n_rows)
+    return np.ascontiguousarray(weight / weight.mean())
 
 
 def literal_reference_bracket(inputs: np.ndarray, prototypes: np.ndarray, d_eff: float) -> float:
