@@ -102,6 +102,18 @@ BAD_EDITS = [
      "sweep.nets[0]: 'perfect' is a perfect map, which has no units to sweep"),
     ("perfect map alone", lambda c: c.update(nets={"perfect": c["nets"]["perfect"]}),
      "nets: no gas among them"),
+    # The utility net (control: utility, config/beyond.yaml).
+    ("utility net without its gain", lambda c: c["nets"].update(
+        utility={"n_units": 30, "steps": 10, "control": "utility", "utility_discount": 0.9}),
+     "nets.utility: a net with control: utility needs utility_gain"),
+    ("utility setting on a plain net", lambda c: c["nets"]["ng"].update(utility_gain=1.0),
+     "nets.ng.utility_gain: only utility nets use it"),
+    ("utility discount above 1", lambda c: c["nets"].update(
+        utility={"n_units": 30, "steps": 10, "control": "utility", "utility_gain": 1.0,
+                 "utility_discount": 1.5}), "nets.utility.utility_discount"),
+    ("eps0 on a utility net", lambda c: c["nets"].update(
+        utility={"n_units": 30, "steps": 10, "control": "utility", "utility_gain": 1.0,
+                 "utility_discount": 0.9, "eps0": 1.0}), "nets.utility.eps0: only literal"),
 ]
 BAD_IDS = [kind for kind, _, _ in BAD_EDITS]
 

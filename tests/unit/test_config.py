@@ -132,3 +132,27 @@ def test_every_controlled_net_is_compared_with_the_plain_net_of_its_size(config)
     config["sweep"]["n_units"] = []
     with pytest.raises(ConfigError, match=r"nets\.mcng3: no plain net with n_units = 40"):
         plain_counterparts(config)
+
+
+def test_the_schemas_rules_are_the_registrys_gas_kinds():
+    """Guards the seam: the schema's ``control`` enum and mcng.learning.kinds.NET_KINDS name the
+    same gas rules, so a kind added to one and not the other is caught here."""
+    from mcng.learning.kinds import NET_KINDS
+    from mcng.pipeline.config import load_schema
+
+    gas_branch = load_schema(SCHEMA)["properties"]["nets"]["additionalProperties"]["allOf"][1]
+    enum = gas_branch["then"]["properties"]["control"]["enum"]
+    assert enum == [name for name, kind in NET_KINDS.items() if kind.gas]
+
+
+@pytest.mark.parametrize("overlays", [["beyond.yaml"], ["small.yaml", "beyond.yaml"]])
+def test_the_beyond_overlay_is_valid_and_adds_the_utility_net_only(config, overlays):
+    """Guards config/beyond.yaml: valid on the default and the small config, the paper's nets
+    unchanged, and the utility net compared with NG."""
+    beyond = load_config([REPO / "config/config.yaml", *(REPO / "config" / o for o in overlays)])
+    validate_config(beyond, SCHEMA, root=REPO)
+    base = load_config([REPO / "config/config.yaml", *(REPO / "config" / o
+                                                       for o in overlays[:-1])])
+    assert {net: s for net, s in beyond["nets"].items() if net != "utility"} == base["nets"]
+    assert plain_counterparts(beyond)["utility"] == "ng"
+    assert net_settings(beyond, "utility")["eps_max"] == config["gas"]["eps_max"]

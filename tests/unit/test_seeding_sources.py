@@ -37,6 +37,6 @@ def test_file_sources_include_the_script_and_what_it_imports(tmp_path):
                       "from mcng.common import io\n")
     names = {path.name for path in file_sources(script)}
     # tables.py imports mcng.experiment.seedstats and .multiplicity inside a function: still
-    # sources of the stage.
+    # sources of the stage; it reads the kinds of net (mcng.learning.kinds), a light module.
     assert names == {"stage.py", "__init__.py", "tables.py", "entropy.py", "seedstats.py",
-                     "multiplicity.py", "verdicts.py", "io.py"}
+                     "multiplicity.py", "verdicts.py", "io.py", "kinds.py"}

@@ -98,3 +98,15 @@ def test_every_control_rule_gets_its_own_entropy_verdict():
     assert "literal rule" in rows[0]["claim"] and "smoothed rule" in rows[1]["claim"]
     assert rows[0]["paper"].startswith("3.3000") and "smoothed rule" in rows[1]["paper"]
     assert len(merge_verdicts([verdict_frame("entropy", rows)])) == 2
+
+
+def test_a_utility_net_has_no_table1_row_nor_is_it_the_plain_partner():
+    """Guards Table 1's selection by kind (mcng.learning.kinds.NET_KINDS): the utility net is
+    neither magnification-controlled nor plain; fails if the rows are chosen by control !=
+    "none" (it would get a row and an entropy claim) or == "none" alone."""
+    even = np.full(30, 4)
+    records = [record(s, net, even, 100, control) for s in (0, 1)
+               for net, control in (("ng", "none"), ("mc1", "literal"), ("u", "utility"))]
+    table = entropy_table(entropy_by_seed(records), PAPER)
+    assert list(table["net_controlled"]) == ["mc1"]
+    assert list(table["compared_with"]) == ["ng"]

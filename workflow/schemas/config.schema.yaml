@@ -118,7 +118,7 @@ properties:
       type: object
       properties:
         map:
-          description: what the net's situations are (mcng.learning.nets.MAP_KINDS)
+          description: what the net's situations are (mcng.learning.kinds.MAP_KINDS)
           enum: [gas, perfect]
       allOf:
         # A Neural Gas unless it sets map: perfect; an unknown kind is the enum's to refuse.
@@ -157,8 +157,23 @@ properties:
               n_units: {type: integer, minimum: 2, maximum: 1000}
               steps: {type: integer, minimum: 1, maximum: 100000000}
               control:
-                description: the magnification control rule (none = plain NG; literal = eq. 4.9)
-                enum: [none, literal, smoothed]
+                description: >
+                  the net's rule, a kind of mcng.learning.kinds.NET_KINDS (none = plain NG;
+                  literal = eq. 4.9; smoothed = ours; utility = NG weighted by the utility of
+                  the action, mcng.learning.utility)
+                enum: [none, literal, smoothed, utility]
+              utility_gain:
+                description: >
+                  utility nets only: a frame's weight is 1 + utility_gain *
+                  utility_discount^(steps to the walk's next collision)
+                type: number
+                minimum: 0
+                maximum: 1000
+              utility_discount:
+                description: utility nets only, the weight's discount per step ahead
+                type: number
+                exclusiveMinimum: 0
+                maximum: 1
               m:
                 description: explicit control exponent; default 2 / d_GP (not with control none)
                 type: number

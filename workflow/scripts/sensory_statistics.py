@@ -41,13 +41,13 @@ with stage_log(snakemake.log[0]) as log:
     pooled = np.concatenate(list(clearances.values()))
     histogram = clearance_histogram(pooled, settings["histogram_edges"])
     by_seed = placement_table(records, settings["near"])
-    table = representation_table(by_seed, params.references)
+    table = representation_table(by_seed, params.references, kinds=params.kinds)
     write_csv(snakemake.output.sensory, sensory)
     write_csv(snakemake.output.histogram, histogram)
     write_csv(snakemake.output.by_seed, by_seed)
     write_csv(snakemake.output.table, table)
     write_csv(snakemake.output.verdicts,
-              verdict_frame("representation", representation_verdicts(table)))
+              verdict_frame("representation", representation_verdicts(table, params.kinds)))
     # The figure's units: every seed's prototypes of the configured nets.
     units = {net: np.concatenate([
         prototype_placement(r["prototypes"], r["observations"], r["clearance"],

@@ -1,18 +1,20 @@
-"""Stage train_gas: every net (plain NG or under a control rule) on one seed's sensory vectors."""
+"""Stage train_gas: every gas (plain NG, under a control rule, or weighted by utility) on one
+seed's sensory vectors."""
 
 import numpy as np
 
 from mcng.common.io import save_npz
 from mcng.common.progress import Progress
 from mcng.common.seeding import stream_int
-from mcng.learning.nets import build_gas, needs_dimension
+from mcng.learning.nets import build_gas, fit_inputs, needs_dimension
 from mcng.pipeline.intermediates import DIMENSION, RANDOM_WALK, load_intermediate
 from mcng.pipeline.stagelog import stage_log
 
 seed = int(snakemake.wildcards.seed)
 nets = dict(snakemake.params.settings)
 with stage_log(snakemake.log[0]) as log:
-    observations = load_intermediate(snakemake.input.walk, RANDOM_WALK)["observations"]
+    walk = load_intermediate(snakemake.input.walk, RANDOM_WALK)
+    observations = walk["observations"]
     d_gp = None
     if snakemake.input.dimension:
         d_gp = float(load_intermediate(snakemake.input.dimension, DIMENSION)["dimension"])
@@ -24,7 +26,7 @@ with stage_log(snakemake.log[0]) as log:
         gas = build_gas(settings, d_gp if needs_dimension(settings) else None, stream)
         log.write(f"{net}, seed {seed}: control {gas.control}, m = {gas.m:.4f}, "
                   f"d_eff = {gas.d_eff}, {settings}\n")
-        gas.fit(observations,
+        gas.fit(observations, **fit_inputs(settings, walk),
                 progress=Progress(settings["steps"], f"{net} seed {seed}", stream=log))
         save_npz(output, {
             "prototypes": gas.prototypes_,

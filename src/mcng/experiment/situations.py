@@ -29,6 +29,7 @@ from scipy import stats
 from mcng.experiment.seedstats import newcombe_interval
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
 from mcng.learning.gas import winners
+from mcng.learning.kinds import NET_KINDS
 from mcng.world.scenario import Scenario
 
 FREE, AHEAD, SIDE, WALL = "free space", "obstacle ahead", "obstacle at the side", "wall"
@@ -225,13 +226,16 @@ def placement_table(records: Sequence[Mapping[str, Any]], near: float) -> pd.Dat
 
 
 def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | None],
-                         confidence: float = 0.95, margin: float = 0.05) -> pd.DataFrame:
+                         confidence: float = 0.95, margin: float = 0.05,
+                         kinds: Mapping[str, str] | None = None) -> pd.DataFrame:
     """Per net over seeds: units coding near views against the data's share, the quantisation
-    errors, and for a controlled net (``references[net]`` its plain net of the same size, None
-    for a plain net) the verdict on "more units on the rare, critical views than NG".
+    errors, and for a net that is not plain (``references[net]`` its plain net of the same
+    size, None for a plain net) the verdict on "more units on the rare, critical views than NG".
 
-    The controlled nets' claims are one family (``family`` "representation"): the verdict is
-    decided on the p-value Holm-adjusted over them (``p_adjusted``).
+    The claims of one family (the ``family`` of the net's kind, ``kinds[net]`` a key of
+    :data:`mcng.learning.kinds.NET_KINDS`, the controlled nets' "representation" when not
+    given) are decided on the p-value Holm-adjusted over that family (``p_adjusted``): a utility
+    net's claim, beyond the paper, leaves the paper's adjusted p-values as they are.
     """
     from mcng.experiment.multiplicity import holm_adjusted
 
@@ -255,30 +259,40 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
                                                    "verdict")}
         rows.append({**row, **verdict})
     frame = pd.DataFrame(rows)
-    judged = frame["verdict"] != ""
     frame["p_adjusted"] = np.nan
-    frame.loc[judged, "p_adjusted"] = holm_adjusted(frame.loc[judged, "p_value"].to_numpy())
-    frame.loc[judged, "verdict"] = [
-        _near_units_verdict(p, high, confidence, margin)
-        for p, high in zip(frame.loc[judged, "p_adjusted"], frame.loc[judged, "effect_high"],
-                           strict=True)]
+    families = frame["net"].map(lambda net: _kind(kinds, net).family)
+    for family in families[frame["verdict"] != ""].unique():
+        judged = (frame["verdict"] != "") & (families == family)
+        frame.loc[judged, "p_adjusted"] = holm_adjusted(frame.loc[judged, "p_value"].to_numpy())
+        frame.loc[judged, "verdict"] = [
+            _near_units_verdict(p, high, confidence, margin)
+            for p, high in zip(frame.loc[judged, "p_adjusted"],
+                               frame.loc[judged, "effect_high"], strict=True)]
     return frame
 
 
-def representation_verdicts(table: pd.DataFrame) -> list[dict[str, Any]]:
-    """The verdict rows of :func:`representation_table` (controlled nets only) in the columns
-    of :data:`mcng.experiment.verdicts.VERDICT_COLUMNS`, for the ``claims`` stage; the unit is the
-    trained unit (neuron), pooled over seeds."""
+def _kind(kinds: Mapping[str, str] | None, net: str) -> Any:
+    """The :class:`~mcng.learning.nets.NetKind` of ``net`` (a controlled net's if not given)."""
+    return NET_KINDS[(kinds or {}).get(net, "literal")]
+
+
+def representation_verdicts(table: pd.DataFrame,
+                             kinds: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
+    """The verdict rows of :func:`representation_table` (nets that are not plain only) in the
+    columns of :data:`mcng.experiment.verdicts.VERDICT_COLUMNS`, for the ``claims`` stage; the
+    unit is the trained unit (neuron), pooled over seeds.  Each claim names its net and the
+    premise it tests as its kind does (``kinds``: as in :func:`representation_table`)."""
     rows = []
     for row in table.to_dict("records"):
         if not isinstance(row.get("reference"), str) or not row["reference"]:
             continue
+        kind = _kind(kinds, row["net"])
         rows.append({
             "id": f"representation_{row['net']}_more_near_units_than_{row['reference']}",
             "section": "6",
-            "claim": (f"The controlled net {row['net']} puts more units on rare, critical (near) "
+            "claim": (f"The {kind.noun} {row['net']} puts more units on rare, critical (near) "
                       f"views than {row['reference']}."),
-            "paper": "magnification control \"emphasizes situations with a low probability\"",
+            "paper": kind.premise,
             "test": ("units coding near views, pooled over seeds: Fisher exact, one-sided; "
                      "Newcombe interval of the share difference"),
             "unit": "unit", "unit_count": int(row["units"]),
@@ -287,7 +301,7 @@ def representation_verdicts(table: pd.DataFrame) -> list[dict[str, Any]]:
                          f"near views are {row['data_share_near']:.3f} of the frames"),
             "effect": row["effect"], "effect_low": row["effect_low"],
             "effect_high": row["effect_high"], "p_value": row["p_value"],
-            "family": "representation", "p_adjusted": row["p_adjusted"],
+            "family": kind.family, "p_adjusted": row["p_adjusted"],
             "verdict": row["verdict"],
         })
     return rows

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from mcng.learning.entropy import winner_entropy
+from mcng.learning.kinds import NET_KINDS
 
 ENTROPY_BY_SEED_COLUMNS = ["seed", "net", "n_units", "steps", "control", "lambda_final", "m",
                            "d_gp", "entropy", "h_max", "capped_fraction", "rate_ratio"]
@@ -80,8 +81,10 @@ def entropy_table(by_seed: pd.DataFrame, paper: pd.DataFrame) -> pd.DataFrame:
     the higher.
     """
     rows = []
-    controlled = by_seed[by_seed["control"] != "none"]
-    plain = by_seed[by_seed["control"] == "none"]
+    # Table 1's rows are the magnification-controlled nets (no utility net), beside the plain.
+    kinds = by_seed["control"].map(NET_KINDS)
+    controlled = by_seed[kinds.map(lambda kind: kind.magnification).astype(bool)]
+    plain = by_seed[kinds.map(lambda kind: kind.plain).astype(bool)]
     for (net, n_units, steps), group in controlled.groupby(["net", "n_units", "steps"],
                                                            sort=False):
         partner_net = _plain_partner(plain, n_units, steps)

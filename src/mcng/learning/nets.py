@@ -1,9 +1,11 @@
 """From a net's configured settings to its situation map: a Neural Gas, or the perfect map.
 
 A net's settings (``mcng.pipeline.config.net_settings``) name its map kind (``map``, default
-``gas``).  A gas net names its control rule; the control exponent and the dimension of the
-density estimate follow from the data: d_eff = d_GP and, unless the net sets ``m`` itself,
-m = 2 / d_GP (the information-optimal exponent, α' = 1).  A perfect map
+``gas``; :mod:`mcng.learning.kinds` says what each kind of net is).  A gas net names its control
+rule; the control exponent and the dimension of the density estimate follow from the data:
+d_eff = d_GP and, unless the net sets ``m`` itself, m = 2 / d_GP (the information-optimal
+exponent, α' = 1).  A gas's training may read more of the random walk than its sensory vectors
+(:data:`FIT_INPUTS`: the utility net's weights).  A perfect map
 (:mod:`mcng.learning.perfect_map`) has no units in sensory space and no training of its own:
 its situations are read from the true geometry, and it enters the sensorimotor learning and
 the trials like a gas's winners.
@@ -11,43 +13,43 @@ the trials like a gas's winners.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from mcng.learning.gas import NeuralGas, information_optimal_exponent
+from mcng.learning.kinds import has_gas, kind_name, net_kind
+from mcng.learning.utility import collision_utility
 
 if TYPE_CHECKING:
     from mcng.learning.sensorimotor import SituationMap
 
-# What a net's situations are: a gas's winners, or the cells of the true geometry.
-MAP_KINDS = ("gas", "perfect")
+
+def _utility_weights(settings: Mapping[str, Any],
+                     walk: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    return {"sample_weight": collision_utility(walk, settings["utility_gain"],
+                                               settings["utility_discount"])}
 
 
-def map_kind(settings: Mapping[str, Any]) -> str:
-    """The net's map kind (``gas`` unless it sets ``map``); an unknown kind is refused."""
-    kind = settings.get("map", "gas")
-    if kind not in MAP_KINDS:
-        raise ValueError(f"unknown map kind {kind!r}; expected one of {MAP_KINDS}")
-    return kind
-
-
-def has_gas(settings: Mapping[str, Any]) -> bool:
-    """Whether the net is a gas (trained on the sensory vectors, with units in their space)."""
-    return map_kind(settings) == "gas"
+# Per kind (mcng.learning.kinds.NET_KINDS) what ``NeuralGas.fit`` takes from the seed's random
+# walk besides the sensory vectors; a kind not listed takes nothing more.
+FIT_INPUTS: dict[str, Callable[[Mapping[str, Any], Mapping[str, np.ndarray]], dict[str, Any]]] = {
+    "utility": _utility_weights,
+}
 
 
 def needs_dimension(settings: Mapping[str, Any]) -> bool:
-    """Whether the net's gas depends on d_GP (every rule but ``none``; no perfect map)."""
-    return has_gas(settings) and settings["control"] != "none"
+    """Whether the net's gas depends on d_GP (the magnification control rules)."""
+    return net_kind(settings).dimension
 
 
 def control_exponent(settings: Mapping[str, Any], d_gp: float | None) -> tuple[float, float | None]:
     """(m, d_eff) of the net: (0, None) without control, else (``m`` or 2 / d_GP, d_GP)."""
     if not needs_dimension(settings):
         if settings.get("m", 0.0) != 0.0:
-            raise ValueError(f"m = {settings['m']!r} is set on a net with control: none")
+            raise ValueError(f"m = {settings['m']!r} is set on a net with control: "
+                             f"{settings.get('control')}")
         return 0.0, None
     if d_gp is None:
         raise ValueError(f"control {settings['control']!r} needs the dimension d_GP")
@@ -62,8 +64,16 @@ def build_gas(
 ) -> NeuralGas:
     """The untrained gas of a net: its settings, with m and d_eff from :func:`control_exponent`."""
     m, d_eff = control_exponent(settings, d_gp)
-    params = {key: value for key, value in settings.items() if key not in ("m", "map")}
+    own = ("m", "map", *net_kind(settings).own)
+    params = {key: value for key, value in settings.items() if key not in own}
     return NeuralGas(m=m, d_eff=d_eff, random_state=random_state, **params)
+
+
+def fit_inputs(settings: Mapping[str, Any], walk: Mapping[str, np.ndarray]) -> dict[str, Any]:
+    """The keyword arguments of the net's ``NeuralGas.fit`` that come from its seed's random
+    walk (the utility net's sample weights; none for the others)."""
+    name = kind_name(settings)
+    return FIT_INPUTS[name](settings, walk) if name in FIT_INPUTS else {}
 
 
 def build_situation_map(

@@ -26,15 +26,17 @@ import jsonschema
 import yaml
 
 from mcng.common.yaml_files import load_yaml
-from mcng.learning.nets import has_gas
+from mcng.learning.kinds import NET_KINDS, has_gas, net_kind
 
 # The NeuralGas keyword arguments a net inherits from the shared `gas` section.
 GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final",
                 "entropy_checkpoints")
-# Shared settings that mean something under a control rule only (eps_max bounds the controlled
-# local rate, eps0 scales the literal rule's): only that rule's nets inherit them, so an edit
-# of one reruns only those nets, and never a plain Neural Gas.
-RULE_SETTINGS = {"literal": ("eps_max", "eps0"), "smoothed": ("eps_max",)}
+# Shared settings that mean something under some rules only (eps_max bounds the controlled or
+# weighted local rate, eps0 scales the literal rule's): only those rules' nets inherit them, so
+# an edit of one reruns only those nets, and never a plain Neural Gas.
+RULE_SETTINGS = {name: kind.shared for name, kind in NET_KINDS.items() if kind.shared}
+# Each rule's settings, shared or its own: a net of another rule may not set them.
+_RULE_KEYS = {name: kind.shared + kind.own for name, kind in NET_KINDS.items()}
 # The gas settings the theory check does not take from the gas section: every job has its
 # own end of the schedule, and the cases trace no entropy.
 THEORY_CHECK_OWN = ("lambda_final", "entropy_checkpoints")
@@ -122,15 +124,21 @@ def _net_problems(nets: Any) -> list[str]:
         if not isinstance(settings, Mapping) or settings.get("map", "gas") != "gas":
             continue
         control = settings.get("control")
-        if control == "none" and "m" in settings:
-            problems.append(f"nets.{name}.m: a control exponent on a net with control: none "
-                            "(set control: literal or smoothed, or remove m)")
-        for rule, keys in RULE_SETTINGS.items():
-            for key in keys:
-                if key in settings and control != rule:
-                    # Worded without "rule ": the workflow tests read that as a planned job.
-                    problems.append(f"nets.{name}.{key}: only {rule} nets use it (this net "
-                                    f"has control: {control})")
+        if control not in NET_KINDS or not NET_KINDS[control].gas:
+            continue  # the schema's enum refuses it
+        if not net_kind(settings).dimension and "m" in settings:
+            problems.append(f"nets.{name}.m: a control exponent on a net with control: "
+                            f"{control} (set control: literal or smoothed, or remove m)")
+        for key in sorted({key for keys in _RULE_KEYS.values() for key in keys}):
+            if key in settings and key not in _RULE_KEYS[control]:
+                users = " or ".join(rule for rule, keys in _RULE_KEYS.items() if key in keys)
+                # Worded without "rule ": the workflow tests read that as a planned job.
+                problems.append(f"nets.{name}.{key}: only {users} nets use it (this net "
+                                f"has control: {control})")
+        missing = [key for key in net_kind(settings).own if key not in settings]
+        if missing:
+            problems.append(f"nets.{name}: a net with control: {control} needs "
+                            f"{', '.join(missing)}")
     return problems
 
 
@@ -378,7 +386,7 @@ def net_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
         raise ConfigError(f"nets.{net}: no such net (configured: {', '.join(nets)})")
     if not has_gas(nets[net]):
         return dict(nets[net])
-    keys = GAS_SETTINGS + RULE_SETTINGS.get(nets[net]["control"], ())
+    keys = GAS_SETTINGS + net_kind(nets[net]).shared
     shared = {key: config["gas"][key] for key in keys if key in config["gas"]}
     return merge(shared, nets[net])
 
@@ -394,15 +402,16 @@ def theory_check_gas_settings(config: Mapping[str, Any], control: str) -> dict[s
 
 def plain_counterparts(config: Mapping[str, Any]) -> dict[str, str | None]:
     """Every trained gas mapped to the plain (uncontrolled) net of its size it is compared
-    with; None for a plain net.  A controlled net without a plain net of its size is refused."""
+    with; None for a plain net.  A controlled (or utility) net without a plain net of its size
+    is refused."""
     nets = {net: net_settings(config, net) for net in gas_nets(config)}
     plain = {}
     for net, settings in nets.items():
-        if settings["control"] == "none":
+        if net_kind(settings).plain:
             plain.setdefault(settings["n_units"], net)
     out: dict[str, str | None] = {}
     for net, settings in nets.items():
-        if settings["control"] == "none":
+        if net_kind(settings).plain:
             out[net] = None
         elif settings["n_units"] in plain:
             out[net] = plain[settings["n_units"]]

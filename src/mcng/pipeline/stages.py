@@ -19,6 +19,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from mcng.learning.kinds import kind_name
 from mcng.learning.nets import needs_dimension
 from mcng.pipeline.config import (
     gas_nets,
@@ -96,6 +97,8 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     "sensory_statistics": lambda config, _: {
         "seeds": [int(seed) for seed in config["seeds"]],
         "references": plain_counterparts(config),
+        # How each gas's claim is worded and adjusted (mcng.learning.kinds.NET_KINDS).
+        "kinds": {net: kind_name(net_settings(config, net)) for net in gas_nets(config)},
         "figure_nets": gas_nets(config, with_sweep=False),
         "settings": config["situations"], "body_diameter": config["robot"]["body_diameter"]},
     "magnification_cases": lambda config, control: {
