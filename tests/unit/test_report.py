@@ -202,3 +202,34 @@ def test_every_view_has_a_template_and_every_drawn_figure_a_function():
         module, _, function = figure.draw.partition(":")
         assert module.startswith("mcng.report.figures.")
         assert callable(getattr(importlib.import_module(module), function))
+
+
+def test_beyond_the_paper_is_shown_with_a_utility_net_and_says_the_tables_numbers(config,
+                                                                                 tmp_path):
+    """Guards the section "Beyond the paper": absent from the paper's run, present with
+    config/beyond.yaml, and its sentences are the representation and behaviour tables' numbers
+    (fails if the view hard-codes or drops them, or the section is shown in the default run)."""
+    from mcng.report.sections import shown_sections
+
+    beyond = load_config([REPO / "config/config.yaml", REPO / "config/beyond.yaml"])
+    assert "Beyond the paper" not in [s.title for s in shown_sections(config)]
+    (section,) = [s for s in shown_sections(beyond) if s.title == "Beyond the paper"]
+    representation = pd.DataFrame([
+        {"net": "ng", "seeds": 10, "units_near": 71, "units": 300, "unit_share_near": 0.2367,
+         "data_share_near": 0.1234, "median_unit_clearance": 0.081, "qe_near": 0.31,
+         "qe_free": 0.21, "reference": "", "effect": np.nan, "effect_low": np.nan,
+         "effect_high": np.nan, "p_adjusted": np.nan, "verdict": ""},
+        {"net": "utility", "seeds": 10, "units_near": 97, "units": 300,
+         "unit_share_near": 0.3233, "data_share_near": 0.1234, "median_unit_clearance": 0.052,
+         "qe_near": 0.27, "qe_free": 0.23, "reference": "ng", "effect": 0.0867,
+         "effect_low": 0.015, "effect_high": 0.157, "p_adjusted": 0.0091,
+         "verdict": SUPPORTED}])
+    behaviour = pd.DataFrame([
+        {"net": net, "side": "left", "collision_rate": rate, "collision_low": rate - 0.1,
+         "collision_high": rate + 0.1} for net, rate in (("ng", 0.45), ("utility", 0.25))])
+    html = " ".join(page(beyond, tmp_path, *section.items, tables={
+        "representation": representation, "behaviour": behaviour}).split())
+    assert "97 of its 300 units (0.323)" in html and "ng 71 of 300 (0.237)" in html
+    assert "0.087 (95 % interval 0.015 to 0.157" in html and SUPPORTED in html
+    assert "left start 0.250 (0.150 to 0.350) against ng's 0.450" in html
+

@@ -39,6 +39,7 @@ from mcng.report.sections import (
     Table,
     Text,
     View,
+    beyond_nets,
     page_values,
     shown_sections,
 )
@@ -323,6 +324,41 @@ def _planner_criterion(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[
             "trials": int(last["trials"].sum()), "lost": int(last["lost_starts"].sum())}
 
 
+def _beyond(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    """Per net beyond the paper: where its units sit beside its plain net's, the verdict on
+    its claim, and its collision rates beside the plain net's (the tables' numbers)."""
+    representation = _read(inputs, "representation").set_index("net")
+    behaviour = _read(inputs, "behaviour").set_index(["net", "side"])
+    nets = []
+    for net in beyond_nets(inputs.config):
+        row = representation.loc[net]
+        reference = str(row["reference"])
+        plain = representation.loc[reference]
+        sides = [{"side": side,
+                  **{f"{who}_{key}": _fmt(behaviour.loc[(name, side), column], 3)
+                     for who, name in (("net", net), ("ref", reference))
+                     for key, column in (("rate", "collision_rate"), ("low", "collision_low"),
+                                         ("high", "collision_high"))}}
+                 for side in ("left", "right", "safe") if (net, side) in behaviour.index
+                 and (reference, side) in behaviour.index]
+        nets.append({
+            "net": net, "reference": reference, "seeds": int(row["seeds"]),
+            "units_near": int(row["units_near"]), "units": int(row["units"]),
+            "share": _fmt(row["unit_share_near"], 3),
+            "ref_units_near": int(plain["units_near"]), "ref_units": int(plain["units"]),
+            "ref_share": _fmt(plain["unit_share_near"], 3),
+            "data_share": _fmt(row["data_share_near"], 3),
+            "effect": _fmt(row["effect"], 3), "low": _fmt(row["effect_low"], 3),
+            "high": _fmt(row["effect_high"], 3), "p_adjusted": _fmt(row["p_adjusted"], 4),
+            "verdict": str(row["verdict"]),
+            "clearance": _fmt(row["median_unit_clearance"], 3),
+            "ref_clearance": _fmt(plain["median_unit_clearance"], 3),
+            "qe_near": _fmt(row["qe_near"], 3), "ref_qe_near": _fmt(plain["qe_near"], 3),
+            "qe_free": _fmt(row["qe_free"], 3), "ref_qe_free": _fmt(plain["qe_free"], 3),
+            "sides": sides})
+    return {"nets": nets}
+
+
 def _optional(value: float, spec: str) -> str:
     return "" if pd.isna(value) else format(value, spec)
 
@@ -357,5 +393,6 @@ VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = 
     "sweep_summary": _sweep_summary,
     "sensitivity_summary": _sensitivity_summary,
     "planner_criterion": _planner_criterion,
+    "beyond": _beyond,
     "provenance": _provenance,
 }

@@ -25,6 +25,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from mcng.learning.kinds import BEYOND, net_kind
 from mcng.pipeline.config import gas_nets
 
 TABLES_DIR = "reports/tables"
@@ -124,6 +125,17 @@ def _has_grid(config: Mapping[str, Any]) -> bool:
 def _has_no_grid(config: Mapping[str, Any]) -> bool:
     # The default run's report says how to add the contrast.
     return not _has_grid(config)
+
+
+def beyond_nets(config: Mapping[str, Any]) -> list[str]:
+    """The configured nets beyond the paper (their kind's claims are of the family
+    :data:`mcng.learning.nets.BEYOND`: the utility net of ``config/beyond.yaml``)."""
+    return [net for net, settings in config["nets"].items()
+            if net_kind(settings).family == BEYOND]
+
+
+def _has_beyond(config: Mapping[str, Any]) -> bool:
+    return bool(beyond_nets(config))
 
 
 @dataclass(frozen=True)
@@ -308,6 +320,16 @@ SECTIONS: tuple[Section, ...] = (
              "at which each is below zero (<code>docs/method.md</code>, <em>The contrast over "
              "the planner</em>).</p>"),
     ), shown=_has_no_grid),
+    Section("Beyond the paper", (
+        Text("<p>The paper leaves open \"a clustering according to the utility of the action "
+             "in addition to the input data\" (its section 6). The utility net is a Neural Gas "
+             "on the same random walk whose local learning rate is weighted by the nearness of "
+             "the walk's next collision (<code>config/beyond.yaml</code>; "
+             "<code>docs/method.md</code>, <em>Clustering by utility</em>). Where its units "
+             "sit is in the clearance figure and the representation table above; its claim is "
+             "judged like the paper's, in a family of its own.</p>"),
+        View("beyond", tables=("representation", "behaviour")),
+    ), shown=_has_beyond),
     Section("The world and the camera", (
         Figure("scenario.png", "The scenario from above, with the start poses."),
         Figure("camera_pipeline.png",
