@@ -546,8 +546,10 @@ class NeuralGas:
     prototypes_ : (n_units, d) float64 array of the learned prototypes.
     winner_counts_ : (n_units,) int array of wins on ``X_eval`` (or ``X``) after training.
     entropy_trace_ : (k, 2) array of (training step, winner entropy in nats).
-    capped_fraction_ : fraction of steps whose local rate hit ``eps_max`` (0 without control).
-    rate_ratio_ : geometric mean over the steps of ε_s(t) / ε(t) (1 without control).
+    capped_fraction_ : fraction of steps whose local rate hit ``eps_max`` (0 without control
+        or weights).
+    rate_ratio_ : geometric mean over the steps of ε_s(t) / ε(t) (1 without control or
+        weights).
     eps0_scale_ : ε₀(t) / ε(t) of the ``literal`` rule (NaN for the other rules).
     log_density_ : (n_units,) the control's final log density estimate relative to its mean
         over the neurons (NaN for neurons without an estimate, all NaN without control).
