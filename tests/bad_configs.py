@@ -84,6 +84,15 @@ BAD_EDITS = [
      lambda c: c.update(sensitivity={"grid": {"depth": {"sensorimotor.depth": ["one"]},
                                               "collision": {"reward.collision": [-1.0]}}}),
      "sensitivity.grid.depth.sensorimotor.depth[0]"),
+    # The constants map (config/constants.yaml): gas keys of the literal rule only; no cap
+    # is null, not a word.
+    ("constants map of a planner key",
+     lambda c: c.update(sensitivity={"constants": {"depth": {"sensorimotor.depth": [1]}}}),
+     "sensitivity.constants.depth: 'sensorimotor.depth' is not one of"),
+    ("no cap spelled as a word",
+     lambda c: c.update(sensitivity={"constants": {"cap": {"gas.eps_max": [0.5, "none"]}}}),
+     "sensitivity.constants.cap.gas.eps_max[1]"),
+    ("cap above 1", lambda c: c["gas"].update(eps_max=1.5), "gas.eps_max"),
     ("robot too large for its starts", lambda c: c["robot"].update(body_diameter=0.3),
      "robot.body_diameter: the robot does not fit at"),
     # The perfect-map control (map: perfect).

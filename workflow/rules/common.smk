@@ -1,5 +1,6 @@
 # Configuration checks, paths and the functions the rules call (no rules here).
 import os
+import re
 import sys
 
 from snakemake.exceptions import WorkflowError
@@ -23,7 +24,9 @@ from mcng.pipeline.config import (
     validate_config,
 )
 from mcng.pipeline.sensitivity import (
+    CONSTANTS,
     DEFAULT,
+    GRID,
     Reuse,
     axis_variants,
     default_config,
@@ -153,9 +156,26 @@ REUSE = {
     for name, variant in VARIANTS.items()
 }
 OWNERS = result_owners(default_config(config), list(VARIANTS.values()))
-# The one-axis variants (the sensitivity table's) and the grid's (the contrast's).
+# The one-axis variants (the sensitivity table's), the grid's (the contrast's) and the
+# constants map's.
 AXIS_VARIANTS = [variant.name for variant in axis_variants(config)]
-GRID_VARIANTS = [name for name, variant in VARIANTS.items() if variant.coordinates]
+GRID_VARIANTS = [name for name, variant in VARIANTS.items() if variant.axis == GRID]
+CONSTANTS_VARIANTS = [
+    name for name, variant in VARIANTS.items() if variant.axis == CONSTANTS
+]
+# The variants that train every configured gas, and the gases of a constants variant (the
+# same for each: the map varies gas keys only).
+FULL_NET_VARIANTS = [name for name in VARIANTS if name not in CONSTANTS_VARIANTS]
+CONSTANTS_GAS_NETS = (
+    gas_nets(VARIANTS[CONSTANTS_VARIANTS[0]].config) if CONSTANTS_VARIANTS else []
+)
+
+
+def variant_pattern(names):
+    """A wildcard pattern matching exactly these variants ((?!) matches nothing)."""
+    return "|".join(map(re.escape, names)) or "(?!)"
+
+
 # Which stage writes each source's verdicts; the theory check's are always the default's
 # (a variant may not change what it reads).
 VERDICT_STAGES = {
@@ -297,3 +317,52 @@ def variant_by_seed(variant):
     return variant_file(
         variant, "reports/tables/behaviour_by_seed.csv", "behaviour_table"
     )
+
+
+# ---- The constants map (config/constants.yaml; the constants_table rule) ------------------
+# Its points are the default run and every constants variant. The map asks each point for its
+# literal nets' gases, its entropy and representation tables and its theory check under the
+# literal rule at its own lambda_final, and for nothing else: so a variant runs no
+# sensorimotor learning and no trials, although they read its gases.
+CONSTANTS_POINTS = [DEFAULT] + CONSTANTS_VARIANTS if CONSTANTS_VARIANTS else []
+
+
+def point_config(point):
+    return default_config(config) if point == DEFAULT else VARIANTS[point].config
+
+
+def point_file(point, path, stage, part=None, **wildcards):
+    """A map point's file: the default's own, or what its variant reads (variant_file)."""
+    if point == DEFAULT:
+        return path.format(**wildcards)
+    return variant_file(point, path, stage, part, **wildcards)
+
+
+def literal_nets(point):
+    point_config_ = point_config(point)
+    return [
+        net
+        for net in gas_nets(point_config_)
+        if point_config_["nets"][net].get("control") == "literal"
+    ]
+
+
+def point_cases(point):
+    """The point's theory check under the literal rule at its own lambda_final."""
+    lambda_final = float(point_config(point)["gas"]["lambda_final"])
+    return point_file(
+        point,
+        MAGNIFICATION_CASES,
+        "magnification_cases",
+        "literal",
+        control="literal",
+        lambda_final=lambda_final,
+    )
+
+
+def point_literal_gases(point):
+    return [
+        point_file(point, GAS, "train_gas", seed=seed, net=net)
+        for seed in SEEDS
+        for net in literal_nets(point)
+    ]

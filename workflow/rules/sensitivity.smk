@@ -49,8 +49,18 @@ use rule train_gas as sensitivity_train_gas with:
         variant_log(rules.train_gas.log[0]),
     benchmark:
         variant_log(rules.train_gas.benchmark)
+    wildcard_constraints:
+        variant=variant_pattern(FULL_NET_VARIANTS),
     params:
         **variant_params("train_gas"),
+
+
+# A constants variant's gases: the literal nets and their plain net only (its own nets).
+use rule sensitivity_train_gas as constants_train_gas with:
+    output:
+        expand(in_variant(GAS), net=CONSTANTS_GAS_NETS, allow_missing=True),
+    wildcard_constraints:
+        variant=variant_pattern(CONSTANTS_VARIANTS),
 
 
 use rule train_sensorimotor as sensitivity_train_sensorimotor with:
@@ -148,6 +158,22 @@ use rule claims as sensitivity_claims with:
         variant_log(rules.claims.benchmark)
 
 
+# The theory check of a variant of the constants map: the default's cases under its constants.
+use rule magnification_cases as sensitivity_magnification_cases with:
+    input:
+        code=code("magnification_cases"),
+    output:
+        *variant_paths(rules.magnification_cases.output),
+    log:
+        variant_log(rules.magnification_cases.log[0]),
+    benchmark:
+        variant_log(rules.magnification_cases.benchmark)
+    params:
+        **variant_params(
+            "magnification_cases", part_of=lambda wildcards: wildcards.control
+        ),
+
+
 # Every claim's verdict in the default and in each variant, and whether it is robust.
 rule sensitivity_table:
     input:
@@ -186,3 +212,38 @@ rule contrast_table:
         counterparts=plain_counterparts(config),
     script:
         "../scripts/contrast_table.py"
+
+
+# The map of the literal rule's constants (config/constants.yaml): per point (the default and
+# each variant) the theory check's controlled cases, the literal nets on the robot's data and
+# their entropy traces, and the map's answers (mcng.experiment.constants).
+rule constants_table:
+    input:
+        cases=[point_cases(point) for point in CONSTANTS_POINTS],
+        entropy=[
+            point_file(point, "reports/tables/entropy.csv", "entropy_table")
+            for point in CONSTANTS_POINTS
+        ],
+        representation=[
+            point_file(
+                point, "reports/tables/representation.csv", "sensory_statistics"
+            )
+            for point in CONSTANTS_POINTS
+        ],
+        gases=[gas for point in CONSTANTS_POINTS for gas in point_literal_gases(point)],
+        code=code("constants_table"),
+    output:
+        theory="reports/tables/constants_theory.csv",
+        robot="reports/tables/constants_robot.csv",
+        trace="reports/tables/constants_trace.csv",
+        summary="reports/tables/constants_summary.csv",
+    log:
+        "logs/constants_table.log",
+    benchmark:
+        "logs/benchmarks/constants_table.tsv"
+    params:
+        points={point: point_config(point)["gas"] for point in CONSTANTS_POINTS},
+        literal_nets={point: literal_nets(point) for point in CONSTANTS_POINTS},
+        seeds=SEEDS,
+    script:
+        "../scripts/constants_table.py"

@@ -99,7 +99,13 @@ properties:
       lambda_final: {$ref: "#/$defs/positive_number", description: final neighbourhood range}
       eps_initial: {$ref: "#/$defs/rate", description: initial learning rate}
       eps_final: {$ref: "#/$defs/rate", description: final learning rate}
-      eps_max: {$ref: "#/$defs/rate", description: upper bound of the controlled learning rate}
+      eps_max:
+        description: >
+          upper bound of the controlled learning rate; null for none (eq. 4.9 as written: the
+          rate may then exceed 1 and carry a prototype past its input)
+        oneOf:
+          - {$ref: "#/$defs/rate"}
+          - {type: "null"}
       entropy_checkpoints: {type: integer, minimum: 0, maximum: 10000}
       eps0:
         description: >
@@ -310,3 +316,26 @@ properties:
             minItems: 1
             uniqueItems: true
             items: {type: number}
+      constants:
+        description: >
+          the map of the literal control rule's constants (config/constants.yaml sets it): a
+          grid of one to three axes, each a name with one gas key (gas.eps0, gas.eps_max, null
+          for no cap, or gas.lambda_final) and its values; one variant per combination, named
+          as the grid's (eps0_0.1_cap0.5_lf0.01), its merged config checked like any variant's,
+          its problems named under sensitivity.constants.<variant>. A variant trains the literal
+          nets and their plain counterparts only, and runs the theory check under the literal
+          rule.
+        type: object
+        minProperties: 1
+        maxProperties: 3
+        propertyNames: {pattern: "^[A-Za-z0-9_]+$"}
+        additionalProperties:
+          type: object
+          minProperties: 1
+          maxProperties: 1
+          propertyNames: {enum: [gas.eps0, gas.eps_max, gas.lambda_final]}
+          additionalProperties:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: [number, "null"]}

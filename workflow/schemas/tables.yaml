@@ -47,13 +47,14 @@ tables:
       steps: int
       lambda_final: float
       alpha_theory: float
-      alpha_measured: float
+      alpha_measured: float?   # empty where every replicate diverged (no cap only)
       alpha_std: float
       entropy: float
       entropy_max: float
       replicates: int
       capped_fraction: float
       units_fitted: float
+      diverged: int
   behaviour:          # one row per net and start side: means of per-seed rates, intervals over seeds
     columns:
       net: str
@@ -241,6 +242,69 @@ tables:
       n_holds: int
       reversed_at: str?   # the x values with the interval above zero
       summary: str
+  constants_theory:   # the constants map (only with sensitivity.constants, config/constants.yaml):
+    optional: true    # per point and controlled case of the theory check, the literal rule
+    columns:
+      point: str
+      eps0: float
+      eps_max: float?   # empty: no cap
+      cap: str
+      lambda_final: float
+      dim: int
+      m: float
+      alpha_theory: float
+      alpha_measured: float?   # empty where every replicate diverged
+      alpha_std: float
+      alpha_error: float?
+      meets_theory: bool
+      entropy: float
+      entropy_max: float
+      capped_fraction: float
+      replicates: int
+      diverged: int
+  constants_robot:    # per point and literal net on the robot's data, over seeds
+    optional: true
+    columns:
+      point: str
+      eps0: float
+      eps_max: float?
+      cap: str
+      lambda_final: float
+      net: str
+      steps: int
+      n_seeds: int
+      entropy: float
+      entropy_sd: float?
+      entropy_min: float
+      entropy_max_seed: float
+      h_max: float
+      paper_entropy: float?
+      paper_in_range: bool
+      plain_net: str
+      plain_entropy: float
+      capped_fraction: float
+      unit_share_near: float
+      plain_unit_share_near: float
+      data_share_near: float
+      median_unit_clearance: float
+  constants_trace:    # per point, literal net and checkpoint: the winner entropy over seeds
+    optional: true
+    columns:
+      point: str
+      eps0: float
+      eps_max: float?
+      cap: str
+      lambda_final: float
+      net: str
+      step: int
+      entropy: float
+      entropy_sd: float?
+      n_seeds: int
+  constants_summary:  # the map's questions and their generated answers
+    optional: true
+    columns:
+      question: str
+      answer: str
   sensory:            # per seed's random walk: near, far, collisions, kinds of situation
     columns:
       seed: int

@@ -74,6 +74,9 @@ class MagnificationResult:
     alpha_per_seed: tuple[float, ...] = field(default=())
     capped_fraction: float = 0.0
     units_fitted: float = 0.0
+    # Replicates whose prototypes left the unit cube (possible only with no cap on the
+    # literal rule's rate, which may then exceed 1): no density to fit, α' NaN for them.
+    diverged: int = 0
 
     def as_row(self) -> dict[str, Any]:
         row = asdict(self)
@@ -181,23 +184,38 @@ def measure_magnification(
         gas = NeuralGas(n_units=n_units, steps=steps, control=control, m=m,
                         lambda_final=lambda_final, random_state=rng, **gas_params)
         gas.fit(X, X_eval=X_eval)
-        alpha, n_fit = fit_exponent(gas.prototypes_, kappa)
+        if left_the_cube(gas.prototypes_):
+            alpha, n_fit = np.nan, 0
+        else:
+            alpha, n_fit = fit_exponent(gas.prototypes_, kappa)
         alphas.append(alpha)
         fitted.append(n_fit)
         entropies.append(gas.winner_entropy(X_eval))
         capped.append(gas.capped_fraction_)
 
+    fits = np.asarray(alphas)[np.isfinite(alphas)]
     return MagnificationResult(
         dim=dim, control=control, m=float(m), n_units=n_units, steps=steps,
         lambda_final=float(lambda_final),
         alpha_theory=alpha_theory(dim, m),
-        alpha_measured=float(np.mean(alphas)),
-        alpha_std=float(np.std(alphas, ddof=1)) if len(alphas) > 1 else 0.0,
+        alpha_measured=float(np.mean(fits)) if fits.size else np.nan,
+        alpha_std=float(np.std(fits, ddof=1)) if fits.size > 1 else 0.0,
         entropy=float(np.mean(entropies)), entropy_max=float(np.log(n_units)),
         replicates=len(seeds), seeds=tuple(int(s) for s in seeds),
         alpha_per_seed=tuple(alphas), capped_fraction=float(np.mean(capped)),
-        units_fitted=float(np.mean(fitted)),
+        units_fitted=float(np.mean(fitted)), diverged=len(alphas) - int(fits.size),
     )
+
+
+def left_the_cube(prototypes: np.ndarray) -> bool:
+    """Whether a prototype lies outside the unit cube, the support of every known density.
+
+    A Neural Gas step moves a prototype a fraction at most 1 of the way to its input, so it
+    stays in the inputs' convex hull; only a rate above 1 (the literal rule without a cap)
+    carries it out, and then the map is no longer a map of the density.
+    """
+    return bool(np.any(~np.isfinite(prototypes)) or np.any(prototypes < 0.0)
+                or np.any(prototypes > 1.0))
 
 
 def theory_claimed(table: pd.DataFrame) -> pd.Series:

@@ -509,7 +509,8 @@ class NeuralGas:
         α' = d/(d+2)·(m+1), so m = 2/d aims at α' = 1 (maximal winner entropy).
     d_eff : effective (intrinsic) dimension used in the density estimate; required with a
         control rule.
-    eps_max : upper bound of the controlled local learning rate, in (0, 1].
+    eps_max : upper bound of the controlled local learning rate, in (0, 1]; None for no
+        bound (eq. 4.9 as written, whose rate can then exceed 1 and overshoot the input).
     lambda_initial, lambda_final : neighbourhood range schedule (> 0).
     eps_initial, eps_final : learning-rate schedule, in (0, 1].
     entropy_checkpoints : how many times (evenly spaced, the last at the end) the winner
@@ -538,7 +539,7 @@ class NeuralGas:
         "control": OneOf(CONTROLS),
         "m": Interval(-1, None, "neither", why="m <= -1 inverts the control"),
         "d_eff": Interval(0, None, "neither", none=True, why="a dimension"),
-        "eps_max": Interval(0, 1, "right", why="a learning rate"),
+        "eps_max": Interval(0, 1, "right", none=True, why="a learning rate (None: no cap)"),
         "lambda_initial": Interval(0, None, "neither", why="a range"),
         "lambda_final": Interval(0, None, "neither", why="a range"),
         "eps_initial": Interval(0, 1, "right", why="a learning rate"),
@@ -557,7 +558,7 @@ class NeuralGas:
         control: Control = "none",
         m: float = 0.0,
         d_eff: float | None = None,
-        eps_max: float = 0.9,
+        eps_max: float | None = 0.9,
         lambda_initial: float = 15.0,
         lambda_final: float = 0.01,
         eps_initial: float = 0.5,
@@ -671,7 +672,9 @@ class NeuralGas:
 
         schedule = Schedule(t_last, float(self.lambda_initial), float(self.lambda_final),
                             float(self.eps_initial), float(self.eps_final))
-        rule = ControlRule(_MODE[self.control], m, d_eff, float(self.eps_max),
+        # No cap is a bound no rate reaches: eq. 4.9 as written.
+        eps_max = math.inf if self.eps_max is None else float(self.eps_max)
+        rule = ControlRule(_MODE[self.control], m, d_eff, eps_max,
                            float(self.smoothing),
                            0.0 if np.isnan(log_eps0_scale) else float(log_eps0_scale))
         trace = []

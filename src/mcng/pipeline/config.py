@@ -125,12 +125,13 @@ def _net_problems(nets: Any) -> list[str]:
         if control == "none" and "m" in settings:
             problems.append(f"nets.{name}.m: a control exponent on a net with control: none "
                             "(set control: literal or smoothed, or remove m)")
-        for rule, keys in RULE_SETTINGS.items():
-            for key in keys:
-                if key in settings and control != rule:
-                    # Worded without "rule ": the workflow tests read that as a planned job.
-                    problems.append(f"nets.{name}.{key}: only {rule} nets use it (this net "
-                                    f"has control: {control})")
+        # A key of several rules (eps_max) is refused only on a net of none of them.
+        for key in dict.fromkeys(key for keys in RULE_SETTINGS.values() for key in keys):
+            rules = [rule for rule, keys in RULE_SETTINGS.items() if key in keys]
+            if key in settings and control not in rules:
+                # Worded without "rule ": the workflow tests read that as a planned job.
+                problems.append(f"nets.{name}.{key}: only {' and '.join(rules)} nets use it "
+                                f"(this net has control: {control})")
     return problems
 
 

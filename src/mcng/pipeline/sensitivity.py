@@ -6,7 +6,11 @@ the default (not the product of the axes).  Where the product is the question (t
 over the planner, ``config/contrast.yaml``), ``sensitivity.grid`` names two axes, each one
 config key with its values, and stands for every combination of them: one variant per
 combination, named from its values (:func:`grid_name`: ``depth3_collision-5``), so that the
-product need not be written out.  This module
+product need not be written out.  ``sensitivity.constants`` is a grid of its own, of the literal
+control rule's gas constants (``config/constants.yaml``): its variants (axis :data:`CONSTANTS`)
+train only the literal nets and their plain counterparts (:func:`constants_nets`) and may
+change what the theory check reads, which they run under their own constants; the point at the
+default's constants is the default run and has no variant.  This module
 
 * reads the variants and checks them (:func:`sensitivity_problems`: an unknown key or a bad
   value is refused naming ``sensitivity.axes.<axis>.<variant>.<key>`` or
@@ -40,7 +44,15 @@ from enum import StrEnum
 from functools import cache
 from typing import TYPE_CHECKING, Any
 
-from mcng.pipeline.config import config_problems, load_schema, merge, raise_problems
+from mcng.pipeline.config import (
+    config_problems,
+    gas_nets,
+    load_schema,
+    merge,
+    net_settings,
+    plain_counterparts,
+    raise_problems,
+)
 from mcng.pipeline.stages import STAGE_PARAMS, UPSTREAM, Part, path_reads, stage_reads
 
 if TYPE_CHECKING:
@@ -63,6 +75,10 @@ CLAIM_COLUMNS = ("verdict", "effect", "effect_low", "effect_high", "p_value")
 
 # The key of the grid under sensitivity:, and the axis a grid variant is filed under.
 GRID = "grid"
+# The map of the literal control rule's constants (config/constants.yaml): a grid of gas keys
+# whose variants train only the literal nets and their plain counterparts, and run the theory
+# check under the literal rule with their own constants.
+CONSTANTS = "constants"
 
 
 @dataclass(frozen=True)
@@ -80,7 +96,7 @@ class Variant:
     def where(self) -> str:
         """The variant's key in the config, as problems name it."""
         if self.coordinates:
-            return f"sensitivity.{GRID}.{self.name}"
+            return f"sensitivity.{self.axis}.{self.name}"
         return f"sensitivity.axes.{self.axis}.{self.name}"
 
     @property
@@ -107,15 +123,19 @@ def axes(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     return dict((config.get("sensitivity") or {}).get("axes") or {})
 
 
-def grid(config: Mapping[str, Any]) -> dict[str, tuple[str, list[Any]]]:
-    """The ``sensitivity.grid`` axes (empty without a grid): per axis its config key (dotted,
-    ``sensorimotor.depth``) and its values."""
-    section = (config.get("sensitivity") or {}).get(GRID) or {}
-    return {axis: next(iter(keyed.items())) for axis, keyed in section.items() if keyed}
+def grid(config: Mapping[str, Any], section: str = GRID) -> dict[str, tuple[str, list[Any]]]:
+    """The ``sensitivity.grid`` axes (or another product's: ``section`` :data:`CONSTANTS`;
+    empty without one): per axis its config key (dotted, ``sensorimotor.depth``) and its
+    values."""
+    axes_ = (config.get("sensitivity") or {}).get(section) or {}
+    return {axis: next(iter(keyed.items())) for axis, keyed in axes_.items() if keyed}
 
 
 def value_name(value: Any) -> str:
-    """A grid value as it appears in a variant's name: -5.0 as ``-5``, 0.8 as ``0.8``."""
+    """A grid value as it appears in a variant's name: -5.0 as ``-5``, 0.8 as ``0.8``, None (no
+    cap) as ``none``."""
+    if value is None:
+        return "none"
     if isinstance(value, float) and value.is_integer():
         return str(int(value))
     return str(value)
@@ -135,10 +155,10 @@ def _overlay_of(key: str, value: Any) -> dict[str, Any]:
     return overlay
 
 
-def grid_variants(config: Mapping[str, Any]) -> list[Variant]:
-    """The grid's variants: every combination of its axes' values, the first axis varying
-    slowest."""
-    axes_ = grid(config)
+def grid_variants(config: Mapping[str, Any], section: str = GRID) -> list[Variant]:
+    """The grid's variants (or the constants map's: ``section`` :data:`CONSTANTS`): every
+    combination of its axes' values, the first axis varying slowest."""
+    axes_ = grid(config, section)
     if not axes_:
         return []  # the product of no axes would be one variant, the default
     default = default_config(config)
@@ -148,16 +168,35 @@ def grid_variants(config: Mapping[str, Any]) -> list[Variant]:
         overlay: dict[str, Any] = {}
         for (key, _), value in zip(axes_.values(), values, strict=True):
             overlay = merge(overlay, _overlay_of(key, value))
-        found.append(Variant(GRID, grid_name(coordinates), overlay, merge(default, overlay),
-                             coordinates))
+        merged = merge(default, overlay)
+        if section == CONSTANTS:
+            if merged == default:
+                continue  # the map's point at the default's constants is the default run
+            merged = {**merged, "nets": constants_nets(merged)}
+        found.append(Variant(section, grid_name(coordinates), overlay, merged, coordinates))
     return found
 
 
-def grid_coordinates(config: Mapping[str, Any]) -> dict[str, list[tuple[str, Any]]]:
+def constants_nets(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The nets a constants variant trains: the literal nets, whose rule the constants are, and
+    the plain net of each one's size (the entropy and representation tables compare each
+    controlled net with it).  The smoothed nets and the perfect map are left out, so that a
+    variant trains nothing the map does not show."""
+    literal = [net for net in gas_nets(config)
+               if net_settings(config, net)["control"] == "literal"]
+    references = plain_counterparts({**config, "nets": {
+        net: settings for net, settings in config["nets"].items()
+        if net in literal or settings.get("control") == "none"}})
+    keep = set(literal) | {references[net] for net in literal}
+    return {net: settings for net, settings in config["nets"].items() if net in keep}
+
+
+def grid_coordinates(config: Mapping[str, Any],
+                     section: str = GRID) -> dict[str, list[tuple[str, Any]]]:
     """Every grid variant's values as ``(config key, value)`` pairs, in the grid's order."""
-    keys = {axis: key for axis, (key, _) in grid(config).items()}
+    keys = {axis: key for axis, (key, _) in grid(config, section).items()}
     return {variant.name: [(keys[axis], value) for axis, value in variant.coordinates]
-            for variant in grid_variants(config)}
+            for variant in grid_variants(config, section)}
 
 
 def variants(config: Mapping[str, Any]) -> dict[str, Variant]:
@@ -167,9 +206,9 @@ def variants(config: Mapping[str, Any]) -> dict[str, Variant]:
     found = {name: Variant(axis, name, overlay, merge(default, overlay))
              for axis, members in axes(config).items()
              for name, overlay in (members or {}).items()}
-    # A generated name an axis variant also has is refused (_naming_problems); the axis's
-    # variant keeps it here.
-    for variant in grid_variants(config):
+    # A generated name an axis variant (or the grid's) also has is refused (_naming_problems);
+    # the first keeps it here.
+    for variant in grid_variants(config) + grid_variants(config, CONSTANTS):
         found.setdefault(variant.name, variant)
     return found
 
@@ -200,7 +239,8 @@ def _naming_problems(config: Mapping[str, Any]) -> list[str]:
                                 "(a variant's results live under data/sensitivity/<variant>/)")
             seen.setdefault(name, axis)
     problems += _grid_naming_problems(config, seen)
-    if (seen or grid(config)) and config.get("sweep", {}).get("n_units"):
+    if (seen or grid(config) or grid(config, CONSTANTS)) and config.get("sweep", {}).get(
+            "n_units"):
         problems.append("sensitivity: cannot be combined with a neuron sweep (sweep.n_units): "
                         "every variant would retrain every size")
     return problems
@@ -209,9 +249,13 @@ def _naming_problems(config: Mapping[str, Any]) -> list[str]:
 def _grid_naming_problems(config: Mapping[str, Any], axis_names: Mapping[str, str]) -> list[str]:
     """A grid variant whose generated name an axis's variant has.  (The grid's own names are
     distinct path components: its values are numbers, distinct within an axis by the schema.)"""
-    return [f"{variant.where}: the grid's generated variant name is also a variant of "
-            f"sensitivity.axes.{axis_names[variant.name]}; rename the axis or its variant"
-            for variant in grid_variants(config) if variant.name in axis_names]
+    problems = [f"{variant.where}: the grid's generated variant name is also a variant of "
+                f"sensitivity.axes.{axis_names[variant.name]}; rename the axis or its variant"
+                for variant in grid_variants(config) if variant.name in axis_names]
+    taken = set(axis_names) | {variant.name for variant in grid_variants(config)}
+    return problems + [f"{variant.where}: the generated variant name is also a variant of "
+                       "sensitivity.axes or sensitivity.grid; rename an axis"
+                       for variant in grid_variants(config, CONSTANTS) if variant.name in taken]
 
 
 def _variant_problems(variant: Variant, default: Mapping[str, Any],
@@ -227,6 +271,9 @@ def _variant_problems(variant: Variant, default: Mapping[str, Any],
     problems = [_prefixed(variant.where, problem)
                 for problem in config_problems(variant.config, schema, root)]
     if problems:
+        return problems
+    if variant.axis == CONSTANTS:
+        # The constants map's variants run the theory check under their own constants.
         return problems
     # The theory check's schedule is the gas: section's; a variant cannot have one of its own.
     for control in default["magnification"]["controls"]:

@@ -126,6 +126,16 @@ def _has_no_grid(config: Mapping[str, Any]) -> bool:
     return not _has_grid(config)
 
 
+def _has_constants(config: Mapping[str, Any]) -> bool:
+    # The map of the literal rule's constants (config/constants.yaml).
+    return bool((config.get("sensitivity") or {}).get("constants"))
+
+
+def _has_no_constants(config: Mapping[str, Any]) -> bool:
+    # The default run's report says how to add the map.
+    return not _has_constants(config)
+
+
 @dataclass(frozen=True)
 class Section:
     """A section of the page: its title, its items in order, and when it is shown."""
@@ -308,6 +318,39 @@ SECTIONS: tuple[Section, ...] = (
              "at which each is below zero (<code>docs/method.md</code>, <em>The contrast over "
              "the planner</em>).</p>"),
     ), shown=_has_no_grid),
+    Section("The constants of eq. 4.9, mapped", (
+        Text("<p>Eq. 4.9 as the paper writes it has two constants the paper does not give: "
+             "ε₀ (ours: <code>gas.eps0</code>, a factor on the calibrated ε(t) / B₀^m) and a "
+             "cap on the local rate (<code>gas.eps_max</code>; none is the equation as "
+             "written). The map (<code>sensitivity.constants</code>, "
+             "<code>config/constants.yaml</code>) runs the literal rule at every combination of "
+             "their values and of the neighbourhood's end λ_f: on the theory check's known "
+             "densities (α' against α(m+1), the entropy, the steps at the cap) and on the "
+             "robot's data over {{ n_seeds }} seeds (the literal nets' entropy beside Table 1, "
+             "the capped fraction, where the units sit, the entropy as training goes on). A "
+             "point trains only the literal nets and their plain net and runs no sensorimotor "
+             "learning or trials.</p>"),
+        Table("constants_summary"),
+        Figure("constants.png",
+               "Top: α' of the literal rule on the known densities (mean ± sd over replicates) "
+               "against eps0, one panel per case, one colour per cap, solid λ_f = 0.01, dashed "
+               "the other end; the grey line is α(m+1), the band its tolerance. Bottom: the "
+               "literal nets' winner entropy on the robot's data (mean ± sd over seeds), the "
+               "paper's Table 1 value dotted; the last panel the capped fraction against the "
+               "error |α' − α(m+1)|.",
+               draw="mcng.report.figures.constants:figure_constants",
+               tables=("constants_theory", "constants_robot")),
+        Table("constants_theory"),
+        Table("constants_robot"),
+    ), shown=_has_constants),
+    Section("The constants of eq. 4.9, mapped", (
+        Text("<p>The literal rule's constants ε₀ (<code>gas.eps0</code>) and the cap "
+             "(<code>gas.eps_max</code>) are ours, not the paper's. This run has no map of "
+             "them; <code>snakemake -j2 --configfile config/constants.yaml</code> adds one "
+             "over eps0, eps_max (with no cap) and λ_f on the known densities and the robot's "
+             "data, with the answers in words (<code>docs/method.md</code>, <em>The constants "
+             "of eq. 4.9, mapped</em>).</p>"),
+    ), shown=_has_no_constants),
     Section("The world and the camera", (
         Figure("scenario.png", "The scenario from above, with the start poses."),
         Figure("camera_pipeline.png",
