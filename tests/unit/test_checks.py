@@ -147,7 +147,8 @@ def test_strict_mode_fails_on_a_magnification_miss(tmp_path):
 
     frame = magnification_frame(0.35).assign(n_units=30, steps=1000, alpha_std=0.0,
                                              entropy=3.0, entropy_max=np.log(30), replicates=1,
-                                             capped_fraction=0.0, units_fitted=26.0)
+                                             capped_fraction=0.0, units_fitted=26.0,
+                                             diverged=0)
     write(tmp_path, frame, "magnification")
     schema = yaml.safe_load(open("workflow/schemas/tables.yaml", encoding="utf-8"))
     only = {"tables": {"magnification": schema["tables"]["magnification"]}}

@@ -197,7 +197,7 @@ def test_every_view_has_a_template_and_every_drawn_figure_a_function():
     assert all((TEMPLATE_DIR / "views" / f"{name}.html.j2").is_file() for name in views)
     drawn = table_figures()
     assert set(drawn) == {"magnification", "behaviour_stats", "sweep", "sensitivity",
-                           "contrast"}
+                           "contrast", "constants"}
     for figure in drawn.values():
         module, _, function = figure.draw.partition(":")
         assert module.startswith("mcng.report.figures.")

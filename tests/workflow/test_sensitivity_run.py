@@ -183,3 +183,39 @@ def test_a_contrast_run_writes_the_contrast_table_and_its_report_section(copy_of
     assert "Sensitivity: the choices the paper leaves open" not in page
     assert all(str(escape(row["summary"])) in page for row in summary)
     assert (workspace / "reports/figures/contrast.png").stat().st_size > 0
+
+
+# The constants map in little: eps0 at the default's and ten times it, by the default's cap and
+# none; the point at the default's two is the default run.
+CONSTANTS = {"eps0_": {"gas.eps0": [1.0, 10.0]}, "cap": {"gas.eps_max": [0.9, None]}}
+CONSTANTS_VARIANTS = ("eps0_10_cap0.9", "eps0_1_capnone", "eps0_10_capnone")
+
+
+def constants_overlay(workspace: Path) -> list[str]:
+    """The --configfile arguments of the small config with the little constants map."""
+    (workspace / "config/constants-test.yaml").write_text(
+        yaml.safe_dump({"sensitivity": {"constants": CONSTANTS}}, sort_keys=False))
+    return ["--configfile", "config/small.yaml", "config/constants-test.yaml"]
+
+
+def test_the_constants_map_plans_only_gases_tables_and_the_theory_check(copy_of_small_run):
+    """Guards the map's cheapness on a finished run: a variant trains its gases (one job per
+    seed: the literal nets and their plain net), makes its entropy and representation tables
+    and runs the theory check under the literal rule at its own lambda_final; no sensorimotor
+    learning, trials, behaviour table or claims per variant, and the default's point is the
+    default run (its literal case at the gas section's lambda_final, which the small config's
+    theory check does not run, is the default's own job)."""
+    planned = planned_jobs(copy_of_small_run, *constants_overlay(copy_of_small_run))
+    lambda_final = yaml.safe_load(
+        (copy_of_small_run / "config/config.yaml").read_text())["gas"]["lambda_final"]
+    theory = f"control=literal, lambda_final={float(lambda_final)}"
+    expected = ([("constants_train_gas", f"variant={name}, seed={seed}")
+                 for name in CONSTANTS_VARIANTS for seed in SEEDS]
+                + [job for name in CONSTANTS_VARIANTS
+                   for rule in ("entropy_table", "sensory_statistics")
+                   for job in variant_jobs(rule, name, seeds=None)]
+                + [("sensitivity_magnification_cases", f"variant={name}, {theory}")
+                   for name in CONSTANTS_VARIANTS]
+                + [("magnification_cases", theory), ("constants_table", ""),
+                   ("table_figure", "figure=constants"), ("report", ""), ("all", "")])
+    assert planned == sorted(expected)
