@@ -278,6 +278,7 @@ def test_the_trace_sentence_counts_the_settings_still_moving_at_the_end():
                           "entropy_sd": [0.05, 0.05]})
     text = " ".join(const.trace_sentences(pd.DataFrame(rows), robot))
     assert "at 1 of 2 settings (the largest change +0.1000 at eps0 = 10" in text
+    assert "at the default's constants by +0.0000 (seeds' sd 0.0500)" in text
 
 
 def test_the_summary_has_the_four_questions_and_the_figure_draws():

@@ -213,10 +213,17 @@ def table1_sentences(robot: pd.DataFrame, default: str) -> list[str]:
             f"{net} (paper {paper:.3f}): {ours.entropy:.3f} ± {ours.entropy_sd:.3f} at the "
             f"default's constants ({'within' if ours.paper_in_range else 'outside'} the seeds' "
             f"range); over the map the mean entropy runs from {rows['entropy'].min():.3f} to "
-            f"{rows['entropy'].max():.3f} (plain {ours.plain_net} {ours.plain_entropy:.3f}), "
+            f"{rows['entropy'].max():.3f}{_plain(ours)}, "
             f"and the paper's value is within the seeds' range at {len(matched)} of "
             f"{len(rows)} settings: {where}.")
     return sentences
+
+
+def _plain(row: Any) -> str:
+    """The plain net's entropy in parentheses, where a plain net of the same steps exists."""
+    if pd.isna(row.plain_entropy):
+        return ""
+    return f" (plain {row.plain_net} {row.plain_entropy:.3f})"
 
 
 def cap_sentences(theory: pd.DataFrame, robot: pd.DataFrame) -> list[str]:
@@ -243,10 +250,10 @@ def cap_sentences(theory: pd.DataFrame, robot: pd.DataFrame) -> list[str]:
 
 
 def trace_sentences(trace: pd.DataFrame, robot: pd.DataFrame,
-                    last_share: float = LAST_SHARE) -> list[str]:
-    """Per literal net: at how many settings the entropy still changes over the last
-    ``last_share`` of the training steps by more than the seeds' sd of the final entropy, and
-    the largest such change."""
+                    last_share: float = LAST_SHARE, default: str = "default") -> list[str]:
+    """Per literal net: its change at the ``default`` point over the last ``last_share`` of the
+    training steps, at how many settings the entropy changes there by more than the seeds' sd
+    of the final entropy, and the largest such change."""
     sentences = []
     for net, rows in trace.groupby("net", sort=False):
         steps = int(rows["step"].max())
@@ -260,14 +267,17 @@ def trace_sentences(trace: pd.DataFrame, robot: pd.DataFrame,
             start = before.loc[before["step"].idxmax()]
             spread = robot.loc[(robot["point"] == point) & (robot["net"] == net), "entropy_sd"]
             sd = float(spread.iloc[0]) if len(spread) else np.nan
-            changes.append((final.entropy - start.entropy, sd, mine.iloc[0]))
+            changes.append((final.entropy - start.entropy, sd, mine.iloc[0], point))
         if not changes:
             continue
         moving = [c for c in changes if not np.isnan(c[1]) and abs(c[0]) > c[1]]
         largest = max(changes, key=lambda c: abs(c[0]))
+        ours = next((c for c in changes if c[3] == default), None)
+        at_default = ("" if ours is None else
+                      f"at the default's constants by {ours[0]:+.4f} (seeds' sd {ours[1]:.4f}); ")
         sentences.append(
             f"{net} ({steps} steps): over the last {100 * last_share:.0f} % of its steps the "
-            f"mean entropy changes by more than the seeds' sd at {len(moving)} of "
+            f"mean entropy changes {at_default}by more than the seeds' sd at {len(moving)} of "
             f"{len(changes)} settings (the largest change {largest[0]:+.4f} at "
             f"{_where(largest[2])}).")
     return sentences
