@@ -281,7 +281,7 @@ tables:
       paper_entropy: float?
       paper_in_range: bool
       plain_net: str
-      plain_entropy: float
+      plain_entropy: float?   # empty where no plain net has the same steps (mcng2)
       capped_fraction: float
       unit_share_near: float
       plain_unit_share_near: float
