@@ -322,7 +322,7 @@ def variant_by_seed(variant):
 # ---- The constants map (config/constants.yaml; the constants_table rule) ------------------
 # Its points are the default run and every constants variant. The map asks each point for its
 # literal nets' gases, its entropy and representation tables and its theory check under the
-# literal rule at its own lambda_final, and for nothing else: so a variant runs no
+# literal control at its own lambda_final, and for nothing else; so a variant runs no
 # sensorimotor learning and no trials, although they read its gases.
 CONSTANTS_POINTS = [DEFAULT] + CONSTANTS_VARIANTS if CONSTANTS_VARIANTS else []
 
