@@ -12,10 +12,10 @@ n_units,steps,net_ng,entropy_ng_mean,entropy_ng_sd,net_controlled,control,lambda
 30,390700,,,,mcng2,literal,0.01,0.481721,3.37466,0.00808299,3.35461,3.38263,3.4012,,3.38813,0.0679035,10,ng,10
 """
 CLAIMS = """\
-source,id,section,verdict,effect,p_value
-entropy,entropy_mcng1_above_ng,Table 1,supported,0.247124,0.000976562
-behaviour,ng_collides_right,5.2,not decidable at this sample size,0.447619,0.723633
-magnification,magnification_literal_lambda1_1d_m2,4,not supported,0.603417,
+source,id,section,verdict,effect,p_value,seeds_needed
+entropy,entropy_mcng1_above_ng,Table 1,supported,0.247124,0.000976562,
+behaviour,ng_collides_right,5.2,not decidable at this sample size,0.447619,0.723633,57
+magnification,magnification_literal_lambda1_1d_m2,4,not supported,0.603417,,
 """
 BEHAVIOUR = """\
 net,side,n_trials,n_seeds,collisions,collision_rate,collision_low,collision_high,goals

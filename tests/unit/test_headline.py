@@ -75,7 +75,7 @@ def test_fixture_text_is_fixed_decimals(tables: Path, tmp_path: Path) -> None:
     assert text[1] == "ng,,,117210,10,3.1178,0.0179,3.1550,3.4012,,"
     assert text[2] == "mcng1,literal,0.01,117210,10,3.3649,0.0067,3.3733,3.4012,0.482,0.0683"
     claims = (tmp_path / "fixture" / "claims.csv").read_text(encoding="utf-8").splitlines()
-    assert claims[2] == "ng_collides_right,behaviour,not decidable at this sample size,0.448"
+    assert claims[2] == "ng_collides_right,behaviour,not decidable at this sample size,0.448,57"
 
 
 def test_write_then_check_passes(tables: Path, tmp_path: Path) -> None:

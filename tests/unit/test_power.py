@@ -138,3 +138,20 @@ def test_the_command_prints_the_count_and_the_claims_behind_it(tmp_path, capsys)
     assert main([str(table), str(claims)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0] == "seeds: 33" and out[1].split()[:2] == ["x", "33"]
+
+
+def test_the_power_overlay_has_the_seeds_the_default_fixture_asks_for():
+    """Guards config/power.yaml against the default run: its seeds are 0 .. n-1 with n the
+    count seeds_for_power gives on the default fixture's claims (tests/regression/default) and
+    the paper's behaviour claims. A change of the default results that moves the count fails
+    here until power.yaml is rewritten (python -m mcng.experiment.power)."""
+    from pathlib import Path
+
+    from mcng.common.yaml_files import load_yaml
+    from mcng.experiment.claims import load_claims
+
+    repo = Path(__file__).resolve().parents[2]
+    verdicts = pd.read_csv(repo / "tests" / "regression" / "default" / "claims.csv")
+    claims = load_claims(repo / "data" / "paper" / "behaviour_claims.yaml")
+    seeds = load_yaml((repo / "config" / "power.yaml").read_text(encoding="utf-8"))["seeds"]
+    assert seeds == list(range(seeds_for_power(verdicts, claims)))

@@ -2,10 +2,11 @@
 
 A run's ``reports/tables/`` holds dozens of columns written at six significant digits; what a
 change must not alter unnoticed is much less: Table 1 (the winner entropy per net beside the
-paper's value), every claim's verdict, and the collision rate per net and start.  This module
-extracts those three tables, writes them as small CSVs with a fixed number of decimals per
-column (the fixture), and compares a run with a fixture: numbers at the precision the fixture
-writes them, everything else exactly, every difference named by table, row and column.
+paper's value), every claim's verdict (with, for an undecided one, the seeds its effect would
+need: what ``config/power.yaml`` is derived from), and the collision rate per net and start.
+This module extracts those three tables, writes them as small CSVs with a fixed number of
+decimals per column (the fixture), and compares a run with a fixture: numbers at the precision
+the fixture writes them, everything else exactly, every difference named by table, row and column.
 
 A change that alters a random stream is allowed to change the fixture: it rewrites it in the
 same commit and says why in ``benchmarks/HISTORY.md`` (``tests/regression/README.md``).
@@ -80,7 +81,8 @@ ENTROPY = TableSpec(
 CLAIMS = TableSpec(
     name="claims.csv",
     key=("id",),
-    columns=(Column("id"), Column("source"), Column("verdict"), Column("effect", 3)),
+    columns=(Column("id"), Column("source"), Column("verdict"), Column("effect", 3),
+             Column("seeds_needed", 0)),
     source="claims.csv",
 )
 BEHAVIOUR = TableSpec(
@@ -161,9 +163,10 @@ def _entropy_rows(path: Path) -> list[Row]:
 
 def _claims_rows(path: Path) -> list[Row]:
     rows = _read_csv(path)
-    _require(path, rows, ("id", "source", "verdict", "effect"))
+    _require(path, rows, ("id", "source", "verdict", "effect", "seeds_needed"))
     return [{"id": row["id"], "source": row["source"], "verdict": row["verdict"],
-             "effect": _number(row["effect"])} for row in rows]
+             "effect": _number(row["effect"]), "seeds_needed": _number(row["seeds_needed"])}
+            for row in rows]
 
 
 def _behaviour_rows(path: Path) -> list[Row]:
