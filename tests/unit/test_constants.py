@@ -253,12 +253,19 @@ def test_the_table1_sentence_counts_the_settings_within_the_seeds_range():
     assert "runs from 3.100 to 3.365" in text
 
 
-def test_the_cap_sentence_gives_each_caps_capped_share_and_error():
+def _map_tables() -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The theory and robot tables of the two points: the default's α' 0.95, the other's 0.7,
+    the same entropies at both."""
     theory = const.constants_theory(POINTS, {"default": _cases(0.95),
                                              "eps0_10_capnone_lf0.01": _cases(0.7)})
     robot = const.constants_robot(
         POINTS, {point: _entropy(3.35, 3.38) for point in POINTS},
         {point: REPRESENTATION for point in POINTS})
+    return theory, robot
+
+
+def test_the_cap_sentence_gives_each_caps_capped_share_and_error():
+    theory, robot = _map_tables()
     sentences = const.cap_sentences(theory, robot)
     assert sentences[0].startswith("eps_max = 0.9: 30.0 % of the known densities' steps")
     assert "mean |α' − α(m+1)| 0.050" in sentences[0]
@@ -282,11 +289,7 @@ def test_the_trace_sentence_counts_the_settings_still_moving_at_the_end():
 
 
 def test_the_summary_has_the_four_questions_and_the_figure_draws():
-    theory = const.constants_theory(POINTS, {"default": _cases(0.95),
-                                             "eps0_10_capnone_lf0.01": _cases(0.7)})
-    robot = const.constants_robot(
-        POINTS, {point: _entropy(3.35, 3.38) for point in POINTS},
-        {point: REPRESENTATION for point in POINTS})
+    theory, robot = _map_tables()
     records = {point: [{"net": "mcng1", "seed": 0, "entropy_trace": np.array([[1, 3.0],
                                                                              [2, 3.1]])}]
                for point in POINTS}
