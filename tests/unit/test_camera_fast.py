@@ -84,7 +84,7 @@ def test_env_jobs_import_no_statistics_or_plotting():
             "from mcng.learning.sensorimotor import train_online\n"
             "from mcng.learning.gas import NeuralGas\nKheperaEnv().reset(seed=0)\n"
             # The trials stage's modules too: it writes its tables without pandas.
-            "from mcng.experiment.trials import trial_set_columns\n"
+            "from mcng.experiment.trials import chosen_trial_columns\n"
             "from mcng.experiment.approach import safe_trial_steps\n"
             "from mcng.common.io import write_columns_csv\n"
             "from mcng.pipeline.intermediates import load_intermediate\n"

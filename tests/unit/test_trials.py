@@ -190,13 +190,15 @@ def test_jittered_starts_statistics_and_determinism():
 
 
 def test_the_stage_writes_a_trial_set_as_pandas_writes_its_frame(tmp_path):
-    """The trials stage writes trial_set_columns without pandas: the same bytes as the frame of
-    run_trial_set through pandas, and the same outcome counts as a groupby over the trials."""
+    """The trials stage writes chosen_trial_columns (with the architecture's reactive chooser)
+    without pandas: the same bytes as the frame of run_trial_set through pandas, and the same
+    outcome counts as a groupby over the trials."""
     from mcng.common.io import write_columns_csv, write_csv
     from mcng.experiment.trials import (
+        chosen_trial_columns,
+        reactive_chooser,
         run_trial_set,
         trial_outcomes,
-        trial_set_columns,
         trial_starts,
     )
     from mcng.learning.sensorimotor import SensorimotorArchitecture
@@ -213,7 +215,11 @@ def test_the_stage_writes_a_trial_set_as_pandas_writes_its_frame(tmp_path):
         return make(env, architecture, lambda v, pose: int(v[:4].sum() > 0.1) + 2 * int(v[1] > 0.3),
                     starts, {"left": 40, "right": 40, "safe": 5}, depth=3, seed=11)
 
-    frame, columns = run(run_trial_set), run(trial_set_columns)
+    def stage_columns(env, architecture, classify, starts, max_steps, depth, seed):
+        return chosen_trial_columns(env, reactive_chooser(architecture, depth), classify, starts,
+                                    max_steps, seed)
+
+    frame, columns = run(run_trial_set), run(stage_columns)
     write_csv(tmp_path / "frame.csv", frame)
     write_columns_csv(tmp_path / "columns.csv", columns)
     assert (tmp_path / "columns.csv").read_bytes() == (tmp_path / "frame.csv").read_bytes()

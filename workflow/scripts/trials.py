@@ -7,7 +7,12 @@ from mcng.common.io import write_columns_csv
 from mcng.common.progress import Progress
 from mcng.common.seeding import stream_int
 from mcng.experiment.approach import safe_trial_steps
-from mcng.experiment.trials import seed_trial_starts, trial_outcomes, trial_set_columns
+from mcng.experiment.trials import (
+    chosen_trial_columns,
+    reactive_chooser,
+    seed_trial_starts,
+    trial_outcomes,
+)
 from mcng.learning.sensorimotor import SensorimotorArchitecture
 from mcng.pipeline.intermediates import SENSORIMOTOR, load_intermediate
 from mcng.pipeline.situation_maps import situation_maps
@@ -39,11 +44,11 @@ with stage_log(snakemake.log[0]) as log:
             load_intermediate(sensorimotor_path, SENSORIMOTOR, N=situation_map.n_situations),
             random_state=stream_int(seed, "choices", net))
         # Columns, not a pandas frame: the job writes them without importing pandas.
-        trials = trial_set_columns(env, architecture, situation_map.classify, starts,
-                                   max_steps, depth=snakemake.params.depth,
-                                   seed=stream_int(seed, "trials"),
-                                   progress=Progress(n_trials, f"{net} seed {seed} trials",
-                                                     stream=log))
+        trials = chosen_trial_columns(env, reactive_chooser(architecture, snakemake.params.depth),
+                                      situation_map.classify, starts, max_steps,
+                                      seed=stream_int(seed, "trials"),
+                                      progress=Progress(n_trials, f"{net} seed {seed} trials",
+                                                        stream=log))
         write_columns_csv(trials_path, trials)
         _, collided, reached = trial_outcomes(trials)
         log.write(f"{net}: {n_trials} trials, {collided} collided, {reached} reached the goal\n")

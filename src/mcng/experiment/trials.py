@@ -101,7 +101,7 @@ _DTYPES = {"side": object, "start": np.int64, "step": np.int64, "x": float, "y":
 
 
 def trial_frame(columns: Mapping[str, np.ndarray]) -> pd.DataFrame:
-    """A trial table's columns (:func:`trial_set_columns`) as a pandas frame; ``command`` as
+    """A trial table's columns (:func:`chosen_trial_columns`) as a pandas frame; ``command`` as
     nullable integers."""
     import pandas as pd  # here: the trials stage writes its tables without pandas
 
@@ -302,24 +302,8 @@ def run_trial_set(
     Trial ``k`` resets the environment with seed ``seed + k`` so that its sensor noise does not
     depend on how long the trials before it ran.
     """
-    return trial_frame(trial_set_columns(env, architecture, classify, starts_by_side,
-                                         max_steps, depth, seed, progress))
-
-
-def trial_set_columns(
-    env: TrialEnv,
-    architecture: SensorimotorArchitecture,
-    classify: Classify,
-    starts_by_side: Mapping[str, np.ndarray],
-    max_steps: int | Mapping[str, int],
-    depth: int = 1,
-    seed: int = 0,
-    progress: ProgressLike | None = None,
-) -> dict[str, np.ndarray]:
-    """:func:`run_trial_set`'s table as named columns (see :meth:`_TrialColumns.arrays`), in
-    the frame's order: for writing it without pandas (:func:`mcng.common.io.write_columns_csv`)."""
-    return chosen_trial_columns(env, reactive_chooser(architecture, depth), classify,
-                                starts_by_side, max_steps, seed, progress)
+    return trial_frame(chosen_trial_columns(env, reactive_chooser(architecture, depth), classify,
+                                            starts_by_side, max_steps, seed, progress))
 
 
 def chosen_trial_columns(
@@ -331,7 +315,10 @@ def chosen_trial_columns(
     seed: int = 0,
     progress: ProgressLike | None = None,
 ) -> dict[str, np.ndarray]:
-    """:func:`trial_set_columns` with any command chooser in place of an architecture's."""
+    """:func:`run_trial_set`'s table as named columns (see :meth:`_TrialColumns.arrays`), in
+    the frame's order, each step's command chosen by ``choose`` (an architecture's planner:
+    :func:`reactive_chooser`; or any other): for writing it without pandas
+    (:func:`mcng.common.io.write_columns_csv`)."""
     rows = _TrialColumns()
     sides: list[str] = []
     start_numbers: list[int] = []
