@@ -54,7 +54,9 @@ N_BOOTSTRAP = 400
 
 
 def contrast(rate_of) -> pd.DataFrame:
-    return contrast_table(*grid_tables(rate_of), PAIRS, n_bootstrap=N_BOOTSTRAP)
+    tables, coordinates = grid_tables(rate_of)
+    return contrast_table(tables, seed_difference_table(tables, coordinates, PAIRS), PAIRS,
+                          n_bootstrap=N_BOOTSTRAP)
 
 
 @functools.cache
@@ -212,7 +214,7 @@ def test_the_range_test_averages_each_seed_over_the_line_and_adjusts_over_lines(
 
 def test_no_pair_is_refused():
     with pytest.raises(ValueError, match="no controlled net"):
-        contrast_table(*grid_tables(paper_like), [])
+        seed_difference_table(*grid_tables(paper_like), [])
 
 
 def test_the_figure_has_a_panel_per_side_and_a_line_per_difference_and_penalty():

@@ -20,8 +20,9 @@ with stage_log(snakemake.log[0]) as log:
     by_seed = {name: pd.read_csv(path)
                for name, path in zip(coordinates, snakemake.input.by_seed, strict=True)}
     pairs = contrast_pairs(snakemake.params.counterparts)
-    table = contrast_table(by_seed, coordinates, pairs)
-    ranges = contrast_ranges(table, seed_difference_table(by_seed, coordinates, pairs))
+    differences = seed_difference_table(by_seed, coordinates, pairs)
+    table = contrast_table(by_seed, differences, pairs)
+    ranges = contrast_ranges(table, differences)
     write_csv(snakemake.output.table, table)
     write_csv(snakemake.output.summary, ranges)
     log.write("\n".join(ranges["summary"]) + "\n")

@@ -102,8 +102,7 @@ def _holm_within(table: pd.DataFrame, column: str, keys: Sequence[str]) -> np.nd
             .transform(lambda p: holm_adjusted(p.to_numpy(float))).to_numpy(float))
 
 
-def contrast_table(by_seed: Mapping[str, pd.DataFrame],
-                   coordinates: Mapping[str, Sequence[tuple[str, float]]],
+def contrast_table(by_seed: Mapping[str, pd.DataFrame], differences: pd.DataFrame,
                    pairs: Sequence[tuple[str, str]], sides: Sequence[str] = SIDES,
                    confidence: float = 0.95, n_bootstrap: int = 2000) -> pd.DataFrame:
     """One row per variant, side and pair: the mean over seeds of the paired difference in
@@ -111,10 +110,11 @@ def contrast_table(by_seed: Mapping[str, pd.DataFrame],
     collides less", whether the interval lies below or above zero, and the p-value and verdict
     after Holm's correction over the row's line (:data:`LINE_KEYS`).
 
-    The arguments are :func:`seed_difference_table`'s.  Rows are ordered by pair, side, line
-    (in the grid's order) and x.
+    ``differences`` is the :func:`seed_difference_table` of ``by_seed`` (each variant's
+    ``behaviour_by_seed`` table, read here for each net's mean rate), ``pairs`` and ``sides``;
+    the range tests read the same (:func:`contrast_ranges`).  Rows are ordered by pair, side,
+    line (in the grid's order) and x.
     """
-    differences = seed_difference_table(by_seed, coordinates, pairs, sides)
     rows = []
     for (variant, net, reference, side), group in differences.groupby(
             ["variant", "net", "reference", "side"], sort=False):
