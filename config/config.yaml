@@ -143,6 +143,11 @@ magnification:               # the theory check on inputs of known density (no r
     - {dim: 2, m: 0.0, n_units: 60, steps: 600000}
     - {dim: 2, m: 1.0, n_units: 60, steps: 600000}
 
+learning_curve:              # read only when a net learns while acting (config/beyond.yaml)
+  steps: [1000, 2000, 4000, 8000]   # steps lived at which every net is tried, besides the random
+                             # walk's end (collect.transitions) and the whole life (+ online_steps)
+  nets: [ng, mcng1, mcng2, perfect] # the closed-set nets of the curve, beside every acting net
+
 sweep:                       # the neuron-count sweep (config/sweep-neurons.yaml sets it)
   n_units: []                # e.g. [10, 20, 50, 80]: each net is also trained with these sizes
   nets: all                  # or a list of configured nets, e.g. [ng, mcng2]: a plain net of

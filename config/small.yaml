@@ -25,6 +25,9 @@ trials:
   jitter:
     per_side: 3
 
+learning_curve:
+  steps: [500, 1500]
+
 magnification:
   replicates: 1
   lambda_finals: [1.0]

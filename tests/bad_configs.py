@@ -123,6 +123,41 @@ BAD_EDITS = [
     ("eps0 on a utility net", lambda c: c["nets"].update(
         utility={"n_units": 30, "steps": 10, "control": "utility", "utility_gain": 1.0,
                  "utility_discount": 0.9, "eps0": 1.0}), "nets.utility.eps0: only literal"),
+    # Nets that learn while acting (learning: acting, config/beyond.yaml).
+    ("acting net without its closed-set net", lambda c: c["nets"].update(
+        ng_acting={"n_units": 30, "steps": 100, "control": "none", "learning": "acting",
+                   "eta_min": 0.05}),
+     "nets.ng_acting: a net that learns while acting needs closed"),
+    ("acting net compared with a net off the curve", lambda c: c["nets"].update(
+        ng_acting={"n_units": 30, "steps": 100, "control": "none", "learning": "acting",
+                   "closed": "mcng1_smoothed", "eta_min": 0.05}),
+     "nets.ng_acting.closed: 'mcng1_smoothed' is not a net of learning_curve.nets"),
+    ("acting net under the utility rule", lambda c: c["nets"].update(
+        utility_acting={"n_units": 30, "steps": 100, "control": "utility",
+                        "learning": "acting", "closed": "ng", "eta_min": 0.05}),
+     "nets.utility_acting.control: utility needs a closed walk's weights"),
+    ("calibration on a plain acting net", lambda c: c["nets"].update(
+        ng_acting={"n_units": 30, "steps": 100, "control": "none", "learning": "acting",
+                   "closed": "ng", "eta_min": 0.05, "calibration_steps": 500}),
+     "nets.ng_acting.calibration_steps: a plain net calibrates no control"),
+    ("calibration beyond the life", lambda c: c["nets"].update(
+        mcng_acting={"n_units": 30, "steps": 100, "control": "literal", "learning": "acting",
+                     "closed": "mcng1", "eta_min": 0.05, "calibration_steps": 10**6}),
+     "nets.mcng_acting.calibration_steps: 1000000 must lie in 31"),
+    ("acting setting on a closed-set net", lambda c: c["nets"]["ng"].update(eta_min=0.1),
+     "nets.ng.eta_min: only acting nets use it"),
+    ("curve checkpoint beyond the life", lambda c: (c["learning_curve"].update(
+        steps=[10**6]), c["nets"].update(
+        ng_acting={"n_units": 30, "steps": 100, "control": "none", "learning": "acting",
+                   "closed": "ng", "eta_min": 0.05})),
+     "learning_curve.steps[0]: 1000000 must lie in 30"),
+    ("acting net on the curve's closed list", lambda c: (c["learning_curve"].update(
+        nets=["ng", "ng_acting"]), c["nets"].update(
+        ng_acting={"n_units": 30, "steps": 100, "control": "none", "learning": "acting",
+                   "closed": "ng", "eta_min": 0.05})),
+     "learning_curve.nets[1]: 'ng_acting' learns while acting"),
+    ("unknown learning", lambda c: c["nets"]["ng"].update(learning="dreaming"),
+     "nets.ng.learning: 'dreaming' is not one of"),
 ]
 BAD_IDS = [kind for kind, _, _ in BAD_EDITS]
 

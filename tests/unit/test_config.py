@@ -136,23 +136,33 @@ def test_every_controlled_net_is_compared_with_the_plain_net_of_its_size(config)
 
 def test_the_schemas_rules_are_the_registrys_gas_kinds():
     """Guards the seam: the schema's ``control`` enum and mcng.learning.kinds.NET_KINDS name the
-    same gas rules, so a kind added to one and not the other is caught here."""
-    from mcng.learning.kinds import NET_KINDS
+    same gas rules, and its ``learning`` enum the ways a gas learns, so a kind added to one and
+    not the other is caught here."""
+    from mcng.learning.kinds import LEARNING, NET_KINDS
     from mcng.pipeline.config import load_schema
 
     gas_branch = load_schema(SCHEMA)["properties"]["nets"]["additionalProperties"]["allOf"][1]
     enum = gas_branch["then"]["properties"]["control"]["enum"]
-    assert enum == [name for name, kind in NET_KINDS.items() if kind.gas]
+    assert enum == [name for name, kind in NET_KINDS.items()
+                    if kind.gas and name not in LEARNING]
+    assert gas_branch["then"]["properties"]["learning"]["enum"] == list(LEARNING)
 
 
 @pytest.mark.parametrize("overlays", [["beyond.yaml"], ["small.yaml", "beyond.yaml"]])
-def test_the_beyond_overlay_is_valid_and_adds_the_utility_net_only(config, overlays):
+def test_the_beyond_overlay_is_valid_and_adds_its_nets_only(config, overlays):
     """Guards config/beyond.yaml: valid on the default and the small config, the paper's nets
-    unchanged, and the utility net compared with NG."""
+    unchanged, the utility net compared with NG, and an acting net beside each of NG and
+    mcNG1, the controlled one calibrating on as many views as d_GP is estimated from."""
+    from mcng.pipeline.config import acting_nets, acting_settings
+
     beyond = load_config([REPO / "config/config.yaml", *(REPO / "config" / o for o in overlays)])
     validate_config(beyond, SCHEMA, root=REPO)
     base = load_config([REPO / "config/config.yaml", *(REPO / "config" / o
                                                        for o in overlays[:-1])])
-    assert {net: s for net, s in beyond["nets"].items() if net != "utility"} == base["nets"]
+    added = {"utility", *acting_nets(beyond)}
+    assert {net: s for net, s in beyond["nets"].items() if net not in added} == base["nets"]
+    assert {beyond["nets"][net]["closed"] for net in acting_nets(beyond)} == {"ng", "mcng1"}
+    assert acting_settings(beyond, "mcng1_acting")["calibration_steps"] == (
+        beyond["dimension"]["max_points"])
     assert plain_counterparts(beyond)["utility"] == "ng"
     assert net_settings(beyond, "utility")["eps_max"] == config["gas"]["eps_max"]

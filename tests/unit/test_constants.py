@@ -319,5 +319,5 @@ def test_a_literal_net_may_have_its_own_cap_or_none_a_plain_net_not(config):
         assert config_problems(literal, schema, str(REPO)) == []
     plain = merge(config, {"nets": {"ng": {"eps_max": 0.5}}})
     assert config_problems(plain, schema, str(REPO)) == [
-        "nets.ng.eps_max: only literal or smoothed or utility nets use it (this net has "
-        "control: none)"]
+        "nets.ng.eps_max: only literal or smoothed or utility or acting nets use it (this net "
+        "has control: none)"]

@@ -16,7 +16,9 @@ os.environ.update(
 from mcng.experiment.claims import load_claims, load_figure3
 from mcng.pipeline.config import (
     ConfigError,
+    acting_nets,
     base_net,
+    closed_set_nets,
     gas_nets,
     plain_counterparts,
     sweep_nets,
@@ -36,7 +38,7 @@ from mcng.pipeline.sensitivity import (
     variants,
 )
 from mcng.pipeline.sources import file_sources, module_sources
-from mcng.pipeline.stages import reads_dimension, stage_params
+from mcng.pipeline.stages import closed_gas_nets, reads_dimension, stage_params
 from mcng.report.sections import report_inputs, table_figures
 
 CONFIG_SCHEMA = os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml")
@@ -69,6 +71,14 @@ FIGURE_NETS = list(config["nets"])
 # The nets that are gases: a perfect map has no gas to train, draw or place in sensory space,
 # but learns, is tried and is judged like every net.
 GAS_NETS = gas_nets(config)
+# The nets that learn their map while acting (config/beyond.yaml), and those whose map and
+# weights are learned on the random walk and its online steps (the gas stage trains the gases
+# among them).
+ACTING_NETS = acting_nets(config)
+CLOSED_NETS = closed_set_nets(config)
+CLOSED_GAS_NETS = closed_gas_nets(config)
+# The closed-set gases of the learning curve (its perfect maps have no gas file).
+CURVE_GAS_NETS = [net for net in config["learning_curve"]["nets"] if net in GAS_NETS]
 FIGURE_GAS_NETS = gas_nets(config, with_sweep=False)
 SWEEP = bool(config["sweep"]["n_units"])
 FIGURE_SEED = SEEDS[0]
@@ -78,6 +88,10 @@ DIMENSION = "data/interim/seed{seed}/dimension.json"
 GAS = "data/interim/seed{seed}/gas_{net}.npz"
 SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
 TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
+# An acting net's map and weights at each checkpoint of its life; every net of the learning
+# curve tried at each.
+ACTING_COPIES = "data/interim/seed{seed}/acting_{net}.npz"
+LEARNING_CURVE = "data/processed/seed{seed}/learning_curve.csv"
 # The magnification check's cases under one control and one end of the schedule, one job
 # each, so that the rules and schedules run in parallel.
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"

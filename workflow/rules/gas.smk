@@ -11,7 +11,7 @@ rule train_gas:
         dimension=dimension_input,
         code=code("train_gas"),
     output:
-        expand(GAS, net=GAS_NETS, allow_missing=True),
+        expand(GAS, net=CLOSED_GAS_NETS, allow_missing=True),
     log:
         "logs/train_gas/seed{seed}.log",
     benchmark:

@@ -42,7 +42,7 @@ rule magnification_check:
 
 rule entropy_table:
     input:
-        gases=expand(GAS, seed=SEEDS, net=GAS_NETS),
+        gases=expand(GAS, seed=SEEDS, net=CLOSED_GAS_NETS),
         paper="data/paper/table1.csv",
         code=code("entropy_table"),
     output:

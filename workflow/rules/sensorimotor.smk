@@ -7,11 +7,11 @@
 rule train_sensorimotor:
     input:
         walk=RANDOM_WALK,
-        gases=expand(GAS, net=GAS_NETS, allow_missing=True),
+        gases=expand(GAS, net=CLOSED_GAS_NETS, allow_missing=True),
         scenario=config["scenario"],
         code=code("train_sensorimotor"),
     output:
-        expand(SENSORIMOTOR, net=NETS, allow_missing=True),
+        expand(SENSORIMOTOR, net=CLOSED_NETS, allow_missing=True),
     log:
         "logs/train_sensorimotor/seed{seed}.log",
     benchmark:

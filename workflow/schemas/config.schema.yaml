@@ -7,7 +7,7 @@ description: >
 type: object
 additionalProperties: false
 required: [seeds, scenario, robot, camera, reward, collect, dimension, gas, nets, sensorimotor, trials,
-           situations, behaviour, magnification, sweep]
+           situations, behaviour, magnification, sweep, learning_curve]
 
 $defs:
   positive_number: {type: number, exclusiveMinimum: 0}
@@ -180,6 +180,29 @@ properties:
                 type: number
                 exclusiveMinimum: 0
                 maximum: 1
+              learning:
+                description: >
+                  where the map is learned: closed (default; on the seed's random walk) or
+                  acting (from the net's own views while it acts, mcng.learning.acting; its
+                  steps are then the views over which lambda and eps decay)
+                enum: [closed, acting]
+              closed:
+                description: acting nets only, the closed-set net of the learning curve it is compared with
+                type: string
+              eta_min:
+                description: >
+                  acting nets only, the floor of the sensorimotor weights' learning rates: a
+                  transition is forgotten at this rate per later visit, as the units move
+                type: number
+                exclusiveMinimum: 0
+                maximum: 1
+              calibration_steps:
+                description: >
+                  controlled acting nets only, the first views d_GP (and eq. 4.9's scale) is
+                  estimated on before the control is switched on
+                type: integer
+                minimum: 2
+                maximum: 10000000
               m:
                 description: explicit control exponent; default 2 / d_GP (not with control none)
                 type: number
@@ -291,6 +314,26 @@ properties:
         oneOf:
           - {const: all}
           - {type: array, minItems: 1, uniqueItems: true, items: {type: string}}
+
+  learning_curve:
+    description: >
+      the collision rate and winner entropy against the steps lived, read only when a net
+      learns while acting (config/beyond.yaml): every acting net and these closed-set nets are
+      tried at these steps, at the random walk's end and at the whole life
+    type: object
+    additionalProperties: false
+    required: [steps, nets]
+    properties:
+      steps:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 2, maximum: 100000000}
+      nets:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string}
 
   sensitivity:
     description: >

@@ -292,6 +292,24 @@ def _train_kernel(
     return capped, sum_log_ratio
 
 
+def train_segment(
+    X: np.ndarray,
+    sample_idx: np.ndarray,
+    W: np.ndarray,
+    t_start: int,
+    t_stop: int,
+    schedule: Schedule,
+    control: ControlRule,
+    state: ControlState,
+    weight: np.ndarray = _NO_WEIGHTS,
+) -> tuple[int, float]:
+    """Train ``W`` in place on steps ``t_start … t_stop−1`` (the step ``t`` on row
+    ``X[sample_idx[t]]``), under ``schedule`` and ``control``, carrying ``state``: the kernel
+    :meth:`NeuralGas.fit` runs, for a caller that draws its own inputs (a stream:
+    :mod:`mcng.learning.acting`).  Returns the capped steps and the sum of log(ε_s(t) / ε(t))."""
+    return _train_kernel(X, sample_idx, W, t_start, t_stop, schedule, control, state, weight)
+
+
 @njit(cache=True, inline="always")
 def _lanes(n_units: int) -> int:
     """Lanes for ``n_units`` units: rounded up to a whole number of SIMD registers."""
@@ -714,7 +732,7 @@ class NeuralGas:
         capped = 0
         sum_log_ratio = 0.0
         for t0, t1, record in _segments(self.steps, self.entropy_checkpoints):
-            seg_capped, seg_log_ratio = _train_kernel(X, sample_idx, W, t0, t1, schedule, rule,
+            seg_capped, seg_log_ratio = train_segment(X, sample_idx, W, t0, t1, schedule, rule,
                                                       state, weight)
             capped += seg_capped
             sum_log_ratio += seg_log_ratio

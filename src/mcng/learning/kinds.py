@@ -18,6 +18,10 @@ from typing import Any
 
 # What a net's situations are: a gas's winners, or the cells of the true geometry.
 MAP_KINDS = ("gas", "perfect")
+# Where a gas learns its map: on the closed set of its seed's random walk (the paper's nets),
+# or from its own stream of views while it acts (mcng.learning.acting; the ``learning``
+# setting).
+LEARNING = ("closed", "acting")
 # The family of the claims of the nets beyond the paper: adjusted apart from the paper's, and
 # shown in the report's section "Beyond the paper".
 BEYOND = "beyond the paper"
@@ -65,6 +69,10 @@ NET_KINDS: dict[str, NetKind] = {
     "utility": NetKind(shared=("eps_max",), own=("utility_gain", "utility_discount"),
                        noun="utility net", premise=_UTILITY_PREMISE, family=BEYOND),
     "perfect": NetKind(gas=False),
+    # Plain or under a control rule (its ``control``), learning its map while it acts: it
+    # estimates d_GP from its own views, so it reads no dimension stage.
+    "acting": NetKind(shared=("eps_max", "eps0"),
+                      own=("learning", "closed", "eta_min", "calibration_steps")),
 }
 
 
@@ -81,9 +89,20 @@ def has_gas(settings: Mapping[str, Any]) -> bool:
     return map_kind(settings) == "gas"
 
 
+def learns_while_acting(settings: Mapping[str, Any]) -> bool:
+    """Whether the net is a gas that learns its map from its own stream while it acts (not on
+    the closed set of its walk); an unknown ``learning`` is refused."""
+    learning = settings.get("learning", "closed")
+    if learning not in LEARNING:
+        raise ValueError(f"unknown learning {learning!r}; expected one of {LEARNING}")
+    return has_gas(settings) and learning == "acting"
+
+
 def kind_name(settings: Mapping[str, Any]) -> str:
-    """The key of the net's kind in :data:`NET_KINDS`: its control rule, or its map kind if it
-    is no gas."""
+    """The key of the net's kind in :data:`NET_KINDS`: ``acting`` for a gas that learns while
+    it acts, else its control rule, or its map kind if it is no gas."""
+    if learns_while_acting(settings):
+        return "acting"
     return settings["control"] if has_gas(settings) else map_kind(settings)
 
 

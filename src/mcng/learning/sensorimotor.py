@@ -421,10 +421,14 @@ def train_online(
     seed: int,
     depth: int = 1,
     progress: ProgressLike | None = None,
+    after_step: Callable[[int], None] | None = None,
 ) -> dict[str, np.ndarray]:
     """Run ``env`` for ``steps`` steps, choosing by ``policy`` and learning from every step.
 
-    A step's situation is ``classify(observation, pose)``, the pose from the env's ``info``.
+    A step's situation is ``classify(observation, pose)``, the pose from the env's ``info``;
+    it is called once for every view, in order, so a map may learn each view as it classifies
+    it (:mod:`mcng.learning.acting`).  ``after_step(steps_done)`` is called after each step's
+    learning (e.g. to copy the weights at checkpoints).
 
     The environment is seeded once (``env.reset(seed=seed)``); after a termination or
     truncation it is reset without a seed, so its own generator places the robot at a random
@@ -457,6 +461,8 @@ def train_online(
             situation = classify(observation, info["pose"])
         else:
             situation = next_situation
+        if after_step is not None:
+            after_step(step + 1)
         if progress is not None:
             progress.update(step + 1)
     if progress is not None:

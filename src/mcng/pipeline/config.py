@@ -26,7 +26,14 @@ import jsonschema
 import yaml
 
 from mcng.common.yaml_files import load_yaml
-from mcng.learning.kinds import NET_KINDS, has_gas, net_kind
+from mcng.learning.kinds import (
+    LEARNING,
+    NET_KINDS,
+    has_gas,
+    kind_name,
+    learns_while_acting,
+    net_kind,
+)
 
 # The NeuralGas keyword arguments a net inherits from the shared `gas` section.
 GAS_SETTINGS = ("lambda_initial", "lambda_final", "eps_initial", "eps_final",
@@ -115,7 +122,7 @@ def non_finite_problems(value: Any, path: tuple[Any, ...] = ()) -> list[str]:
 
 
 def _net_problems(nets: Any) -> list[str]:
-    """Settings that contradict a net's control rule."""
+    """Settings that contradict a net's kind (its control rule, or its learning while acting)."""
     problems = []
     if not isinstance(nets, Mapping):
         return problems
@@ -124,21 +131,43 @@ def _net_problems(nets: Any) -> list[str]:
         if not isinstance(settings, Mapping) or settings.get("map", "gas") != "gas":
             continue
         control = settings.get("control")
-        if control not in NET_KINDS or not NET_KINDS[control].gas:
-            continue  # the schema's enum refuses it
-        if not net_kind(settings).dimension and "m" in settings:
+        if (control not in NET_KINDS or not NET_KINDS[control].gas
+                or settings.get("learning", "closed") not in LEARNING):
+            continue  # the schema's enums refuse it
+        kind = kind_name(settings)
+        controlled = net_kind(settings).dimension or (kind == "acting" and control != "none")
+        if not controlled and "m" in settings:
             problems.append(f"nets.{name}.m: a control exponent on a net with control: "
                             f"{control} (set control: literal or smoothed, or remove m)")
         for key in sorted({key for keys in _RULE_KEYS.values() for key in keys}):
-            if key in settings and key not in _RULE_KEYS[control]:
+            if key in settings and key not in _RULE_KEYS[kind]:
                 users = " or ".join(rule for rule, keys in _RULE_KEYS.items() if key in keys)
                 # Worded without "rule ": the workflow tests read that as a planned job.
                 problems.append(f"nets.{name}.{key}: only {users} nets use it (this net "
                                 f"has control: {control})")
+        if kind == "acting":
+            problems += _acting_problems(name, settings)
+            continue
         missing = [key for key in net_kind(settings).own if key not in settings]
         if missing:
             problems.append(f"nets.{name}: a net with control: {control} needs "
                             f"{', '.join(missing)}")
+    return problems
+
+
+def _acting_problems(name: str, settings: Mapping[str, Any]) -> list[str]:
+    """A net that learns while acting: a rule a stream can learn under, its closed-set
+    counterpart, and calibration views only when it is controlled."""
+    from mcng.learning.acting import STREAM_CONTROLS
+
+    control = settings["control"]
+    if control not in STREAM_CONTROLS:
+        return [f"nets.{name}.control: {control} needs a closed walk's weights; a net that "
+                f"learns while acting has one of {', '.join(STREAM_CONTROLS)}"]
+    problems = [f"nets.{name}: a net that learns while acting needs {key}"
+                for key in ("closed", "eta_min") if key not in settings]
+    if control == "none" and "calibration_steps" in settings:
+        problems.append(f"nets.{name}.calibration_steps: a plain net calibrates no control")
     return problems
 
 
@@ -268,11 +297,54 @@ def cross_key_problems(config: Mapping[str, Any]) -> list[str]:
             problems.append(f"magnification.cases[{i}].n_units: {case['n_units']} is too few in "
                             f"{case['dim']}-D; at least {MIN_UNITS[case['dim']]} are needed "
                             "to leave three interior units for the exponent's fit")
+    problems += _learning_curve_problems(config)
     # The sensory statistics compare every controlled net with the plain net of its size.
     try:
         plain_counterparts(config)
     except ConfigError as error:
         problems.append(str(error))
+    return problems
+
+
+def _learning_curve_problems(config: Mapping[str, Any]) -> list[str]:
+    """The learning curve's nets and checkpoints, and each acting net's closed counterpart:
+    a net of the curve that learns on the closed set."""
+    acting = acting_nets(config)
+    if not acting:
+        return []
+    problems = []
+    curve = config["learning_curve"]
+    life = lifetime(config)
+    for i, net in enumerate(curve["nets"]):
+        if net not in config["nets"]:
+            problems.append(f"learning_curve.nets[{i}]: {net!r} is not a configured net")
+        elif net in acting:
+            problems.append(f"learning_curve.nets[{i}]: {net!r} learns while acting; the "
+                            "curve lists the closed-set nets (every acting net is on it)")
+    for name in acting:
+        closed = config["nets"][name].get("closed")
+        if closed is not None and closed not in curve["nets"]:
+            problems.append(f"nets.{name}.closed: {closed!r} is not a net of "
+                            f"learning_curve.nets ({', '.join(curve['nets'])})")
+        settings = acting_settings(config, name)
+        calibration = settings.get("calibration_steps")
+        if calibration is not None and not settings["n_units"] < calibration <= life:
+            where = ("calibration_steps" if "calibration_steps" in config["nets"][name]
+                     else "calibration_steps (by default dimension.max_points)")
+            problems.append(f"nets.{name}.{where}: {calibration} must lie in "
+                            f"{settings['n_units'] + 1} … {life}: more views than the code "
+                            "book's, within the steps lived")
+    for i, steps in enumerate(curve["steps"]):
+        smallest = max(settings["n_units"] for settings in config["nets"].values()
+                       if has_gas(settings))
+        if not smallest <= steps <= life:
+            problems.append(f"learning_curve.steps[{i}]: {steps} must lie in {smallest} … "
+                            f"{life} (the largest code book's views to the steps lived: "
+                            "collect.transitions + sensorimotor.online_steps)")
+    if config.get("sensitivity"):
+        problems.append("sensitivity: a sensitivity run of nets that learn while acting is "
+                        f"not built; remove the acting nets ({', '.join(acting)}) or the "
+                        "sensitivity section")
     return problems
 
 
@@ -350,6 +422,41 @@ def sweep_nets(config: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
             if n_units != settings["n_units"]:
                 nets[f"{name}_n{n_units}"] = {**settings, "n_units": n_units}
     return nets
+
+
+def acting_nets(config: Mapping[str, Any]) -> list[str]:
+    """The configured nets that learn their map while they act (``learning: acting``)."""
+    return [net for net, settings in config["nets"].items() if learns_while_acting(settings)]
+
+
+def acting_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
+    """An acting net's settings (:func:`net_settings`); a controlled one calibrates on as many
+    views as the dimension stage estimates d_GP from (``dimension.max_points``) unless it sets
+    ``calibration_steps``."""
+    settings = net_settings(config, net)
+    if settings["control"] != "none":
+        settings.setdefault("calibration_steps", config["dimension"]["max_points"])
+    return settings
+
+
+def closed_set_nets(config: Mapping[str, Any]) -> list[str]:
+    """Every trained net (:func:`sweep_nets`) but the acting ones: the nets whose map and
+    weights are learned on the seed's random walk and its online steps."""
+    acting = set(acting_nets(config))
+    return [net for net in sweep_nets(config) if net not in acting]
+
+
+def lifetime(config: Mapping[str, Any]) -> int:
+    """The environment steps a net has lived at its trials: the random walk's and the online
+    steps (an acting net lives as many)."""
+    return int(config["collect"]["transitions"] + config["sensorimotor"]["online_steps"])
+
+
+def curve_checkpoints(config: Mapping[str, Any]) -> list[int]:
+    """The steps lived at which the learning curve tries every net: the configured ones, the
+    end of the random walk (a closed set is complete) and the whole life."""
+    return sorted({*map(int, config["learning_curve"]["steps"]),
+                   int(config["collect"]["transitions"]), lifetime(config)})
 
 
 def gas_nets(config: Mapping[str, Any], with_sweep: bool = True) -> list[str]:

@@ -89,6 +89,17 @@ SENSORIMOTOR = Layout("sensorimotor architecture", "train_sensorimotor", {
     "discount": _SCALAR_F, "untried_value": _SCALAR_F, "eta_min": _SCALAR_F,
     **{f"online_{key}": array for key, array in _ONLINE.items()},
 })
+# An acting net's map and weights at each checkpoint of its life (mcng.learning.acting).
+ACTING_COPIES = Layout("acting net's copies", "learn_while_acting", {
+    "steps": Array("int64", ("K",)), "entropy": Array("float64", ("K",)),
+    "prototypes": Array("float64", ("K", "N", "F")),
+    "competence": Array("float64", ("K", "N", "A", "N")),
+    "evaluation": Array("float64", ("K", "N", "A", "N")),
+    "termination": Array("float64", ("K", "N", "A", "N")),
+    "transition_counts": Array("int64", ("K", "N", "A", "N")),
+    "visits": Array("int64", ("K", "N", "A")),
+    "discount": _SCALAR_F, "untried_value": _SCALAR_F, "eta_min": _SCALAR_F,
+})
 # JSON: scalars are "float64"/"int64", lists of numbers have shape ("R",) and so on.
 DIMENSION = Layout("correlation dimension", "dimension", {
     "dimension": _SCALAR_F, "fit_intercept": _SCALAR_F,

@@ -22,7 +22,12 @@ from typing import Any
 from mcng.learning.kinds import kind_name
 from mcng.learning.nets import needs_dimension
 from mcng.pipeline.config import (
+    acting_nets,
+    acting_settings,
+    closed_set_nets,
+    curve_checkpoints,
     gas_nets,
+    lifetime,
     map_settings,
     net_settings,
     online_learning_settings,
@@ -52,10 +57,41 @@ def _seeds_and_nets(config: Config) -> dict[str, Any]:
     return {"seeds": [int(seed) for seed in config["seeds"]], "nets": list(sweep_nets(config))}
 
 
-def _maps(config: Config) -> dict[str, dict[str, Any]]:
-    """Every net's map as the sensorimotor learning and the trials read it (a perfect map's
-    settings are read there; a gas's come in its trained file)."""
-    return {net: map_settings(config, net) for net in sweep_nets(config)}
+def _maps(config: Config, nets: list[str] | None = None) -> dict[str, dict[str, Any]]:
+    """Every net's map (or ``nets``') as the sensorimotor learning and the trials read it (a
+    perfect map's settings are read there; a gas's come in its trained file)."""
+    return {net: map_settings(config, net) for net in (nets or sweep_nets(config))}
+
+
+def closed_gas_nets(config: Config) -> list[str]:
+    """The gases the gas stage trains: every gas but those that learn while acting."""
+    acting = set(acting_nets(config))
+    return [net for net in gas_nets(config) if net not in acting]
+
+
+def _acting_params(config: Config) -> dict[str, Any]:
+    """What learning while acting reads: the acting nets' settings, the simulator and reward,
+    the online policy and discount, the life and its checkpoints, and (for a controlled net's
+    own estimate of d_GP) the dimension stage's settings; nothing without acting nets (the
+    stage does not run)."""
+    if not acting_nets(config):
+        return {}
+    return {"settings": {net: acting_settings(config, net) for net in acting_nets(config)},
+            "world": world_params(config), "sensorimotor": online_learning_settings(config),
+            "life": lifetime(config), "checkpoints": curve_checkpoints(config),
+            "dimension": config["dimension"]}
+
+
+def _curve_params(config: Config) -> dict[str, Any]:
+    """What the learning curve reads: the closed-set nets' settings, the acting nets, the
+    checkpoints, and what the learning and the trials read; nothing without acting nets."""
+    if not acting_nets(config):
+        return {}
+    return {"closed": {net: net_settings(config, net) for net in config["learning_curve"]["nets"]},
+            "acting": acting_nets(config), "checkpoints": curve_checkpoints(config),
+            "world": world_params(config), "sensorimotor": online_learning_settings(config),
+            "trials": {key: config["trials"][key] for key in ("max_steps", "jitter")},
+            "depth": config["sensorimotor"]["depth"]}
 
 
 # The rules' params: each stage's slice of the config, for one part (see Part).
@@ -71,8 +107,8 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
     # A perfect map has no gas: the gas stages and the sensory representation's tables take
     # the gases only (gas_nets).
     "train_gas": lambda config, _: {"settings": {net: net_settings(config, net)
-                                                 for net in gas_nets(config)}},
-    "train_sensorimotor": lambda config, _: {"maps": _maps(config),
+                                                 for net in closed_gas_nets(config)}},
+    "train_sensorimotor": lambda config, _: {"maps": _maps(config, closed_set_nets(config)),
                                              "world": world_params(config),
                                              "settings": online_learning_settings(config)},
     "trials": lambda config, _: {"maps": _maps(config), "world": world_params(config),
@@ -87,8 +123,15 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
         "discount": config["sensorimotor"]["discount"],
         "trials": {key: config["trials"][key] for key in ("max_steps", "jitter")},
         "seeds": [int(seed) for seed in config["seeds"]]},
+    # The acting nets' map and weights, learned in one loop (mcng.learning.acting).
+    "learn_while_acting": lambda config, _: _acting_params(config),
+    # Every net of the curve tried at every checkpoint of its life: the closed-set nets
+    # retrained on the walk's first steps, the acting nets from their copies.
+    "learning_curve": lambda config, _: _curve_params(config),
+    # Table 1 and the entropy claims are the closed-set gases' (an acting net's entropy over
+    # its life is the learning curve's).
     "entropy_table": lambda config, _: {"seeds": [int(seed) for seed in config["seeds"]],
-                                        "nets": gas_nets(config)},
+                                        "nets": closed_gas_nets(config)},
     "behaviour_table": lambda config, _: {**_seeds_and_nets(config),
                                           "gas_nets": gas_nets(config),
                                           "robot": config["robot"],
@@ -114,6 +157,8 @@ STAGE_PARAMS: dict[str, Callable[[Config, Part], dict[str, Any]]] = {
 STAGE_FILES: dict[str, tuple[str, ...]] = {
     "collect": ("scenario",),
     "train_sensorimotor": ("scenario",),
+    "learn_while_acting": ("scenario",),
+    "learning_curve": ("scenario",),
     "trials": ("scenario",),
     "planner_criterion": ("scenario",),
     "behaviour_table": ("scenario",),
@@ -170,7 +215,14 @@ UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
     "train_gas": lambda config, _: [("collect", None)] + (
         [("dimension", None)] if reads_dimension(config) else []),
     "train_sensorimotor": lambda config, _: [("collect", None), ("train_gas", None)],
-    "trials": lambda config, _: [("train_gas", None), ("train_sensorimotor", None)],
+    "trials": lambda config, _: [("train_gas", None), ("train_sensorimotor", None)] + (
+        [("learn_while_acting", None)] if acting_nets(config) else []),
+    # The acting stages run only with acting nets (they read nothing otherwise).
+    "learn_while_acting": lambda config, _: [("collect", None)] if acting_nets(config) else [],
+    "learning_curve": lambda config, _: [("collect", None), ("train_gas", None),
+                                         ("train_sensorimotor", None),
+                                         ("learn_while_acting", None)] + (
+        [("dimension", None)] if reads_dimension(config) else []) if acting_nets(config) else [],
     "planner_criterion": lambda config, _: [],
     "entropy_table": lambda config, _: [("train_gas", None)],
     "behaviour_table": lambda config, _: [("trials", None), ("train_gas", None)],
