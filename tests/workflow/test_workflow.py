@@ -521,3 +521,40 @@ def test_snakemake_lint_finds_nothing_but_the_missing_conda_environments(tmp_pat
     assert lints, "the conda advice is expected: is --lint still linting?"
     assert {lint for lint in lints
             if not lint.startswith("* Specify a conda environment")} == set()
+
+
+def test_the_beyond_overlay_learns_while_acting_and_its_curve_ends_at_the_trials(
+        copy_of_small_run):
+    """Guards the overlay of the paper's open problems: on top of the default run it trains the
+    utility net and runs the acting stages, no walk or dimension again; the paper's Table 1 is
+    untouched; and each net's learning curve at the whole life is the trials stage's result
+    from the same starts (the curve's closed-set nets retrained on the walk's first steps, the
+    acting nets' copies, tried as the trials stage tries them)."""
+    import pandas as pd
+
+    from mcng.experiment.trials import trial_endings
+
+    workspace = copy_of_small_run
+    overlay = ("--configfile", "config/small.yaml", "config/beyond.yaml")
+    planned = planned_jobs(workspace, *overlay)
+    assert not {rule for rule, _ in planned} & {"collect", "dimension"}
+    assert set(jobs("learn_while_acting")) | set(jobs("learning_curve")) <= set(planned)
+    table_1 = (workspace / "reports/tables/entropy.csv").read_bytes()
+    snakemake(workspace, "-j2", *overlay)
+    assert (workspace / "reports/tables/entropy.csv").read_bytes() == table_1
+    config = load_config([workspace / "config/config.yaml", workspace / "config/small.yaml",
+                          workspace / "config/beyond.yaml"])
+    life = config["collect"]["transitions"] + config["sensorimotor"]["online_steps"]
+    for seed in config["seeds"]:
+        curve = pd.read_csv(workspace / f"data/processed/seed{seed}/learning_curve.csv")
+        whole = curve[curve["steps"] == life].set_index(["net", "side"])["collisions"]
+        assert sorted(curve["net"].unique()) == sorted(
+            [*config["learning_curve"]["nets"], "ng_acting", "mcng1_acting"])
+        for net in curve["net"].unique():
+            trials = pd.read_csv(workspace / f"data/processed/seed{seed}/trials_{net}.csv")
+            collided, _ = trial_endings({"step": trials["step"].to_numpy(),
+                                         "collision": trials["collision"].to_numpy(),
+                                         "goal_reached": trials["goal_reached"].to_numpy()})
+            sides = trials.loc[trials["step"] == 0, "side"].to_numpy()
+            for side in ("left", "right"):
+                assert whole[(net, side)] == collided[sides == side].sum(), (seed, net, side)
