@@ -55,7 +55,7 @@ from mcng.experiment.claims import (
 )
 from mcng.experiment.multiplicity import holm_adjusted
 from mcng.experiment.net_names import NET_ORDER
-from mcng.experiment.power import detectable_effect, seeds_needed
+from mcng.experiment.power import family_level, power_columns
 from mcng.experiment.seedstats import (
     INTERVAL,
     SeedTest,
@@ -243,7 +243,8 @@ def claim_verdicts(
     test, the unit (seed) and how many, the observed values, the effect with its interval, the
     one-sided p-value, its Holm adjustment over the claims given (the ``family``; None judges
     each claim alone), the verdict on the adjusted p-value and, for a "not decidable", the
-    power columns of :func:`_power`.  Every bootstrap draws from ``default_rng(seed)``."""
+    power columns of :func:`mcng.experiment.power.power_columns`.  Every bootstrap draws from
+    ``default_rng(seed)``."""
     judged = []
     sides = [*SIDE_ORDER, *sorted(set(metrics["side"]) - set(SIDE_ORDER))]
     for claim in claims:
@@ -258,27 +259,13 @@ def claim_verdicts(
     raw = [row["p_value"] for row, _, _ in judged]
     adjusted = holm_adjusted(raw) if family else np.asarray(raw, dtype=float)
     # Holm rejects at least what Bonferroni does: the power is stated at Bonferroni's level.
-    level = (1.0 - confidence) / 2.0 / max(1, int(np.sum(~np.isnan(adjusted)))
-                                           if family else 1)
+    level = family_level(confidence, int(np.sum(~np.isnan(adjusted))) if family else 1)
     rows = []
     for (row, decide, weakest), p_adjusted in zip(judged, adjusted, strict=True):
         row = {**row, "family": family or "", "p_adjusted": float(p_adjusted),
                "verdict": decide(float(p_adjusted))}
-        rows.append({**row, **_power(weakest, level, row["verdict"])})
+        rows.append({**row, **power_columns(weakest, level, row["verdict"])})
     return pd.DataFrame(rows)
-
-
-def _power(result: SeedTest, level: float, verdict: str) -> dict[str, float]:
-    """For a claim left undecided: the effect its seeds detect at 80 % power at ``level`` (a
-    distance from the null in the claimed direction) and the seeds the observed effect
-    would need (:mod:`mcng.experiment.power`); nan for a decided claim."""
-    if verdict != UNDECIDABLE:
-        return {"detectable_effect": np.nan, "seeds_needed": np.nan}
-    values = np.asarray(result.values, dtype=float)
-    sd = float(values.std(ddof=1)) if values.size > 1 else np.nan
-    toward = (result.effect - result.null) * (1.0 if result.direction == "greater" else -1.0)
-    return {"detectable_effect": detectable_effect(sd, result.n, level),
-            "seeds_needed": seeds_needed(toward, sd, level)}
 
 
 def _paper_text(paper: Any) -> str:

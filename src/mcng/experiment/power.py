@@ -17,9 +17,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from mcng.experiment.claims import DEFAULT_MARGIN, DEFAULT_THRESHOLD
+from mcng.experiment.verdicts import UNDECIDABLE
 
 if TYPE_CHECKING:
     import pandas as pd
+
+    from mcng.experiment.seedstats import SeedTest
 
 POWER = 0.8
 # Beyond this many seeds the search stops: the effect is too small to be worth seeds.
@@ -84,6 +87,25 @@ def seeds_needed(effect: float, sd: float, level: float, power: float = POWER) -
         middle = (low + high) // 2
         low, high = (low, middle) if enough(middle) else (middle, high)
     return float(high)
+
+
+def family_level(confidence: float, judged: int) -> float:
+    """The one-sided level at which the power of a claim in a family of ``judged`` claims is
+    stated: Bonferroni's, (1 - confidence) / 2 / judged, which Holm's procedure always meets."""
+    return (1.0 - confidence) / 2.0 / max(1, int(judged))
+
+
+def power_columns(result: SeedTest, level: float, verdict: str) -> dict[str, float]:
+    """For a claim left undecided: the effect its seeds detect at 80 % power at ``level`` (a
+    distance from the null in the claimed direction) and the seeds the observed effect
+    would need; nan for a decided claim (its ``verdict``, after any adjustment)."""
+    if verdict != UNDECIDABLE:
+        return {"detectable_effect": np.nan, "seeds_needed": np.nan}
+    values = np.asarray(result.values, dtype=float)
+    sd = float(values.std(ddof=1)) if values.size > 1 else np.nan
+    toward = (result.effect - result.null) * (1.0 if result.direction == "greater" else -1.0)
+    return {"detectable_effect": detectable_effect(sd, result.n, level),
+            "seeds_needed": seeds_needed(toward, sd, level)}
 
 
 def material_undecided(verdicts: pd.DataFrame,
