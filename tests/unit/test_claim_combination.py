@@ -16,11 +16,10 @@ import pandas as pd
 import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
-from scipy import stats
 from test_behaviour import rate_claim, seed_trials
 
 from mcng.experiment.behaviour import claim_verdicts, load_claims
-from mcng.experiment.seedstats import newcombe_interval, verdict
+from mcng.experiment.seedstats import seed_test, verdict
 from mcng.experiment.situations import more_units_near_verdict
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE, VERDICTS
 from mcng.report.checks import invariant_problems
@@ -160,47 +159,49 @@ def test_the_verdict_rule_over_many_inputs(p, a, b, null, margin, confidence):
     assert verdict(math.nan, low, high, null, "greater", margin, confidence) == UNDECIDABLE
 
 
-# ---------------------------------------------------------------------- representation border
+# ---------------------------------------------------------------------- representation
 
-def _by_seed(counts: dict[str, tuple[int, int]]) -> pd.DataFrame:
-    return pd.DataFrame([{"net": net, "seed": 0, "n_units": n, "units_near": k}
-                         for net, (k, n) in counts.items()])
+def _by_seed(counts: dict[str, list[int]], n_units: int = 30) -> pd.DataFrame:
+    return pd.DataFrame([{"net": net, "seed": seed, "n_units": n_units, "units_near": k,
+                          "unit_share_near": k / n_units}
+                         for net, ks in counts.items() for seed, k in enumerate(ks)])
 
 
-def test_the_representation_verdict_at_its_borders():
-    """Guards the representation verdict's two borders: supported when Fisher's one-sided
-    p-value is below (1 − confidence)/2 (not below 1 − confidence); not supported only when
-    Newcombe's upper bound lies strictly below the margin."""
-    frame = _by_seed({"ng": (5, 60), "mcng1": (13, 60)})
-    p = stats.fisher_exact([[13, 47], [5, 55]], alternative="greater").pvalue
-    assert 0.01 < p < 0.1
-    just_above = 1.0 - 2.0 * p * (1 + 1e-6)   # alpha a little above p
-    half_way = 1.0 - 1.5 * p                  # alpha = 0.75 p: p lies between alpha and 2 alpha
-    assert more_units_near_verdict(frame, "mcng1", confidence=just_above)["verdict"] \
-        == SUPPORTED
-    assert more_units_near_verdict(frame, "mcng1", confidence=half_way)["verdict"] \
-        == UNDECIDABLE
-
-    fewer = _by_seed({"ng": (10, 60), "mcng1": (6, 60)})
-    high = newcombe_interval(6, 60, 10, 60, 0.95)[1]
-    assert 0.0 < high < 0.2
-    at = more_units_near_verdict(fewer, "mcng1", margin=high)
-    beyond = more_units_near_verdict(fewer, "mcng1", margin=math.nextafter(high, 1.0))
+def test_the_representation_verdict_is_the_seed_test_of_the_per_seed_differences():
+    """Guards one statistic for one claim form: the representation claim is the behaviour
+    claims' seed test (:func:`mcng.experiment.seedstats.seed_test`) of the per-seed share
+    differences, with its margin: not supported only when the interval's upper bound lies
+    strictly below the margin."""
+    ng = [10, 9, 11, 10, 10, 9, 11, 10, 10, 9]
+    fewer = [8, 8, 10, 7, 9, 9, 8, 9, 10, 8]
+    frame = _by_seed({"ng": ng, "mcng1": fewer})
+    differences = np.array(fewer) / 30 - np.array(ng) / 30
+    expected = seed_test(differences, 0.0, "greater", 0.05)
+    found = more_units_near_verdict(frame, "mcng1")
+    assert [found[k] for k in ("effect", "effect_low", "effect_high", "p_value", "verdict")] \
+        == [expected.effect, expected.low, expected.high, expected.p_value, expected.verdict]
+    high = expected.high
+    assert -0.2 < high < 0.0
+    at = more_units_near_verdict(frame, "mcng1", margin=high)
+    beyond = more_units_near_verdict(frame, "mcng1", margin=math.nextafter(high, 1.0))
     assert at["effect_high"] == high
     assert at["verdict"] == UNDECIDABLE and beyond["verdict"] == NOT_SUPPORTED
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
-@given(k_ref=st.integers(0, 30), k=st.integers(0, 29))
-def test_more_near_units_never_weaken_the_representation_verdict(k_ref, k):
+COUNTS = st.lists(st.integers(0, 29), min_size=10, max_size=10)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(k_ref=COUNTS, k=COUNTS, seed=st.integers(0, 9))
+def test_more_near_units_never_weaken_the_representation_p_value(k_ref, k, seed):
     """Guards the direction of the representation test: one more unit on near views for the
-    controlled net never moves its verdict towards "not supported"."""
-    rank = {NOT_SUPPORTED: 0, UNDECIDABLE: 1, SUPPORTED: 2}
-    before, after = (more_units_near_verdict(_by_seed({"ng": (k_ref, 30), "mcng1": (j, 30)}),
-                                             "mcng1")
-                     for j in (k, k + 1))
-    assert rank[after["verdict"]] >= rank[before["verdict"]]
-    assert after["p_value"] <= before["p_value"]
+    controlled net in one seed never raises its p-value, so never takes away "supported"."""
+    raised = [*k[:seed], k[seed] + 1, *k[seed + 1:]]
+    before, after = (more_units_near_verdict(_by_seed({"ng": k_ref, "mcng1": ks}), "mcng1",
+                                             n_bootstrap=100)
+                     for ks in (k, raised))
+    assert after["p_value"] <= before["p_value"] + 1e-12
+    assert after["verdict"] == SUPPORTED or before["verdict"] != SUPPORTED
 
 
 # ---------------------------------------------------------------------- the claims table

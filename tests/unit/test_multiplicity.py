@@ -18,6 +18,7 @@ from test_situations import by_seed_frame
 
 from mcng.experiment.behaviour import claim_verdicts
 from mcng.experiment.multiplicity import holm_adjusted
+from mcng.experiment.power import seeds_needed
 from mcng.experiment.situations import representation_table
 from mcng.experiment.tables import entropy_table, entropy_verdicts
 from mcng.experiment.verdicts import SUPPORTED, UNDECIDABLE, verdict_frame
@@ -116,20 +117,30 @@ def test_table_1s_claims_are_a_family_of_their_own():
 
 
 def test_the_representation_claims_are_a_family_of_their_own():
-    """Guards the representation family: mc1 and mc2 each with 31 of 150 units on near
-    views against NG's 17 give Fisher's p = 0.020, each supported alone; beside mc3 (p far
-    smaller) Holm gives them 2 x 0.020 = 0.040 and neither is supported, while mc3 stays so."""
-    frame = by_seed_frame({"ng": [3, 4, 3, 4, 3], "mc1": [6, 6, 6, 6, 7],
-                           "mc2": [6, 6, 6, 6, 7], "mc3": [20, 20, 20, 20, 20]})
+    """Guards the representation family: mc1 and mc2 each two units above NG in eight of ten
+    seeds and one or two below in the other two give the sign-flip p = 20/1024 = 0.0195, each
+    supported alone; beside mc3 (above in every seed, p = 2^-10) Holm gives them 2 x 0.0195 =
+    0.039 and neither is supported, while mc3 stays so."""
+    ng = [5] * 10
+    near = [7] * 8 + [4, 3]
+    frame = by_seed_frame({"ng": ng, "mc1": near, "mc2": near, "mc3": [15] * 10})
+    alone = representation_table(frame, {"ng": None, "mc1": "ng"}).set_index("net")
+    assert alone.loc["mc1", "verdict"] == SUPPORTED
     table = representation_table(frame, {"ng": None, "mc1": "ng", "mc2": "ng",
                                          "mc3": "ng"}).set_index("net")
     controlled = ["mc1", "mc2", "mc3"]
     raw, adjusted = table.loc[controlled, "p_value"], table.loc[controlled, "p_adjusted"]
+    assert raw["mc1"] == pytest.approx(20 / 1024) and raw["mc3"] == pytest.approx(2.0 ** -10)
     assert adjusted.tolist() == pytest.approx(holm_adjusted(raw.to_numpy()).tolist())
     assert raw["mc1"] < 0.025 < adjusted["mc1"]
     assert adjusted["mc1"] == pytest.approx(2 * raw["mc1"])
     assert table.loc[controlled, "verdict"].tolist() == [UNDECIDABLE, UNDECIDABLE, SUPPORTED]
     assert math.isnan(table.loc["ng", "p_adjusted"])
+    # An undecided claim says what its seeds could detect, at Bonferroni's 2.5 % / 3.
+    differences = np.array(near) / 30 - np.array(ng) / 30
+    assert table.loc["mc1", "seeds_needed"] == seeds_needed(
+        differences.mean(), differences.std(ddof=1), 0.025 / 3)
+    assert table.loc["mc1", "seeds_needed"] > 10 and np.isnan(table.loc["mc3", "seeds_needed"])
 
 
 @pytest.mark.parametrize("bad", [np.array(0.01), np.array([[0.01, 0.02]])],

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats
 
 from mcng.experiment.situations import (
     AHEAD,
@@ -109,37 +111,80 @@ def by_seed_frame(units_near: dict[str, list[int]], n_units: int = 30) -> pd.Dat
     return pd.DataFrame(rows)
 
 
-def test_verdict_supported_not_supported_and_undecidable():
-    frame = by_seed_frame({"ng": [3, 4, 3, 4, 3], "more": [12, 11, 13, 12, 12],
-                           "fewer": [0, 1, 0, 0, 1], "same": [4, 3, 3, 4, 4]})
-    assert more_units_near_verdict(frame, "more")["verdict"] == SUPPORTED
-    assert more_units_near_verdict(frame, "fewer")["verdict"] == NOT_SUPPORTED
-    small = by_seed_frame({"ng": [1], "same": [2]}, n_units=10)
-    assert more_units_near_verdict(small, "same")["verdict"] == UNDECIDABLE
+NG_NEAR = [5, 6, 4, 5, 5, 6, 4, 5, 5, 6]  # plain NG's units on near views, ten seeds of 30
+
+
+def test_more_near_units_in_every_seed_is_supported_at_ten_seeds():
+    """Guards the direction and the pairing of the representation test: a net with a few more
+    near units than NG in each of ten seeds is supported, at the sign-flip test's floor 2^-10,
+    although NG's own seeds differ far more than that (fails if the test looks the other way,
+    or compares each seed with NG's mean rather than with NG on the same seed)."""
+    ng = [2, 12, 3, 11, 2, 12, 3, 11, 2, 12]
+    more = [k + extra for k, extra in zip(ng, [1, 2, 1, 1, 2, 1, 2, 1, 1, 2], strict=True)]
+    found = more_units_near_verdict(by_seed_frame({"ng": ng, "more": more}), "more")
+    assert found["verdict"] == SUPPORTED
+    assert found["seeds"] == 10 and found["p_value"] == pytest.approx(2.0 ** -10)
+    assert found["effect"] == pytest.approx(np.mean(np.subtract(more, ng)) / 30)
+    assert "higher in 10, lower in 0" in found["observed"]
+
+
+def test_one_extreme_seed_is_not_a_finding_though_the_pooled_units_say_so():
+    """Guards why the seed is the unit: one seed whose every unit codes near views, and nine
+    whose differences from NG go both ways.  Pooled over seeds the units look like a finding
+    (Fisher's exact test, the statistic this replaces, gives p = 0.010 < 0.025); per seed it
+    is one seed against nine that cancel, and the claim is not decidable."""
+    ng = [5] * 10
+    net = [30, 4, 6, 4, 6, 4, 6, 4, 6, 4]
+    pooled = stats.fisher_exact([[sum(net), 300 - sum(net)], [sum(ng), 300 - sum(ng)]],
+                                alternative="greater").pvalue
+    assert pooled < 0.025
+    found = more_units_near_verdict(by_seed_frame({"ng": ng, "net": net}), "net")
+    assert found["verdict"] == UNDECIDABLE
+    assert found["p_value"] > 0.25 and "higher in 5, lower in 5" in found["observed"]
+
+
+def test_fewer_near_units_in_every_seed_is_not_supported():
+    """Guards the "not supported" side: a net with fewer near units than NG in every seed has
+    an interval below the margin 0.05 (fails if the margin or the interval is ignored)."""
+    fewer = [k - cut for k, cut in zip(NG_NEAR, [3, 2, 3, 4, 2, 3, 2, 3, 4, 3], strict=True)]
+    found = more_units_near_verdict(by_seed_frame({"ng": NG_NEAR, "fewer": fewer}), "fewer")
+    assert found["verdict"] == NOT_SUPPORTED
+    assert found["effect_high"] < 0.0 < found["p_value"]
+
+
+@pytest.mark.parametrize(("dropped", "missing"), [("net", "[3, 7]"), ("ng", "[7]")])
+def test_a_seed_one_net_lacks_is_refused_not_dropped(dropped, missing):
+    """Guards the pairing: the nets of a seed are compared with each other, so a seed that
+    one of them lacks is an error naming that net and the seeds (fails if the seeds are
+    silently narrowed to those both have)."""
+    frame = by_seed_frame({"ng": NG_NEAR, "net": [k + 2 for k in NG_NEAR]})
+    seeds = [3, 7] if dropped == "net" else [7]
+    frame = frame[~((frame["net"] == dropped) & frame["seed"].isin(seeds))]
+    with pytest.raises(ValueError, match=rf"net '{dropped}' has no placement for seeds "
+                                         rf"{re.escape(missing)}"):
+        more_units_near_verdict(frame, "net")
 
 
 def test_representation_table_judges_only_controlled_nets():
-    frame = by_seed_frame({"ng": [3, 4], "mcng1": [12, 11]})
+    frame = by_seed_frame({"ng": NG_NEAR, "mcng1": [k + 7 for k in NG_NEAR]})
     table = representation_table(frame, {"ng": None, "mcng1": "ng"})
     assert table["net"].tolist() == ["ng", "mcng1"]
     assert table["verdict"].tolist() == ["", SUPPORTED]
-    assert table.loc[1, "units_near"] == 23 and table.loc[1, "units"] == 60
+    assert table.loc[1, "units_near"] == sum(NG_NEAR) + 70 and table.loc[1, "units"] == 300
 
 
 def test_representation_verdicts_are_claims_rows_for_the_controlled_nets_only():
-    import pandas as pd
-
-    from mcng.experiment.situations import representation_table, representation_verdicts
+    """Guards the claims rows: one per controlled net, its unit the seed and its count the
+    seeds, its test the per-seed sign-flip test (fails if the rows say the pooled units)."""
+    from mcng.experiment.situations import representation_verdicts
     from mcng.experiment.verdicts import merge_verdicts, verdict_frame
 
-    by_seed = pd.DataFrame([
-        {"net": net, "seed": seed, "units_near": near, "n_units": 30, "data_share_near": 0.1,
-         "median_unit_clearance": 0.2, "qe_near": 0.1, "qe_free": 0.05}
-        for seed in (0, 1) for net, near in (("ng", 3), ("mcng1", 12))])
+    by_seed = by_seed_frame({"ng": NG_NEAR, "mcng1": [k + 7 for k in NG_NEAR]})
     table = representation_table(by_seed, {"ng": None, "mcng1": "ng"})
     rows = representation_verdicts(table)
     assert [row["id"] for row in rows] == ["representation_mcng1_more_near_units_than_ng"]
-    assert rows[0]["unit"] == "unit" and rows[0]["unit_count"] == 60
+    assert rows[0]["unit"] == "seed" and rows[0]["unit_count"] == 10
+    assert "per-seed difference" in rows[0]["test"] and "sign-flip" in rows[0]["test"]
     assert rows[0]["verdict"] == table.loc[table["net"] == "mcng1", "verdict"].iloc[0]
     merged = merge_verdicts([verdict_frame("representation", rows)])
     assert merged["source"].tolist() == ["representation"]

@@ -124,7 +124,8 @@ def test_the_utility_claim_can_fail():
 def test_the_utility_claim_leaves_the_papers_adjustment_alone():
     """Guards the separate family: adding a utility net does not change the controlled nets'
     Holm-adjusted p-values (fails if every non-plain net shares one family)."""
-    rows = [{"net": net, "seed": seed, "n_units": 30, "units_near": k, "data_share_near": 0.2,
+    rows = [{"net": net, "seed": seed, "n_units": 30, "units_near": k,
+             "unit_share_near": k / 30, "data_share_near": 0.2,
              "median_unit_clearance": 0.1, "qe_near": 0.1, "qe_free": 0.05}
             for seed in range(5) for net, k in (("ng", 3), ("mc1", 5), ("mc2", 6),
                                                 ("utility", 4))]

@@ -146,7 +146,7 @@ def test_the_claims_table_holds_every_stages_verdicts_with_unit_and_count(small_
     # Issue 9's verdict, one row per controlled net against its plain counterpart.
     representation = [row for row in claims.values() if row["source"] == "representation"]
     assert len(representation) == len(CONTROLLED_NETS)
-    assert all(row["unit"] == "unit" for row in representation)
+    assert all(row["unit"] == "seed" and row["unit_count"] == "2" for row in representation)
     # Item 4 of issue 11: the implied and so far untested claims, each with a verdict.
     for claim_id, status in (("ng_passes_left", "implied"), ("mcng1_passes_left", "implied"),
                              ("safe_situations_collision_free", "stated"),

@@ -357,9 +357,12 @@ tables:
       qe_free: float?
       reference: str?
       observed: str?
-      effect: float?
+      test: str?          # the statistic: per-seed share difference, sign-flip test over seeds
+      effect: float?      # mean over seeds of the per-seed share difference, net minus reference
       effect_low: float?
       effect_high: float?
       p_value: float?
       verdict: str?
-      p_adjusted: float?  # Holm over the controlled nets' claims
+      p_adjusted: float?  # Holm over the claims of the net's family
+      detectable_effect: float?  # "not decidable" only: effect detected at 80 % power
+      seeds_needed: float?       # "not decidable" only: seeds the observed effect needs

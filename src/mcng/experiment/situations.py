@@ -24,16 +24,19 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
-from mcng.experiment.seedstats import newcombe_interval
-from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE
+from mcng.experiment.power import family_level, power_columns
+from mcng.experiment.seedstats import INTERVAL, seed_test
 from mcng.learning.gas import winners
 from mcng.learning.kinds import NET_KINDS
 from mcng.world.scenario import Scenario
 
 FREE, AHEAD, SIDE, WALL = "free space", "obstacle ahead", "obstacle at the side", "wall"
 KINDS = (FREE, AHEAD, SIDE, WALL)
+# How the claims table names the representation claims' statistic.
+REPRESENTATION_TEST = ("per-seed difference in the share of units coding near views (paired: "
+                       "same walk and initial prototypes): exact sign-flip test over seeds, "
+                       f"one-sided; {INTERVAL} over seeds; margin {{margin:g}}")
 
 
 def nearest_surface(scenario: Scenario, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray,
@@ -163,37 +166,46 @@ def representation_summary(prototypes: np.ndarray, data: np.ndarray, clearances:
     }
 
 
+def paired_unit_shares(by_seed: pd.DataFrame, net: str, reference: str) -> pd.DataFrame:
+    """Per seed (the index, sorted): ``net``'s and ``reference``'s ``unit_share_near``.
+
+    The nets of a seed are paired (the same walk, the same initial prototypes), so a seed that
+    one of them lacks is not dropped but refused: a ValueError names the net and the seeds.
+    """
+    shares = {name: by_seed.loc[by_seed["net"] == name].set_index("seed")["unit_share_near"]
+              for name in (net, reference)}
+    seeds = set(shares[net].index) | set(shares[reference].index)
+    for name, share in shares.items():
+        missing = sorted(int(s) for s in seeds - set(share.index))
+        if missing:
+            raise ValueError(f"representation: net {name!r} has no placement for seeds "
+                             f"{missing}, which its pair ({net} vs {reference}) needs")
+    return pd.DataFrame({"net": shares[net], "reference": shares[reference]}).sort_index()
+
+
 def more_units_near_verdict(by_seed: pd.DataFrame, net: str, reference: str = "ng",
-                            confidence: float = 0.95, margin: float = 0.05) -> dict[str, Any]:
+                            confidence: float = 0.95, margin: float = 0.05,
+                            n_bootstrap: int = 2000, seed: int = 0) -> dict[str, Any]:
     """Does ``net`` put a larger share of its units on near views than ``reference``?
 
-    Units pooled over seeds (the counts ``units_near`` of ``n_units``): Fisher's exact test,
-    one-sided, with Newcombe's interval of the share difference; the verdict as in
-    :mod:`mcng.experiment.behaviour` (supported: significant at (1 - confidence) / 2; not
-    supported: the interval excludes every increase of at least ``margin``).
+    The seed is the unit: a seed's units are trained together, one gas, so they are not
+    independent replications.  Per seed the effect is the difference of the two nets' shares
+    of units coding near views (:func:`paired_unit_shares`); its mean over seeds is judged by
+    :func:`mcng.experiment.seedstats.seed_test` (one-sided, greater than 0, with ``margin``),
+    as the behaviour claims are.  ``seed_test`` holds the :class:`SeedTest`, for judging again
+    at an adjusted p-value.
     """
-    group, ref = (by_seed[by_seed["net"] == name] for name in (net, reference))
-    k1, n1 = int(group["units_near"].sum()), int(group["n_units"].sum())
-    k2, n2 = int(ref["units_near"].sum()), int(ref["n_units"].sum())
-    out = {"net": net, "reference": reference, "seeds": int(group["seed"].nunique()),
-           "observed": f"{k1}/{n1} vs {k2}/{n2}",
-           "test": "Fisher exact, one-sided; Newcombe interval of the share difference"}
-    if n1 == 0 or n2 == 0:
-        return {**out, "effect": np.nan, "effect_low": np.nan, "effect_high": np.nan,
-                "p_value": np.nan, "verdict": UNDECIDABLE}
-    _, p_value = stats.fisher_exact([[k1, n1 - k1], [k2, n2 - k2]], alternative="greater")
-    low, high = newcombe_interval(k1, n1, k2, n2, confidence)
-    return {**out, "effect": k1 / n1 - k2 / n2, "effect_low": low, "effect_high": high,
-            "p_value": float(p_value),
-            "verdict": _near_units_verdict(float(p_value), high, confidence, margin)}
-
-
-def _near_units_verdict(p_value: float, high: float, confidence: float, margin: float) -> str:
-    if np.isnan(p_value):
-        return UNDECIDABLE
-    if p_value < (1.0 - confidence) / 2.0:
-        return SUPPORTED
-    return NOT_SUPPORTED if high < margin else UNDECIDABLE
+    shares = paired_unit_shares(by_seed, net, reference)
+    differences = (shares["net"] - shares["reference"]).to_numpy(float)
+    result = seed_test(differences, 0.0, "greater", margin, confidence, n_bootstrap, seed)
+    higher, lower = int((differences > 0).sum()), int((differences < 0).sum())
+    return {"net": net, "reference": reference, "seeds": result.n,
+            "observed": (f"per seed share of units near: {shares['net'].mean():.2f} vs "
+                         f"{shares['reference'].mean():.2f} (mean over {result.n} seeds; "
+                         f"higher in {higher}, lower in {lower})"),
+            "test": REPRESENTATION_TEST.format(margin=margin),
+            "effect": result.effect, "effect_low": result.low, "effect_high": result.high,
+            "p_value": result.p_value, "verdict": result.verdict, "seed_test": result}
 
 
 def sensory_table(scenario: Scenario, walks: Mapping[int, Mapping[str, np.ndarray]],
@@ -227,19 +239,23 @@ def placement_table(records: Sequence[Mapping[str, Any]], near: float) -> pd.Dat
 
 def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | None],
                          confidence: float = 0.95, margin: float = 0.05,
-                         kinds: Mapping[str, str] | None = None) -> pd.DataFrame:
+                         kinds: Mapping[str, str] | None = None,
+                         n_bootstrap: int = 2000) -> pd.DataFrame:
     """Per net over seeds: units coding near views against the data's share, the quantisation
     errors, and for a net that is not plain (``references[net]`` its plain net of the same
-    size, None for a plain net) the verdict on "more units on the rare, critical views than NG".
+    size, None for a plain net) the verdict on "more units on the rare, critical views than NG"
+    (:func:`more_units_near_verdict`, the seed the unit).
 
     The claims of one family (the ``family`` of the net's kind, ``kinds[net]`` a key of
     :data:`mcng.learning.kinds.NET_KINDS`, the controlled nets' "representation" when not
     given) are decided on the p-value Holm-adjusted over that family (``p_adjusted``): a utility
-    net's claim, beyond the paper, leaves the paper's adjusted p-values as they are.
+    net's claim, beyond the paper, leaves the paper's adjusted p-values as they are.  A claim
+    left undecided gets the power columns at Bonferroni's level over its family
+    (:func:`mcng.experiment.power.power_columns`).
     """
     from mcng.experiment.multiplicity import holm_adjusted
 
-    rows = []
+    rows, tests = [], {}
     for net, reference in references.items():
         mine = by_seed[by_seed["net"] == net]
         row = {"net": net, "seeds": int(mine["seed"].nunique()),
@@ -250,24 +266,32 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
                "median_unit_clearance": float(mine["median_unit_clearance"].median()),
                "qe_near": float(mine["qe_near"].mean()), "qe_free": float(mine["qe_free"].mean())}
         if reference is None:
-            verdict = {"reference": "", "observed": "", "effect": np.nan, "effect_low": np.nan,
-                       "effect_high": np.nan, "p_value": np.nan, "verdict": ""}
+            verdict = {"reference": "", "observed": "", "test": "", "effect": np.nan,
+                       "effect_low": np.nan, "effect_high": np.nan, "p_value": np.nan,
+                       "verdict": ""}
         else:
-            found = more_units_near_verdict(by_seed, net, reference, confidence, margin)
-            verdict = {key: found[key] for key in ("reference", "observed", "effect",
+            found = more_units_near_verdict(by_seed, net, reference, confidence, margin,
+                                            n_bootstrap)
+            tests[net] = found["seed_test"]
+            verdict = {key: found[key] for key in ("reference", "observed", "test", "effect",
                                                    "effect_low", "effect_high", "p_value",
                                                    "verdict")}
         rows.append({**row, **verdict})
     frame = pd.DataFrame(rows)
     frame["p_adjusted"] = np.nan
+    frame["detectable_effect"] = np.nan
+    frame["seeds_needed"] = np.nan
     families = frame["net"].map(lambda net: _kind(kinds, net).family)
-    for family in families[frame["verdict"] != ""].unique():
-        judged = (frame["verdict"] != "") & (families == family)
-        frame.loc[judged, "p_adjusted"] = holm_adjusted(frame.loc[judged, "p_value"].to_numpy())
-        frame.loc[judged, "verdict"] = [
-            _near_units_verdict(p, high, confidence, margin)
-            for p, high in zip(frame.loc[judged, "p_adjusted"],
-                               frame.loc[judged, "effect_high"], strict=True)]
+    for family in families[frame["net"].isin(tests)].unique():
+        judged = frame["net"].isin(tests) & (families == family)
+        adjusted = holm_adjusted(frame.loc[judged, "p_value"].to_numpy(float))
+        level = family_level(confidence, int(np.sum(~np.isnan(adjusted))))
+        for index, p_adjusted in zip(frame.index[judged], adjusted, strict=True):
+            result = tests[frame.at[index, "net"]]
+            decided = result.judged_at(float(p_adjusted))
+            frame.loc[index, ["p_adjusted", "verdict"]] = [float(p_adjusted), decided]
+            frame.loc[index, ["detectable_effect", "seeds_needed"]] = list(
+                power_columns(result, level, decided).values())
     return frame
 
 
@@ -280,7 +304,7 @@ def representation_verdicts(table: pd.DataFrame,
                              kinds: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
     """The verdict rows of :func:`representation_table` (nets that are not plain only) in the
     columns of :data:`mcng.experiment.verdicts.VERDICT_COLUMNS`, for the ``claims`` stage; the
-    unit is the trained unit (neuron), pooled over seeds.  Each claim names its net and the
+    unit is the seed (:func:`more_units_near_verdict`).  Each claim names its net and the
     premise it tests as its kind does (``kinds``: as in :func:`representation_table`)."""
     rows = []
     for row in table.to_dict("records"):
@@ -293,15 +317,14 @@ def representation_verdicts(table: pd.DataFrame,
             "claim": (f"The {kind.noun} {row['net']} puts more units on rare, critical (near) "
                       f"views than {row['reference']}."),
             "paper": kind.premise,
-            "test": ("units coding near views, pooled over seeds: Fisher exact, one-sided; "
-                     "Newcombe interval of the share difference"),
-            "unit": "unit", "unit_count": int(row["units"]),
+            "test": row["test"], "unit": "seed", "unit_count": int(row["seeds"]),
             "group": row["net"], "reference": row["reference"],
-            "observed": (f"units coding near views {row['observed']} over {row['seeds']} seeds; "
-                         f"near views are {row['data_share_near']:.3f} of the frames"),
+            "observed": (f"{row['observed']}; near views are {row['data_share_near']:.3f} of "
+                         "the frames"),
             "effect": row["effect"], "effect_low": row["effect_low"],
             "effect_high": row["effect_high"], "p_value": row["p_value"],
             "family": kind.family, "p_adjusted": row["p_adjusted"],
-            "verdict": row["verdict"],
+            "verdict": row["verdict"], "detectable_effect": row["detectable_effect"],
+            "seeds_needed": row["seeds_needed"],
         })
     return rows
