@@ -236,8 +236,9 @@ SECTIONS: tuple[Section, ...] = (
         Table("clearance_histogram"),
         Text("<p>Per net: a unit codes near views when most of the frames it wins are near; "
              "quantisation error (mean distance to the winner) on near and on free frames; the "
-             "verdict on \"more units on rare views than the plain NG\" (Fisher's exact test on "
-             "the units pooled over seeds, one-sided).</p>"),
+             "verdict on \"more units on rare views than the plain NG\" (per seed the "
+             "difference of the two nets' shares of units on near views, a seed's units being "
+             "trained together; the exact sign-flip test over seeds, one-sided).</p>"),
         Table("representation"),
         Table("representation_by_seed"),
     )),
