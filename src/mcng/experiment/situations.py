@@ -201,7 +201,8 @@ def more_units_near_verdict(by_seed: pd.DataFrame, net: str, reference: str = "n
     higher, lower = int((differences > 0).sum()), int((differences < 0).sum())
     return {"net": net, "reference": reference, "seeds": result.n,
             "observed": (f"per seed share of units near: {shares['net'].mean():.2f} vs "
-                         f"{shares['reference'].mean():.2f} (mean over {result.n} seeds; "
+                         f"{shares['reference'].mean():.2f} (mean over {result.n} "
+                         f"seed{'' if result.n == 1 else 's'}; "
                          f"higher in {higher}, lower in {lower})"),
             "test": REPRESENTATION_TEST.format(margin=margin),
             "effect": result.effect, "effect_low": result.low, "effect_high": result.high,
