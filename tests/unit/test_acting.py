@@ -152,3 +152,23 @@ def test_copies_survive_their_arrays():
         np.testing.assert_array_equal(copy.prototypes, restored.prototypes)
         for key, values in copy.architecture.items():
             np.testing.assert_array_equal(values, restored.architecture[key])
+
+
+def test_an_acting_net_is_placed_beside_ng_but_makes_no_claim_on_where_its_units_sit():
+    """Its claim is about time (the learning curve): the representation table shows where its
+    units sit, and judges nothing, so the paper's and the utility net's families stay as they
+    are (fails if a kind without a family is judged)."""
+    import pandas as pd
+
+    from mcng.experiment.situations import representation_table, representation_verdicts
+
+    rows = [{"net": net, "seed": seed, "n_units": 30, "units_near": k,
+             "unit_share_near": k / 30, "data_share_near": 0.2,
+             "median_unit_clearance": 0.1, "qe_near": 0.1, "qe_free": 0.05}
+            for seed in range(6) for net, k in (("ng", 3), ("mc1", 9), ("ng_acting", 12))]
+    kinds = {"ng": "none", "mc1": "literal", "ng_acting": "acting"}
+    table = representation_table(pd.DataFrame(rows), {"ng": None, "mc1": "ng",
+                                                      "ng_acting": "ng"}, kinds=kinds)
+    acting = table.set_index("net").loc["ng_acting"]
+    assert acting["units_near"] == 72 and acting["verdict"] == ""
+    assert [row["group"] for row in representation_verdicts(table, kinds)] == ["mc1"]

@@ -266,7 +266,9 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
                "data_share_near": float(mine["data_share_near"].mean()),
                "median_unit_clearance": float(mine["median_unit_clearance"].median()),
                "qe_near": float(mine["qe_near"].mean()), "qe_free": float(mine["qe_free"].mean())}
-        if reference is None:
+        # A plain net is the reference; a kind with no claim on where its units sit (a net
+        # that learns while acting: its claim is about time) is shown, not judged.
+        if reference is None or not _kind(kinds, net).family:
             verdict = {"reference": "", "observed": "", "test": "", "effect": np.nan,
                        "effect_low": np.nan, "effect_high": np.nan, "p_value": np.nan,
                        "verdict": ""}
