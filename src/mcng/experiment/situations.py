@@ -196,6 +196,13 @@ def _near_units_verdict(p_value: float, high: float, confidence: float, margin: 
     return NOT_SUPPORTED if high < margin else UNDECIDABLE
 
 
+def judged_at(row: Mapping[str, Any], p_adjusted: float, confidence: float = 0.95,
+              margin: float = 0.05) -> str:
+    """A verdict row of :func:`representation_verdicts` judged again at ``p_adjusted`` (Holm
+    over a family that holds other sources' claims too), from its interval."""
+    return _near_units_verdict(p_adjusted, float(row["effect_high"]), confidence, margin)
+
+
 def sensory_table(scenario: Scenario, walks: Mapping[int, Mapping[str, np.ndarray]],
                   radius: float, settings: Mapping[str, Any]) -> pd.DataFrame:
     """Per seed's random walk: the share of frames near anything (clearance < ``near``), far

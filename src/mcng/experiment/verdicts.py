@@ -14,7 +14,7 @@ stays light.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
@@ -71,13 +71,49 @@ def verdict_frame(source: str, rows: Iterable[Mapping[str, Any]]) -> pd.DataFram
     return pd.DataFrame(records, columns=list(VERDICT_COLUMNS))
 
 
-def merge_verdicts(frames: Sequence[pd.DataFrame]) -> pd.DataFrame:
-    """The sources' verdicts in the given order; an id used twice is an error."""
+# A verdict row judged again at another p-value: (row, p_adjusted) -> verdict.
+Judge = Callable[[Mapping[str, Any], float], str]
+
+
+def merge_verdicts(frames: Sequence[pd.DataFrame],
+                   judges: Mapping[str, Judge] | None = None) -> pd.DataFrame:
+    """The sources' verdicts in the given order; an id used twice is an error.
+
+    A family whose claims come from more than one source (the claims beyond the paper: the
+    utility net's representation claim and the acting nets' learning-curve claims) is
+    Holm-adjusted again here over all its rows, as if one stage had judged them together; each
+    source adjusted only over its own.  Holm over more claims never lowers a p-value, so only a
+    "supported" can change; the rows whose adjusted p-value changed are judged again by their
+    source's judge in ``judges`` (the rule a verdict follows beyond its p-value, the margin
+    and interval, is the source's).  A shared family with a source that has no judge is refused
+    rather than left adjusted over part of it.
+    """
     import pandas as pd
+
+    from mcng.experiment.multiplicity import holm_adjusted
 
     merged = pd.concat([f.reindex(columns=list(VERDICT_COLUMNS)) for f in frames],
                        ignore_index=True)
     twice = merged["id"][merged["id"].duplicated()].tolist()
     if twice:
         raise ValueError(f"claim id {twice[0]!r} appears in more than one verdict row")
+    families = merged["family"].fillna("")
+    for family in families[families != ""].unique():
+        rows = merged.index[families == family]
+        sources = merged.loc[rows, "source"].unique()
+        if len(sources) < 2:
+            continue
+        unjudged = sorted(set(sources) - set(judges or {}))
+        if unjudged:
+            raise ValueError(f"family {family!r} spans sources {sorted(sources)}; no judge "
+                             f"for {unjudged[0]!r} to decide its verdicts at the family's "
+                             f"p-values")
+        adjusted = holm_adjusted(merged.loc[rows, "p_value"].to_numpy(float))
+        for index, p_adjusted in zip(rows, adjusted, strict=True):
+            before = float(merged.at[index, "p_adjusted"])
+            if math.isnan(p_adjusted) or p_adjusted == before:
+                continue
+            row = merged.loc[index].to_dict()
+            merged.at[index, "p_adjusted"] = p_adjusted
+            merged.at[index, "verdict"] = judges[row["source"]](row, float(p_adjusted))
     return merged
