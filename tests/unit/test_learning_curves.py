@@ -151,3 +151,33 @@ def test_the_verdict_rows_fit_the_verdict_table():
     frame = verdict_frame("learning_curves", [row])
     assert frame.loc[0, "id"] == lc.claim_id("ng_acting", "ng")
     assert frame.loc[0, "p_adjusted"] == row["p_adjusted"]
+
+
+def test_a_family_spanning_two_sources_is_holm_adjusted_over_both():
+    """Guards the claims stage's merge of the family beyond the paper: the utility net's
+    representation claim and an acting net's learning-curve claim, each supported at p = 0.02
+    in its own source (a family of one there), are adjusted together to 0.04 and judged again
+    by their own rules; a family within one source keeps its source's adjustment; a shared
+    family without a judge for a source is refused (fails if the merge only concatenated)."""
+    from mcng.experiment import situations
+    from mcng.experiment.verdicts import merge_verdicts
+
+    utility = verdict_frame("representation", [
+        {"id": "u", "family": BEYOND, "p_value": 0.02, "p_adjusted": 0.02,
+         "effect_low": 0.01, "effect_high": 0.2, "verdict": SUPPORTED},
+        {"id": "m", "family": "representation", "p_value": 0.01, "p_adjusted": 0.01,
+         "effect_low": 0.01, "effect_high": 0.2, "verdict": SUPPORTED}])
+    acting = verdict_frame("learning_curves", [
+        {"id": "a", "family": BEYOND, "p_value": 0.02, "p_adjusted": 0.02,
+         "effect_low": 0.2, "effect_high": 0.8, "verdict": SUPPORTED}])
+    judges = {"representation": situations.judged_at, "learning_curves": lc.judged_at}
+    merged = merge_verdicts([utility, acting], judges).set_index("id")
+    assert merged.loc[["u", "a"], "p_adjusted"].tolist() == pytest.approx([0.04, 0.04])
+    # The utility claim's interval reaches its margin 0.05; the acting net's stays below one
+    # halving.
+    assert merged.loc["u", "verdict"] == UNDECIDABLE
+    assert merged.loc["a", "verdict"] == NOT_SUPPORTED
+    assert merged.loc["m", "p_adjusted"] == 0.01 and merged.loc["m", "verdict"] == SUPPORTED
+    assert merge_verdicts([utility], judges).set_index("id").loc["u", "verdict"] == SUPPORTED
+    with pytest.raises(ValueError, match="no judge for 'learning_curves'"):
+        merge_verdicts([utility, acting], {"representation": situations.judged_at})
