@@ -134,6 +134,21 @@ def test_every_controlled_net_is_compared_with_the_plain_net_of_its_size(config)
         plain_counterparts(config)
 
 
+def test_the_acting_nets_are_those_that_learn_while_acting(config):
+    """Guards acting_nets: the nets whose settings say ``learning: acting``, in the config's
+    order, and none in the paper's run (fails if a closed-set net or a net merely naming a
+    ``closed`` counterpart were counted)."""
+    from mcng.pipeline.config import acting_nets
+
+    assert acting_nets(config) == []
+    config["nets"]["mcng1_acting"] = {"n_units": 30, "control": "literal", "learning": "acting",
+                                      "closed": "mcng1"}
+    config["nets"]["odd"] = {"n_units": 30, "control": "none", "closed": "ng"}
+    config["nets"]["ng_acting"] = {"n_units": 30, "control": "none", "learning": "acting",
+                                   "closed": "ng"}
+    assert acting_nets(config) == ["mcng1_acting", "ng_acting"]
+
+
 def test_the_schemas_rules_are_the_registrys_gas_kinds():
     """Guards the seam: the schema's ``control`` enum and mcng.learning.kinds.NET_KINDS name the
     same gas rules, so a kind added to one and not the other is caught here."""

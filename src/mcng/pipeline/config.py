@@ -361,6 +361,14 @@ def gas_nets(config: Mapping[str, Any], with_sweep: bool = True) -> list[str]:
     return [net for net, settings in nets.items() if has_gas(settings)]
 
 
+def acting_nets(config: Mapping[str, Any]) -> list[str]:
+    """The configured nets that learn their map while acting (``learning: acting``), each
+    compared with the closed-set net its ``closed`` names: the nets of the learning curves'
+    claim."""
+    return [net for net, settings in config["nets"].items()
+            if isinstance(settings, Mapping) and settings.get("learning") == "acting"]
+
+
 def map_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
     """What the sensorimotor learning and the trials read of a net's map: its kind, and a
     perfect map's settings (a gas's are in its trained file)."""
