@@ -181,3 +181,28 @@ def test_a_family_spanning_two_sources_is_holm_adjusted_over_both():
     assert merge_verdicts([utility], judges).set_index("id").loc["u", "verdict"] == SUPPORTED
     with pytest.raises(ValueError, match="no judge for 'learning_curves'"):
         merge_verdicts([utility, acting], {"representation": situations.judged_at})
+
+
+def test_the_figure_draws_acting_nets_dashed_and_marks_the_closed_sets_end():
+    """Guards the learning-curves figure: a panel per start and one of the entropy, the steps
+    on a log axis, the acting net dashed in its closed net's colour, no entropy line for the
+    perfect map, and the vertical mark at the table's closed_set_end (fails if the mark were
+    drawn at another step or the styles swapped)."""
+    from mcng.report.figures.learning_curves import figure_learning_curves
+
+    perfect = pd.DataFrame(curve_rows("perfect", lc.CLOSED_SET, 0, (2,) * 6)
+                           + curve_rows("perfect", lc.CLOSED_SET, 1, (1,) * 6)
+                           ).assign(entropy=np.nan)
+    per_seed = pd.concat([curves([CLOSED] * 2, [(6,) * 6] * 2), perfect], ignore_index=True)
+    table = lc.learning_curves_table(per_seed, {"ng_acting": "ng"}, closed_set_end=19535)
+    left, right, entropy = figure_learning_curves(table).axes
+    assert left.get_xscale() == "log" and entropy.get_title().startswith("winner entropy")
+    styles = {line.get_label(): (line.get_linestyle(), line.get_color())
+              for line in left.get_lines() if not line.get_label().startswith("_")}
+    assert styles["ng_acting (while acting)"] == ("--", styles["NG"][1])
+    assert styles["NG"][0] == "-" and "perfect map" in styles
+    assert len([line for line in entropy.get_lines()
+                if not line.get_label().startswith("_")]) == 2
+    marks = [line.get_xdata()[0] for line in right.get_lines()
+             if line.get_label().startswith("_")]
+    assert marks == [19535]
