@@ -206,3 +206,21 @@ def test_the_figure_draws_acting_nets_dashed_and_marks_the_closed_sets_end():
     marks = [line.get_xdata()[0] for line in right.get_lines()
              if line.get_label().startswith("_")]
     assert marks == [19535]
+
+
+def test_the_written_tables_match_their_declared_schema(tmp_path):
+    """Guards workflow/schemas/tables.yaml against the tables the stage writes: every column
+    declared with its type, none undeclared, and the rate invariants hold (fails if a column
+    is added, dropped or renamed on one side only)."""
+    from pathlib import Path
+
+    from mcng.common.io import write_csv
+    from mcng.report.checks import table_problems
+
+    per_seed = curves([CLOSED] * 3, [(6,) * 6, (18,) * 6, (6,) * 6])
+    write_csv(tmp_path / "learning_curves.csv",
+              lc.learning_curves_table(per_seed, {"ng_acting": "ng"}, closed_set_end=19535))
+    write_csv(tmp_path / "learning_steps.csv",
+              lc.steps_to_reach_table(per_seed, {"ng_acting": "ng"}))
+    schema = Path(__file__).resolve().parents[2] / "workflow/schemas/tables.yaml"
+    assert table_problems(tmp_path, schema, required=False) == []

@@ -16,6 +16,7 @@ os.environ.update(
 from mcng.experiment.claims import load_claims, load_figure3
 from mcng.pipeline.config import (
     ConfigError,
+    acting_nets,
     base_net,
     gas_nets,
     plain_counterparts,
@@ -78,6 +79,10 @@ DIMENSION = "data/interim/seed{seed}/dimension.json"
 GAS = "data/interim/seed{seed}/gas_{net}.npz"
 SENSORIMOTOR = "data/interim/seed{seed}/sensorimotor_{net}.npz"
 TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
+# Every net's collision rates and winner entropy at the checkpoints of the steps lived.
+LEARNING_CURVE = "data/processed/seed{seed}/learning_curve.csv"
+# The nets that learn their map while acting, each with the closed-set net it is compared with.
+ACTING_NETS = {net: config["nets"][net]["closed"] for net in acting_nets(config)}
 # The magnification check's cases under one control and one end of the schedule, one job
 # each, so that the rules and schedules run in parallel.
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"
@@ -86,6 +91,9 @@ VERDICTS = "reports/tables/verdicts/{source}.csv"
 VERDICT_SOURCES = ["entropy", "behaviour", "representation", "magnification"] + (
     ["sweep"] if SWEEP else []
 )
+# A sensitivity variant judges the paper's claims again; the learning curves are the run's own.
+VARIANT_VERDICT_SOURCES = list(VERDICT_SOURCES)
+VERDICT_SOURCES += ["learning_curves"] if ACTING_NETS else []
 
 
 def code(script):

@@ -166,6 +166,26 @@ rule sweep_table:
         "../scripts/sweep_table.py"
 
 
+# Only with acting nets (config nets with learning: acting): the claims and the report read it.
+rule learning_curves_table:
+    input:
+        curves=expand(LEARNING_CURVE, seed=SEEDS),
+        code=code("learning_curves_table"),
+    output:
+        table="reports/tables/learning_curves.csv",
+        steps="reports/tables/learning_steps.csv",
+        verdicts=VERDICTS.format(source="learning_curves"),
+    log:
+        "logs/learning_curves_table.log",
+    benchmark:
+        "logs/benchmarks/learning_curves_table.tsv"
+    params:
+        closed=ACTING_NETS,
+        closed_set_end=config["collect"]["transitions"],
+    script:
+        "../scripts/learning_curves_table.py"
+
+
 rule claims:
     input:
         # Every stage's verdicts; one more source of verdicts is one more entry here.

@@ -147,7 +147,8 @@ use rule sensory_statistics as sensitivity_sensory_statistics with:
 use rule claims as sensitivity_claims with:
     input:
         sources=lambda wildcards: [
-            variant_verdicts(wildcards.variant, source) for source in VERDICT_SOURCES
+            variant_verdicts(wildcards.variant, source)
+            for source in VARIANT_VERDICT_SOURCES
         ],
         code=code("claims"),
     output:

@@ -253,6 +253,41 @@ tables:
       range_p_adjusted: float?     # Holm over every line of every pair and side
       range_verdict: str
       summary: str
+  learning_curves:    # only with acting nets (learning: acting): per net, checkpoint of the steps
+    optional: true    # lived and side (left, right, both pooled), means over seeds with intervals
+    columns:
+      net: str
+      learning: str       # "closed set" or "while acting"
+      closed: str?        # an acting net's closed-set counterpart
+      steps: int          # environment steps lived when the net was frozen and tried
+      side: str
+      seeds: int
+      trials: int
+      collisions: int
+      collision_rate: float   # mean over seeds of the per-seed rate
+      collision_low: float?
+      collision_high: float?
+      entropy: float?     # winner entropy on the seed's random walk; empty for a perfect map
+      entropy_low: float?
+      entropy_high: float?
+      lived_collisions: float   # mean over seeds of the collisions during the steps lived
+      difference: float?  # acting nets: mean seed-paired rate difference, acting less closed
+      difference_low: float?
+      difference_high: float?
+      closed_set_end: int # the random walk's transitions: where a closed set is complete
+  learning_steps:     # only with acting nets: per acting net and seed, the steps to reach the
+    optional: true    # closed net's full-life collision rate + 0.1 (the claim's per-seed value)
+    columns:
+      net: str
+      closed: str
+      seed: int
+      full_life_steps: int
+      closed_full_life_rate: float
+      target: float
+      steps_closed: float
+      steps_acting: float     # twice the last checkpoint when never reached (censored)
+      acting_censored: bool
+      log2_ratio: float       # log2(steps_closed / steps_acting): > 0, the acting net sooner
   constants_theory:   # the constants map (only with sensitivity.constants, config/constants.yaml):
     optional: true    # per point and controlled case of the theory check, the literal rule
     columns:

@@ -172,6 +172,12 @@ def invariant_problems(tables: Mapping[str, pd.DataFrame]) -> list[str]:
                                                           "p_value"])
         problems += _ordered(frame, "contrast", "low", "difference", "high")
         problems += _verdict_problems(frame, "contrast")
+    if "learning_curves" in tables:
+        frame = tables["learning_curves"]
+        problems += _in_unit_interval(frame, "learning_curves",
+                                      ["collision_rate", "collision_low", "collision_high"])
+        problems += _ordered(frame, "learning_curves", "collision_low", "collision_rate",
+                             "collision_high")
     if "sensory" in tables:
         frame = tables["sensory"]
         shares = [c for c in frame.columns if c.endswith("_share") or c.startswith("share_")]
