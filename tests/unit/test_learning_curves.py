@@ -22,7 +22,8 @@ def curve_rows(net, learning, seed, collisions, entropy=3.0, lived=0):
         for side, part in (("left", (k + 1) // 2), ("right", k // 2)):
             rows.append({"seed": seed, "net": net, "learning": learning, "steps": steps,
                          "side": side, "trials": TRIALS, "collisions": part,
-                         "entropy": entropy + steps / 1e5, "lived_collisions": lived + steps // 100})
+                         "entropy": entropy + steps / 1e5,
+                         "lived_collisions": lived + steps // 100})
     return rows
 
 

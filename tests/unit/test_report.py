@@ -20,6 +20,7 @@ from mcng.report.sections import (
     View,
     page_values,
     report_inputs,
+    shown_items,
     table_figures,
 )
 
@@ -148,7 +149,8 @@ def test_a_paragraph_and_a_caption_are_formatted_from_the_config(config, tmp_pat
                           "receptive_fields": config["camera"]["receptive_fields"][:6]}}
     values = page_values(changed)
     captions = {item.file: caption_text(item.caption, values)
-                for section in SECTIONS for item in section.items if isinstance(item, Figure)}
+                for section in SECTIONS for item in shown_items(section)
+                if isinstance(item, Figure)}
     assert "the 20 prototypes of each net (seed 7)" in captions["prototypes.png"]
     assert "the 6 receptive fields" in captions["camera_pipeline.png"]
     html = page(changed, tmp_path, Text("<p>{{ n_seeds }} seeds, the first {{ seed }}</p>"))
@@ -156,7 +158,7 @@ def test_a_paragraph_and_a_caption_are_formatted_from_the_config(config, tmp_pat
 
 
 def test_no_text_of_the_section_list_states_a_number_the_config_sets():
-    texts = [getattr(item, attr) for section in SECTIONS for item in section.items
+    texts = [getattr(item, attr) for section in SECTIONS for item in shown_items(section)
              for attr in ("caption", "html") if hasattr(item, attr)]
     for phrase in ("30 prototypes", "8 receptive fields", "seed 0", "10 seeds"):
         assert not any(phrase in text for text in texts), phrase
@@ -191,13 +193,13 @@ def test_the_rule_inputs_are_every_file_the_page_embeds(config):
 
 
 def test_every_view_has_a_template_and_every_drawn_figure_a_function():
-    views = {item.name for section in SECTIONS for item in section.items
+    views = {item.name for section in SECTIONS for item in shown_items(section)
              if isinstance(item, View)}
     assert views == set(VIEWS)
     assert all((TEMPLATE_DIR / "views" / f"{name}.html.j2").is_file() for name in views)
     drawn = table_figures()
     assert set(drawn) == {"magnification", "behaviour_stats", "sweep", "sensitivity",
-                           "contrast", "constants"}
+                           "contrast", "constants", "learning_curves"}
     for figure in drawn.values():
         module, _, function = figure.draw.partition(":")
         assert module.startswith("mcng.report.figures.")
@@ -251,9 +253,55 @@ def test_beyond_the_paper_is_shown_with_a_utility_net_and_says_the_tables_number
     behaviour = pd.DataFrame([
         {"net": net, "side": "left", "collision_rate": rate, "collision_low": rate - 0.1,
          "collision_high": rate + 0.1} for net, rate in (("ng", 0.45), ("utility", 0.25))])
+    # The claims stage's verdict and p-value, which the page shows (Holm over the family).
+    claims = verdict_frame("representation", [
+        {"id": "representation_utility_more_near_units_than_ng", "p_value": 0.0091,
+         "p_adjusted": 0.0182, "verdict": UNDECIDABLE}])
     html = " ".join(page(beyond, tmp_path, *section.items, tables={
-        "representation": representation, "behaviour": behaviour}).split())
+        "representation": representation, "behaviour": behaviour, "claims": claims}).split())
     assert "97 of its 300 units (0.323)" in html and "ng 71 of 300 (0.237)" in html
-    assert "0.087 (95 % interval 0.015 to 0.157" in html and SUPPORTED in html
+    assert "0.087 (95 % interval 0.015 to 0.157" in html and "p = 0.0182" in html
+    assert f"<strong>{UNDECIDABLE}</strong>" in html
     assert "left start 0.250 (0.150 to 0.350) against ng's 0.450" in html
 
+
+
+def test_the_learning_curves_are_shown_with_acting_nets_and_say_the_tables_numbers(config,
+                                                                                  tmp_path):
+    """Guards the part "Learning while acting" of "Beyond the paper": shown when the config has
+    acting nets (without the utility net's part, whose tables that run need not have), absent
+    otherwise, its figure and tables among the report's inputs, and its sentences the tables'
+    numbers: both nets' median steps to reach, the claims stage's verdict, the cost at the
+    full life (fails if the view hard-codes or drops them, or the part is shown without acting
+    nets)."""
+    from test_learning_curves import CLOSED, curves
+
+    from mcng.experiment import learning_curves as lc
+    from mcng.report.sections import shown_sections
+
+    acting = {**config, "nets": {**config["nets"], "ng_acting": {
+        "n_units": 30, "control": "none", "learning": "acting", "closed": "ng"}}}
+    assert "reports/figures/learning_curves.png" not in report_inputs(config)["figures"]
+    files = report_inputs(acting)
+    assert "reports/figures/learning_curves.png" in files["figures"]
+    assert {"reports/tables/learning_curves.csv", "reports/tables/learning_steps.csv"} <= set(
+        files["tables"])
+    (section,) = [s for s in shown_sections(acting) if s.title == "Beyond the paper"]
+    per_seed = curves([CLOSED] * 4, [(6,) * 6, (6,) * 6, (18,) * 6, (6,) * 6])
+    closed = {"ng_acting": "ng"}
+    steps = lc.steps_to_reach_table(per_seed, closed)
+    claims = verdict_frame("learning_curves", lc.steps_verdicts(steps))
+    items = [item for item in shown_items(section, acting) if not isinstance(item, Figure)]
+    html = " ".join(page(acting, tmp_path, *items, tables={
+        "learning_curves": lc.learning_curves_table(per_seed, closed, 19535),
+        "learning_steps": steps, "claims": claims}).split())
+    assert "<h3>Learning while acting</h3>" in html
+    assert "Clustering by utility" not in html
+    assert ("after a median of 1 000 environment steps (never, in 1 of 4 seeds: counted as "
+            "twice the last checkpoint); ng needed a median of 8 000") in html
+    assert f"<strong>{claims.loc[0, 'verdict']}</strong>" in html
+    assert f"p = {claims.loc[0, 'p_adjusted']:.3f} over the claims beyond the paper" in html
+    # At 25 535 steps: ng 4 of 20, ng_acting 6 (three seeds) and 18 (one) of 20.
+    assert "ng_acting collides in 0.450 of its trials against 0.200" in html
+    assert "its winner entropy is 2.755 nats against 3.255" in html
+    assert "it collided 262.0 times while living those steps against 255.0" in html

@@ -283,6 +283,11 @@ def _kind(kinds: Mapping[str, str] | None, net: str) -> Any:
     return NET_KINDS[(kinds or {}).get(net, "literal")]
 
 
+def representation_claim_id(net: str, reference: str) -> str:
+    """The id of the claim "``net`` puts more units on near views than ``reference``"."""
+    return f"representation_{net}_more_near_units_than_{reference}"
+
+
 def representation_verdicts(table: pd.DataFrame,
                              kinds: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
     """The verdict rows of :func:`representation_table` (nets that are not plain only) in the
@@ -295,7 +300,7 @@ def representation_verdicts(table: pd.DataFrame,
             continue
         kind = _kind(kinds, row["net"])
         rows.append({
-            "id": f"representation_{row['net']}_more_near_units_than_{row['reference']}",
+            "id": representation_claim_id(row["net"], row["reference"]),
             "section": "6",
             "claim": (f"The {kind.noun} {row['net']} puts more units on rare, critical (near) "
                       f"views than {row['reference']}."),

@@ -41,6 +41,7 @@ from mcng.report.sections import (
     View,
     beyond_nets,
     page_values,
+    shown_items,
     shown_sections,
 )
 
@@ -97,7 +98,8 @@ def render_report(inputs: ReportInputs, sections: Sequence[Section] = SECTIONS) 
     values = {**page_values(inputs.config), "theory_tolerance": f"{THEORY_TOLERANCE:g}"}
     # Titles and headings are the section list's own HTML, like its paragraphs.
     resolved = [{"title": Markup(section.title),
-                 "blocks": [_block(item, inputs, values, environment) for item in section.items]}
+                 "blocks": [_block(item, inputs, values, environment)
+                            for item in shown_items(section, inputs.config)]}
                 for section in shown_sections(inputs.config, sections)]
     return environment.get_template("page.html.j2").render(**values, sections=resolved)
 
@@ -363,14 +365,21 @@ def _behaviour_summary(inputs: ReportInputs, values: Mapping[str, Any]) -> dict[
 
 def _beyond(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
     """Per net beyond the paper: where its units sit beside its plain net's, the verdict on
-    its claim, and its collision rates beside the plain net's (the tables' numbers)."""
+    its claim (the claims table's), and its collision rates beside the plain net's (the
+    tables' numbers)."""
+    from mcng.experiment.situations import representation_claim_id
+
     representation = _read(inputs, "representation").set_index("net")
     behaviour = _read(inputs, "behaviour").set_index(["net", "side"])
+    # The verdict as the claims stage decided it: Holm over the family beyond the paper, whose
+    # claims may come from other stages too.
+    claims = _read(inputs, "claims").set_index("id")
     nets = []
     for net in beyond_nets(inputs.config):
         row = representation.loc[net]
         reference = str(row["reference"])
         plain = representation.loc[reference]
+        claim = claims.loc[representation_claim_id(net, reference)]
         sides = [{"side": side,
                   **{f"{who}_{key}": _fmt(behaviour.loc[(name, side), column], 3)
                      for who, name in (("net", net), ("ref", reference))
@@ -386,14 +395,63 @@ def _beyond(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
             "ref_share": _fmt(plain["unit_share_near"], 3),
             "data_share": _fmt(row["data_share_near"], 3),
             "effect": _fmt(row["effect"], 3), "low": _fmt(row["effect_low"], 3),
-            "high": _fmt(row["effect_high"], 3), "p_adjusted": _fmt(row["p_adjusted"], 4),
-            "verdict": str(row["verdict"]),
+            "high": _fmt(row["effect_high"], 3), "p_adjusted": _fmt(claim["p_adjusted"], 4),
+            "verdict": str(claim["verdict"]),
             "clearance": _fmt(row["median_unit_clearance"], 3),
             "ref_clearance": _fmt(plain["median_unit_clearance"], 3),
             "qe_near": _fmt(row["qe_near"], 3), "ref_qe_near": _fmt(plain["qe_near"], 3),
             "qe_free": _fmt(row["qe_free"], 3), "ref_qe_free": _fmt(plain["qe_free"], 3),
             "sides": sides})
     return {"nets": nets}
+
+
+def _steps(value: float) -> str:
+    """Environment steps as the sentences write them: 19 535."""
+    return f"{float(value):,.0f}".replace(",", " ")
+
+
+def learning_curves_in_words(curves: pd.DataFrame, steps: pd.DataFrame, claims: pd.DataFrame,
+                             closed: Mapping[str, str]) -> list[dict[str, Any]]:
+    """Per acting net (a key of ``closed``, its value the closed-set net it is compared with):
+    the median steps to reach the target of both nets and in how many seeds the acting net
+    never did (``learning_steps``), its claim's verdict with the effect and the adjusted
+    p-value (``claims``: the claims stage's, over the family), and the cost at the closed
+    net's full life, both sides pooled: the rates, winner entropies and lived collisions of both
+    nets (``learning_curves``)."""
+    from mcng.experiment.learning_curves import BOTH, claim_id
+
+    claims = claims.set_index("id")
+    out = []
+    for acting, reference in closed.items():
+        mine = steps.loc[steps["net"] == acting]
+        full_life = int(mine["full_life_steps"].max())
+        at_end = curves.loc[(curves["side"] == BOTH)
+                            & (curves["steps"] == full_life)].set_index("net")
+        claim = claims.loc[claim_id(acting, reference)]
+        cost = {f"{who}_{key}": _fmt(at_end.loc[name, column], digits)
+                for who, name in (("net", acting), ("ref", reference))
+                for key, column, digits in (("rate", "collision_rate", 3),
+                                            ("entropy", "entropy", 3),
+                                            ("lived", "lived_collisions", 1))}
+        out.append({
+            "net": acting, "reference": reference, "seeds": len(mine),
+            "steps": _steps(mine["steps_acting"].median()),
+            "ref_steps": _steps(mine["steps_closed"].median()),
+            "never": int(mine["acting_censored"].astype(bool).sum()),
+            "target": _fmt(mine["target"].mean(), 3), "full_life": _steps(full_life),
+            "effect": _fmt(claim["effect"], 2), "low": _fmt(claim["effect_low"], 2),
+            "high": _fmt(claim["effect_high"], 2), "p_adjusted": _fmt(claim["p_adjusted"], 3),
+            "verdict": str(claim["verdict"]), **cost})
+    return out
+
+
+def _learning_curves(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
+    from mcng.pipeline.config import acting_nets
+
+    closed = {net: inputs.config["nets"][net]["closed"] for net in acting_nets(inputs.config)}
+    return {"nets": learning_curves_in_words(_read(inputs, "learning_curves"),
+                                             _read(inputs, "learning_steps"),
+                                             _read(inputs, "claims"), closed)}
 
 
 def _optional(value: float, spec: str) -> str:
@@ -432,5 +490,6 @@ VIEWS: dict[str, Callable[[ReportInputs, Mapping[str, Any]], dict[str, Any]]] = 
     "planner_criterion": _planner_criterion,
     "behaviour_summary": _behaviour_summary,
     "beyond": _beyond,
+    "learning_curves": _learning_curves,
     "provenance": _provenance,
 }

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mcng.learning.kinds import BEYOND, net_kind
-from mcng.pipeline.config import gas_nets
+from mcng.pipeline.config import acting_nets, gas_nets
 
 TABLES_DIR = "reports/tables"
 FIGURES_DIR = "reports/figures"
@@ -100,7 +100,16 @@ class View:
     tables: tuple[str, ...] = ()
 
 
-Item = Heading | Text | Table | Figure | Animations | View
+@dataclass(frozen=True)
+class Part:
+    """Items of a section shown only when ``shown`` holds for the run's config (a section
+    that gathers several subjects, each present in some runs only)."""
+
+    items: tuple[Heading | Text | Table | Figure | Animations | View, ...]
+    shown: Callable[[Mapping[str, Any]], bool]
+
+
+Item = Heading | Text | Table | Figure | Animations | View | Part
 
 
 def _always(_config: Mapping[str, Any]) -> bool:
@@ -134,8 +143,17 @@ def beyond_nets(config: Mapping[str, Any]) -> list[str]:
             if net_kind(settings).family == BEYOND]
 
 
-def _has_beyond(config: Mapping[str, Any]) -> bool:
+def _has_utility(config: Mapping[str, Any]) -> bool:
     return bool(beyond_nets(config))
+
+
+def _has_acting(config: Mapping[str, Any]) -> bool:
+    # Nets that learn their map while acting (config/acting.yaml-like overlays).
+    return bool(acting_nets(config))
+
+
+def _has_beyond(config: Mapping[str, Any]) -> bool:
+    return _has_utility(config) or _has_acting(config)
 
 
 def _has_constants(config: Mapping[str, Any]) -> bool:
@@ -337,14 +355,44 @@ SECTIONS: tuple[Section, ...] = (
              "the planner</em>).</p>"),
     ), shown=_has_no_grid),
     Section("Beyond the paper", (
-        Text("<p>The paper leaves open \"a clustering according to the utility of the action "
-             "in addition to the input data\" (its section 6). The utility net is a Neural Gas "
-             "on the same random walk whose local learning rate is weighted by the nearness of "
-             "the walk's next collision (<code>config/beyond.yaml</code>; "
-             "<code>docs/method.md</code>, <em>Clustering by utility</em>). Where its units "
-             "sit is in the clearance figure and the representation table above; its claim is "
-             "judged like the paper's, in a family of its own.</p>"),
-        View("beyond", tables=("representation", "behaviour")),
+        Part((
+            Text("<p>The paper leaves open \"a clustering according to the utility of the "
+                 "action in addition to the input data\" (its section 6). The utility net is a "
+                 "Neural Gas on the same random walk whose local learning rate is weighted by "
+                 "the nearness of the walk's next collision (<code>config/beyond.yaml</code>; "
+                 "<code>docs/method.md</code>, <em>Clustering by utility</em>). Where its units "
+                 "sit is in the clearance figure and the representation table above; its claim "
+                 "is judged like the paper's, in the family of the claims beyond the paper.</p>"),
+            View("beyond", tables=("representation", "behaviour", "claims")),
+        ), shown=_has_utility),
+        Part((
+            Heading("Learning while acting"),
+            Text("<p>The paper's other open problem: trained on a closed data set, the "
+                 "controlled NG \"may generate behaviour only after a great number of learning "
+                 "steps\" (its section 6). An acting net learns its map from the robot's own "
+                 "stream while its sensorimotor weights are learned in the same loop, with no "
+                 "closed set (<code>docs/method.md</code>, <em>Learning while acting</em>); each "
+                 "is compared with the closed-set net its config names. Every net is frozen at "
+                 "the same checkpoints of the environment steps the robot has lived and tried "
+                 "from both starts; the claim \"learning while acting reaches the closed-set "
+                 "net's collision rate in fewer environment steps\" is judged per seed on the "
+                 "steps each needs to come within 0.1 of the closed net's rate at its full life "
+                 "(<code>docs/method.md</code>, <em>The learning curves and their claim</em>), in "
+                 "the family of the claims beyond the paper.</p>"),
+            View("learning_curves", tables=("learning_curves", "learning_steps", "claims")),
+            Figure("learning_curves.png",
+                   "Collision rate from each start (top; the mean over seeds of the per-seed "
+                   "rates, the 95 % interval over seeds shaded) and winner entropy (bottom) "
+                   "against the environment steps lived, log scale; acting nets dashed in the "
+                   "colour of their closed-set net; the dotted line is where the closed set "
+                   "(the random walk) is complete.",
+                   draw="mcng.report.figures.learning_curves:figure_learning_curves",
+                   tables=("learning_curves",)),
+            Heading("Steps to reach, per seed"),
+            Table("learning_steps"),
+            Heading("The curves"),
+            Table("learning_curves"),
+        ), shown=_has_acting),
     ), shown=_has_beyond),
     Section("The constants of eq. 4.9, mapped", (
         Text("<p>Eq. 4.9 as the paper writes it has two constants the paper does not give: "
@@ -413,6 +461,19 @@ def page_values(config: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
+def shown_items(section: Section, config: Mapping[str, Any] | None = None) -> list[Item]:
+    """The section's items with its parts unfolded: those ``config`` shows, or every part's
+    without a config (what any run may draw)."""
+    items: list[Item] = []
+    for item in section.items:
+        if isinstance(item, Part):
+            if config is None or item.shown(config):
+                items.extend(item.items)
+        else:
+            items.append(item)
+    return items
+
+
 def shown_sections(config: Mapping[str, Any],
                    sections: Sequence[Section] = SECTIONS) -> list[Section]:
     """The sections the run's config shows (the sweep's only with a sweep)."""
@@ -428,7 +489,7 @@ def report_inputs(config: Mapping[str, Any],
     figures: dict[str, None] = {}
     animations: dict[str, None] = {}
     for section in shown_sections(config, sections):
-        for item in section.items:
+        for item in shown_items(section, config):
             if isinstance(item, Table):
                 tables[item.path] = None
             elif isinstance(item, View):
@@ -442,7 +503,7 @@ def report_inputs(config: Mapping[str, Any],
 
 def table_figures(sections: Sequence[Section] = SECTIONS) -> dict[str, Figure]:
     """Every figure the ``table_figure`` rule draws, by its name (``behaviour_stats``)."""
-    drawn = [item for section in sections for item in section.items
+    drawn = [item for section in sections for item in shown_items(section)
              if isinstance(item, Figure) and item.draw is not None]
     names = [figure.name for figure in drawn]
     if len(set(names)) != len(names) or any("{" in figure.file for figure in drawn):
