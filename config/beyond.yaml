@@ -3,7 +3,7 @@
 #   snakemake -j2 --configfile config/beyond.yaml                     (paper scale)
 #   snakemake -j1 --configfile config/small.yaml config/beyond.yaml   (the small run)
 # It adds one net and changes none: the paper's nets, claims and verdicts stay the default's
-# (the utility net's claim is a family of its own), and the report gains "Beyond the paper".
+# (the utility net's claim is in the family beyond the paper), and the report gains "Beyond the paper".
 #
 # The utility net (control: utility; mcng.learning.utility, docs/method.md "Clustering by
 # utility") is a Neural Gas trained on the same random walk as the paper's nets, for mcNG1's
