@@ -1,8 +1,8 @@
 """Learning curves: behaviour and winner entropy against the environment steps a robot lived.
 
 The paper's complaint about the magnification-controlled NG (its section 6) is one of time:
-trained on a closed data set, it "may generate behaviour only after a great number of
-learning steps".  A net that learns its map while acting (an *acting* net, compared with the
+with the net trained on a closed data set, "behavior may be generated only after a great number
+of learning steps".  A net that learns its map while acting (an *acting* net, compared with the
 closed-set net its config names in ``closed``) answers it if it gets to the closed-set net's
 behaviour sooner.  Each seed's ``learning_curve`` stage freezes every net at the same
 checkpoints (environment steps lived) and tries it from both starts; this module reads those

@@ -148,7 +148,7 @@ def _has_utility(config: Mapping[str, Any]) -> bool:
 
 
 def _has_acting(config: Mapping[str, Any]) -> bool:
-    # Nets that learn their map while acting (config/acting.yaml-like overlays).
+    # Nets that learn their map while acting (learning: acting).
     return bool(acting_nets(config))
 
 
@@ -367,8 +367,8 @@ SECTIONS: tuple[Section, ...] = (
         ), shown=_has_utility),
         Part((
             Heading("Learning while acting"),
-            Text("<p>The paper's other open problem: trained on a closed data set, the "
-                 "controlled NG \"may generate behaviour only after a great number of learning "
+            Text("<p>The paper's other open problem: with the controlled NG trained on a closed "
+                 "data set, \"behavior may be generated only after a great number of learning "
                  "steps\" (its section 6). An acting net learns its map from the robot's own "
                  "stream while its sensorimotor weights are learned in the same loop, with no "
                  "closed set (<code>docs/method.md</code>, <em>Learning while acting</em>); each "
