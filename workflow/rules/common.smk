@@ -92,6 +92,8 @@ TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
 # curve tried at each.
 ACTING_COPIES = "data/interim/seed{seed}/acting_{net}.npz"
 LEARNING_CURVE = "data/processed/seed{seed}/learning_curve.csv"
+# Each acting net with the closed-set net it is compared with.
+ACTING_CLOSED = {net: config["nets"][net]["closed"] for net in ACTING_NETS}
 # The magnification check's cases under one control and one end of the schedule, one job
 # each, so that the rules and schedules run in parallel.
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"
@@ -100,6 +102,9 @@ VERDICTS = "reports/tables/verdicts/{source}.csv"
 VERDICT_SOURCES = ["entropy", "behaviour", "representation", "magnification"] + (
     ["sweep"] if SWEEP else []
 )
+# A sensitivity variant judges the paper's claims again; the learning curves are the run's own.
+VARIANT_VERDICT_SOURCES = list(VERDICT_SOURCES)
+VERDICT_SOURCES += ["learning_curves"] if ACTING_NETS else []
 
 
 def code(script):

@@ -209,6 +209,13 @@ def more_units_near_verdict(by_seed: pd.DataFrame, net: str, reference: str = "n
             "p_value": result.p_value, "verdict": result.verdict, "seed_test": result}
 
 
+def judged_at(row: Mapping[str, Any], p_adjusted: float, confidence: float = 0.95,
+              margin: float = 0.05) -> str:
+    """A verdict row of :func:`representation_verdicts` judged again at ``p_adjusted`` (Holm
+    over a family that holds other sources' claims too), from its interval."""
+    return _near_units_verdict(p_adjusted, float(row["effect_high"]), confidence, margin)
+
+
 def sensory_table(scenario: Scenario, walks: Mapping[int, Mapping[str, np.ndarray]],
                   radius: float, settings: Mapping[str, Any]) -> pd.DataFrame:
     """Per seed's random walk: the share of frames near anything (clearance < ``near``), far
@@ -303,6 +310,11 @@ def _kind(kinds: Mapping[str, str] | None, net: str) -> Any:
     return NET_KINDS[(kinds or {}).get(net, "literal")]
 
 
+def representation_claim_id(net: str, reference: str) -> str:
+    """The id of the claim "``net`` puts more units on near views than ``reference``"."""
+    return f"representation_{net}_more_near_units_than_{reference}"
+
+
 def representation_verdicts(table: pd.DataFrame,
                              kinds: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
     """The verdict rows of :func:`representation_table` (nets that are not plain only) in the
@@ -315,7 +327,7 @@ def representation_verdicts(table: pd.DataFrame,
             continue
         kind = _kind(kinds, row["net"])
         rows.append({
-            "id": f"representation_{row['net']}_more_near_units_than_{row['reference']}",
+            "id": representation_claim_id(row["net"], row["reference"]),
             "section": "6",
             "claim": (f"The {kind.noun} {row['net']} puts more units on rare, critical (near) "
                       f"views than {row['reference']}."),
