@@ -238,6 +238,9 @@ def test_beyond_the_paper_is_shown_with_a_utility_net_and_says_the_tables_number
     from mcng.report.sections import shown_sections
 
     beyond = load_config([REPO / "config/config.yaml", REPO / "config/beyond.yaml"])
+    # The utility net's part alone (the acting nets' part has a test of its own).
+    beyond["nets"] = {net: settings for net, settings in beyond["nets"].items()
+                      if settings.get("learning") != "acting"}
     assert "Beyond the paper" not in [s.title for s in shown_sections(config)]
     (section,) = [s for s in shown_sections(beyond) if s.title == "Beyond the paper"]
     representation = pd.DataFrame([

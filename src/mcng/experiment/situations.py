@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from mcng.experiment.power import family_level, power_columns
-from mcng.experiment.seedstats import INTERVAL, seed_test
+from mcng.experiment.seedstats import INTERVAL, seed_test, verdict
 from mcng.learning.gas import winners
 from mcng.learning.kinds import NET_KINDS
 from mcng.world.scenario import Scenario
@@ -212,8 +212,11 @@ def more_units_near_verdict(by_seed: pd.DataFrame, net: str, reference: str = "n
 def judged_at(row: Mapping[str, Any], p_adjusted: float, confidence: float = 0.95,
               margin: float = 0.05) -> str:
     """A verdict row of :func:`representation_verdicts` judged again at ``p_adjusted`` (Holm
-    over a family that holds other sources' claims too), from its interval."""
-    return _near_units_verdict(p_adjusted, float(row["effect_high"]), confidence, margin)
+    over a family that holds other sources' claims too), from its interval: the rule of
+    :func:`mcng.experiment.seedstats.verdict` for "more than the reference" with the claims'
+    margin."""
+    return verdict(p_adjusted, float(row["effect_low"]), float(row["effect_high"]), 0.0,
+                   "greater", margin, confidence)
 
 
 def sensory_table(scenario: Scenario, walks: Mapping[int, Mapping[str, np.ndarray]],
@@ -276,17 +279,17 @@ def representation_table(by_seed: pd.DataFrame, references: Mapping[str, str | N
         # A plain net is the reference; a kind with no claim on where its units sit (a net
         # that learns while acting: its claim is about time) is shown, not judged.
         if reference is None or not _kind(kinds, net).family:
-            verdict = {"reference": "", "observed": "", "test": "", "effect": np.nan,
-                       "effect_low": np.nan, "effect_high": np.nan, "p_value": np.nan,
-                       "verdict": ""}
+            claim = {"reference": "", "observed": "", "test": "", "effect": np.nan,
+                     "effect_low": np.nan, "effect_high": np.nan, "p_value": np.nan,
+                     "verdict": ""}
         else:
             found = more_units_near_verdict(by_seed, net, reference, confidence, margin,
                                             n_bootstrap)
             tests[net] = found["seed_test"]
-            verdict = {key: found[key] for key in ("reference", "observed", "test", "effect",
-                                                   "effect_low", "effect_high", "p_value",
-                                                   "verdict")}
-        rows.append({**row, **verdict})
+            claim = {key: found[key] for key in ("reference", "observed", "test", "effect",
+                                                 "effect_low", "effect_high", "p_value",
+                                                 "verdict")}
+        rows.append({**row, **claim})
     frame = pd.DataFrame(rows)
     frame["p_adjusted"] = np.nan
     frame["detectable_effect"] = np.nan
