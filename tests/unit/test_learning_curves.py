@@ -225,3 +225,14 @@ def test_the_written_tables_match_their_declared_schema(tmp_path):
               lc.steps_to_reach_table(per_seed, {"ng_acting": "ng"}))
     schema = Path(__file__).resolve().parents[2] / "workflow/schemas/tables.yaml"
     assert table_problems(tmp_path, schema, required=False) == []
+
+
+def test_a_median_among_censored_seeds_is_said_as_more_than_the_life():
+    """Guards the sentences: a median steps to reach that falls among the seeds that never got
+    there (counted at twice the last checkpoint) is no number of steps; it is said as more than
+    the steps lived, and a median within the life as its number."""
+    from mcng.experiment.learning_curves import median_steps_text
+
+    life = 25535
+    assert median_steps_text(pd.Series([19535, 51070, 51070]), life) == "more than 25 535"
+    assert median_steps_text(pd.Series([1000, 4000, 51070]), life) == "4 000"

@@ -179,8 +179,17 @@ def claim_id(acting: str, closed: str) -> str:
     return f"learning_{acting}_reaches_{closed}_in_fewer_steps"
 
 
-def _steps_text(steps: pd.Series) -> str:
-    return f"{float(np.median(steps)):,.0f}".replace(",", " ")
+def steps_text(value: float) -> str:
+    """Steps as the tables' sentences write them (thin-space thousands)."""
+    return f"{float(value):,.0f}".replace(",", " ")
+
+
+def median_steps_text(steps: pd.Series, full_life: int) -> str:
+    """The median steps to reach, in words: a median past the full life is no number of steps
+    but the censored seeds' (the net never got there in at least half of them)."""
+    median = float(np.median(steps))
+    return (f"more than {steps_text(full_life)}" if median > full_life
+            else steps_text(median))
 
 
 def steps_verdicts(steps: pd.DataFrame, confidence: float = 0.95, n_bootstrap: int = 2000,
@@ -198,6 +207,7 @@ def steps_verdicts(steps: pd.DataFrame, confidence: float = 0.95, n_bootstrap: i
         test = seed_test(values, 0.0, "greater", STEP_MARGIN, confidence, n_bootstrap, seed)
         tests.append(test)
         never = int(group["acting_censored"].sum())
+        life = int(group["full_life_steps"].max())
         rows.append({
             "id": claim_id(acting, reference), "section": "6", "status": "implied",
             "claim": (f"Learning while acting, {acting} reaches the closed-set net "
@@ -209,9 +219,10 @@ def steps_verdicts(steps: pd.DataFrame, confidence: float = 0.95, n_bootstrap: i
                      f"checkpoint: exact sign-flip test over seeds, one-sided; {INTERVAL} over "
                      f"seeds; margin {STEP_MARGIN:g} (one halving)"),
             "unit": "seed", "unit_count": test.n, "group": acting, "reference": reference,
-            "observed": (f"median steps to reach {_steps_text(group['steps_acting'])} "
+            "observed": (f"median steps to reach {median_steps_text(group['steps_acting'], life)} "
                          f"({acting}; never in {never} of {len(group)} seeds) against "
-                         f"{_steps_text(group['steps_closed'])} ({reference}); fewer in "
+                         f"{median_steps_text(group['steps_closed'], life)} ({reference}); "
+                         "fewer in "
                          f"{int((values > 0).sum())}, more in {int((values < 0).sum())} of "
                          f"{len(values)} seeds"),
             "effect": test.effect, "effect_low": test.low, "effect_high": test.high,

@@ -405,11 +405,6 @@ def _beyond(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
     return {"nets": nets}
 
 
-def _steps(value: float) -> str:
-    """Environment steps as the sentences write them: 19 535."""
-    return f"{float(value):,.0f}".replace(",", " ")
-
-
 def learning_curves_in_words(curves: pd.DataFrame, steps: pd.DataFrame, claims: pd.DataFrame,
                              closed: Mapping[str, str]) -> list[dict[str, Any]]:
     """Per acting net (a key of ``closed``, its value the closed-set net it is compared with):
@@ -418,7 +413,7 @@ def learning_curves_in_words(curves: pd.DataFrame, steps: pd.DataFrame, claims: 
     p-value (``claims``: the claims stage's, over the family), and the cost at the closed
     net's full life, both sides pooled: the rates, winner entropies and lived collisions of both
     nets (``learning_curves``)."""
-    from mcng.experiment.learning_curves import BOTH, claim_id
+    from mcng.experiment.learning_curves import BOTH, claim_id, median_steps_text, steps_text
 
     claims = claims.set_index("id")
     out = []
@@ -435,10 +430,10 @@ def learning_curves_in_words(curves: pd.DataFrame, steps: pd.DataFrame, claims: 
                                             ("lived", "lived_collisions", 1))}
         out.append({
             "net": acting, "reference": reference, "seeds": len(mine),
-            "steps": _steps(mine["steps_acting"].median()),
-            "ref_steps": _steps(mine["steps_closed"].median()),
+            "steps": median_steps_text(mine["steps_acting"], full_life),
+            "ref_steps": median_steps_text(mine["steps_closed"], full_life),
             "never": int(mine["acting_censored"].astype(bool).sum()),
-            "target": _fmt(mine["target"].mean(), 3), "full_life": _steps(full_life),
+            "target": _fmt(mine["target"].mean(), 3), "full_life": steps_text(full_life),
             "effect": _fmt(claim["effect"], 2), "low": _fmt(claim["effect_low"], 2),
             "high": _fmt(claim["effect_high"], 2), "p_adjusted": _fmt(claim["p_adjusted"], 3),
             "verdict": str(claim["verdict"]), **cost})
