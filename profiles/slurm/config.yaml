@@ -63,8 +63,8 @@ slurm-keep-successful-logs: true
 #   world_figures         6-12     259         1000      5
 #   animation             5-9      246         1000      5
 #   sensory_statistics    5-11     299         1100      5
-#   learn_while_acting    19-40    275         1000     10   (config/beyond.yaml; two acting nets)
-#   learning_curve        28-60    254         1000     10   (config/beyond.yaml; six nets x six points)
+#   learn_while_acting    23-90    284         1100     10   (config/beyond.yaml, loaded; two acting nets)
+#   learning_curve        36-122   255         1000     10   (config/beyond.yaml, loaded; 6 nets x 6 points)
 #   the other tables, figures and the report: at most 214 MB (gas_figures)
 #   and 10 s; they get the default, 900 MB (behaviour_table 158 MB with ten
 #   seeds, the report 154).
@@ -104,7 +104,7 @@ set-resources:
   animation:           {mem_mb: 1000, runtime: 5}
   sensory_statistics:  {mem_mb: 1100, runtime: 5}
   # Beyond the paper (config/beyond.yaml): the acting nets and the learning curve.
-  learn_while_acting:  {mem_mb: 1000, runtime: 10}
+  learn_while_acting:  {mem_mb: 1100, runtime: 10}
   learning_curve:      {mem_mb: 1000, runtime: 10}
   # The sensitivity run (config/sensitivity.yaml, config/contrast.yaml): each variant's stage is its default rule's
   # (the same script on the same amount of data), so it gets that rule's figures; the
