@@ -181,3 +181,19 @@ def test_the_beyond_overlay_is_valid_and_adds_its_nets_only(config, overlays):
         beyond["dimension"]["max_points"])
     assert plain_counterparts(beyond)["utility"] == "ng"
     assert net_settings(beyond, "utility")["eps_max"] == config["gas"]["eps_max"]
+
+
+def test_the_acting_choices_overlay_adds_two_acting_nets_to_beyond_and_nothing_else():
+    """Guards config/beyond-acting-choices.yaml: valid on top of beyond.yaml, it only adds two
+    acting nets, each differing from ng_acting in one choice (its weights' forgetting, its
+    schedules' length)."""
+    beyond = load_config([REPO / "config/config.yaml", REPO / "config/beyond.yaml"])
+    choices = load_config([REPO / "config/config.yaml", REPO / "config/beyond.yaml",
+                           REPO / "config/beyond-acting-choices.yaml"])
+    validate_config(choices, SCHEMA, root=REPO)
+    added = set(choices["nets"]) - set(beyond["nets"])
+    assert {net: s for net, s in choices["nets"].items() if net not in added} == beyond["nets"]
+    reference = beyond["nets"]["ng_acting"]
+    for net in added:
+        differs = {key for key in reference if choices["nets"][net][key] != reference[key]}
+        assert len(differs) == 1 and differs <= {"eta_min", "steps"}, (net, differs)
