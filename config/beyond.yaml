@@ -31,3 +31,8 @@ nets:
                  eta_min: 0.05}
   utility: {n_units: 30, steps: 117210, control: utility, utility_gain: 4.0,
             utility_discount: 0.9}
+
+# The learning curve: the paper's closed-set nets and the perfect map (config.yaml's list) and
+# the utility net, a closed-set net too, beside every acting net.
+learning_curve:
+  nets: [ng, mcng1, mcng2, perfect, utility]
