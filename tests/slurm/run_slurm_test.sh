@@ -41,6 +41,9 @@
 #                          targets), so the SLURM run remakes them and the
 #                          targets (a resumed run), and every file it wrote
 #                          must be byte-identical to the reference's
+#   MCNG_SLURM_OVERLAYS    config overlays after config/small.yaml, space-separated
+#                          (e.g. config/beyond.yaml: the open problems' stages
+#                          through SLURM); both runs take them
 #   MCNG_KEEP_WORKSPACES=1 keep the workspaces even if the test passes
 #                          (they are always kept when it fails)
 set -euo pipefail
@@ -51,7 +54,8 @@ RUN_TIMEOUT="${MCNG_SLURM_RUN_TIMEOUT:-600}"
 # The same default as slurm_up.sh/slurm_down.sh; exported so all three agree.
 export MCNG_SLURM_DIR="${MCNG_SLURM_DIR:-${TMPDIR:-/tmp}/mcng-slurm}"
 CTLD_LOG="$MCNG_SLURM_DIR/log/slurmctld.log"
-SMALL=(--configfile config/small.yaml)
+read -r -a OVERLAYS <<<"${MCNG_SLURM_OVERLAYS:-}"
+SMALL=(--configfile config/small.yaml "${OVERLAYS[@]}")
 read -r -a TARGETS <<<"${MCNG_SLURM_TARGETS:-}"
 
 log() { printf '[slurm_test] %s\n' "$*" >&2; }
