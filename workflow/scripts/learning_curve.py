@@ -15,6 +15,7 @@ from mcng.experiment.curve_trials import (
 )
 from mcng.experiment.trials import seed_trial_starts
 from mcng.learning.acting import copies_from_arrays
+from mcng.learning.kinds import has_gas
 from mcng.learning.sensorimotor import recorded_online
 from mcng.pipeline.intermediates import (
     ACTING_COPIES,
@@ -38,10 +39,11 @@ with stage_log(snakemake.log[0]) as log:
     all_starts = seed_trial_starts(env.scenario, params.trials["jitter"],
                                    env.robot_config.radius, seed)
     starts = {side: all_starts[side] for side in SIDES}
-    trained = dict(zip([net for net, s in params.closed.items() if s.get("map") != "perfect"],
+    # The gases' trained files, in the order of the curve's closed-set nets that have one.
+    trained = dict(zip([net for net, settings in params.closed.items() if has_gas(settings)],
                        inputs.closed_gases, strict=True))
     tried = {"max_steps": params.trials["max_steps"], "depth": params.depth}
-    rows = []
+    rows, done = [], 0
     progress = Progress(len(params.closed) + len(params.acting), f"seed {seed} learning curve",
                         stream=log)
     for (net, settings), path in zip(params.closed.items(), inputs.closed_sensorimotor,
@@ -53,14 +55,16 @@ with stage_log(snakemake.log[0]) as log:
                                    params.world, params.sensorimotor["discount"], env.scenario)
                   for steps in params.checkpoints]
         rows += curve_rows(env, states, net, CLOSED_SET, seed, walk, starts, **tried)
-        progress.update(len(rows) // (len(SIDES) * len(params.checkpoints)))
+        done += 1
+        progress.update(done)
     for net, sensorimotor_path, copies_path in zip(params.acting, inputs.acting_sensorimotor,
                                                    inputs.acting_copies, strict=True):
         online = recorded_online(load_intermediate(sensorimotor_path, SENSORIMOTOR))
         states = [acting_state(copy.prototypes, copy.architecture, copy.steps, online)
                   for copy in copies_from_arrays(load_intermediate(copies_path, ACTING_COPIES))]
         rows += curve_rows(env, states, net, WHILE_ACTING, seed, walk, starts, **tried)
-        progress.update(len(rows) // (len(SIDES) * len(params.checkpoints)))
+        done += 1
+        progress.update(done)
     progress.close()
     write_columns_csv(snakemake.output[0], {key: [row[key] for row in rows] for key in COLUMNS})
     for row in rows:
