@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 
 from mcng.experiment import learning_curves as lc
+from mcng.experiment.curve_rows import CLOSED_SET, WHILE_ACTING
 from mcng.experiment.verdicts import NOT_SUPPORTED, SUPPORTED, UNDECIDABLE, verdict_frame
 from mcng.learning.kinds import BEYOND
 
@@ -31,8 +32,8 @@ def curves(closed_by_seed, acting_by_seed):
     """Per-seed rows of the closed net ``ng`` and the acting net ``ng_acting``."""
     rows = []
     for seed, (closed, acting) in enumerate(zip(closed_by_seed, acting_by_seed, strict=True)):
-        rows += curve_rows("ng", lc.CLOSED_SET, seed, closed)
-        rows += curve_rows("ng_acting", lc.WHILE_ACTING, seed, acting, entropy=2.5, lived=7)
+        rows += curve_rows("ng", CLOSED_SET, seed, closed)
+        rows += curve_rows("ng_acting", WHILE_ACTING, seed, acting, entropy=2.5, lived=7)
     return pd.DataFrame(rows)
 
 
@@ -112,8 +113,8 @@ def test_the_table_pools_the_sides_per_seed_and_pairs_the_differences():
     left out of the pooled one, the difference's sign reversed or the perfect map given an
     entropy)."""
     per_seed = curves([CLOSED, (17, 15, 11, 5, 3, 2)], [(12,) * 6, (9,) * 6])
-    perfect = pd.DataFrame(curve_rows("perfect", lc.CLOSED_SET, 0, (2,) * 6)
-                           + curve_rows("perfect", lc.CLOSED_SET, 1, (1,) * 6)
+    perfect = pd.DataFrame(curve_rows("perfect", CLOSED_SET, 0, (2,) * 6)
+                           + curve_rows("perfect", CLOSED_SET, 1, (1,) * 6)
                            ).assign(entropy=np.nan)
     per_seed = pd.concat([per_seed, perfect], ignore_index=True)
     table = lc.learning_curves_table(per_seed, {"ng_acting": "ng"}, closed_set_end=19535)
@@ -191,8 +192,8 @@ def test_the_figure_draws_acting_nets_dashed_and_marks_the_closed_sets_end():
     drawn at another step or the styles swapped)."""
     from mcng.report.figures.learning_curves import figure_learning_curves
 
-    perfect = pd.DataFrame(curve_rows("perfect", lc.CLOSED_SET, 0, (2,) * 6)
-                           + curve_rows("perfect", lc.CLOSED_SET, 1, (1,) * 6)
+    perfect = pd.DataFrame(curve_rows("perfect", CLOSED_SET, 0, (2,) * 6)
+                           + curve_rows("perfect", CLOSED_SET, 1, (1,) * 6)
                            ).assign(entropy=np.nan)
     per_seed = pd.concat([curves([CLOSED] * 2, [(6,) * 6] * 2), perfect], ignore_index=True)
     table = lc.learning_curves_table(per_seed, {"ng_acting": "ng"}, closed_set_end=19535)

@@ -4,15 +4,8 @@ acting nets from their copies."""
 
 from mcng.common.io import write_columns_csv
 from mcng.common.progress import Progress
-from mcng.experiment.curve_trials import (
-    CLOSED_SET,
-    COLUMNS,
-    SIDES,
-    WHILE_ACTING,
-    acting_state,
-    closed_set_state,
-    curve_rows,
-)
+from mcng.experiment.curve_rows import CLOSED_SET, PER_SEED_COLUMNS, SIDES, WHILE_ACTING
+from mcng.experiment.curve_trials import acting_state, closed_set_state, curve_rows
 from mcng.experiment.trials import seed_trial_starts
 from mcng.learning.acting import copies_from_arrays
 from mcng.learning.kinds import has_gas
@@ -66,7 +59,8 @@ with stage_log(snakemake.log[0]) as log:
         done += 1
         progress.update(done)
     progress.close()
-    write_columns_csv(snakemake.output[0], {key: [row[key] for row in rows] for key in COLUMNS})
+    write_columns_csv(snakemake.output[0], {key: [row[key] for row in rows]
+                                           for key in PER_SEED_COLUMNS})
     for row in rows:
         log.write(f"{row['net']} at {row['steps']} steps, {row['side']}: "
                   f"{row['collisions']}/{row['trials']} collided\n")

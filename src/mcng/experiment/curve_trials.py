@@ -42,13 +42,6 @@ from mcng.learning.sensorimotor import (
     replay_online,
 )
 
-# The curve's starts: the named starts' nominal and jittered trials (the safe trials measure
-# something else).
-SIDES = ("left", "right")
-CLOSED_SET, WHILE_ACTING = "closed set", "while acting"
-COLUMNS = ("seed", "net", "learning", "steps", "side", "trials", "collisions", "entropy",
-           "lived_collisions")
-
 
 @dataclass(frozen=True)
 class LifeState:
@@ -158,8 +151,9 @@ def curve_rows(
     max_steps: int,
     depth: int,
 ) -> list[dict[str, Any]]:
-    """The curve's rows (:data:`COLUMNS`) of one net: per state and side, its trials'
-    collisions, its map's entropy and the collisions it lived through."""
+    """The curve's rows (:data:`~mcng.experiment.curve_rows.PER_SEED_COLUMNS`) of one net: per
+    state and side, its trials' collisions, its map's entropy and the collisions it lived
+    through."""
     rows = []
     for state in states:
         entropy = map_entropy(state.situation_map, walk)

@@ -29,14 +29,11 @@ import numpy as np
 import pandas as pd
 
 from mcng.experiment.claims import DEFAULT_MARGIN
+from mcng.experiment.curve_rows import PER_SEED_COLUMNS, SIDES
 from mcng.experiment.multiplicity import holm_adjusted
 from mcng.experiment.seedstats import INTERVAL, bootstrap_mean_interval, seed_test, verdict
 from mcng.learning.kinds import BEYOND
 
-PER_SEED_COLUMNS = ("seed", "net", "learning", "steps", "side", "trials", "collisions",
-                    "entropy", "lived_collisions")
-CLOSED_SET, WHILE_ACTING = "closed set", "while acting"
-SIDES = ("left", "right")
 # Both sides pooled per seed (collisions over trials): the rate the claim is judged on.
 BOTH = "both"
 # A net that never reaches the target is counted as reaching it at this many times the last

@@ -7,7 +7,8 @@ from __future__ import annotations
 import pandas as pd
 from matplotlib.figure import Figure
 
-from mcng.experiment.learning_curves import BOTH, SIDES, WHILE_ACTING
+from mcng.experiment.curve_rows import SIDES, WHILE_ACTING
+from mcng.experiment.learning_curves import BOTH
 from mcng.experiment.net_names import net_label
 
 COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b")
