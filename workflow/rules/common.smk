@@ -16,6 +16,7 @@ os.environ.update(
 from mcng.experiment.claims import load_claims, load_figure3
 from mcng.pipeline.config import (
     ConfigError,
+    acting_counterparts,
     acting_nets,
     base_net,
     closed_set_nets,
@@ -93,7 +94,7 @@ TRIALS = "data/processed/seed{seed}/trials_{net}.csv"
 ACTING_COPIES = "data/interim/seed{seed}/acting_{net}.npz"
 LEARNING_CURVE = "data/processed/seed{seed}/learning_curve.csv"
 # Each acting net with the closed-set net it is compared with.
-ACTING_CLOSED = {net: config["nets"][net]["closed"] for net in ACTING_NETS}
+ACTING_CLOSED = acting_counterparts(config)
 # The magnification check's cases under one control and one end of the schedule, one job
 # each, so that the rules and schedules run in parallel.
 MAGNIFICATION_CASES = "data/interim/magnification/{control}_lambda{lambda_final}.csv"

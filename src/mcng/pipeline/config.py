@@ -429,6 +429,11 @@ def acting_nets(config: Mapping[str, Any]) -> list[str]:
     return [net for net, settings in config["nets"].items() if learns_while_acting(settings)]
 
 
+def acting_counterparts(config: Mapping[str, Any]) -> dict[str, str]:
+    """Each acting net with the closed-set net it is compared with (its ``closed``)."""
+    return {net: config["nets"][net]["closed"] for net in acting_nets(config)}
+
+
 def acting_settings(config: Mapping[str, Any], net: str) -> dict[str, Any]:
     """An acting net's settings (:func:`net_settings`); a controlled one calibrates on as many
     views as the dimension stage estimates d_GP from (``dimension.max_points``) unless it sets

@@ -441,9 +441,9 @@ def learning_curves_in_words(curves: pd.DataFrame, steps: pd.DataFrame, claims: 
 
 
 def _learning_curves(inputs: ReportInputs, _values: Mapping[str, Any]) -> dict[str, Any]:
-    from mcng.pipeline.config import acting_nets
+    from mcng.pipeline.config import acting_counterparts
 
-    closed = {net: inputs.config["nets"][net]["closed"] for net in acting_nets(inputs.config)}
+    closed = acting_counterparts(inputs.config)
     return {"nets": learning_curves_in_words(_read(inputs, "learning_curves"),
                                              _read(inputs, "learning_steps"),
                                              _read(inputs, "claims"), closed)}
