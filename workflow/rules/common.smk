@@ -19,6 +19,7 @@ from mcng.pipeline.config import (
     acting_counterparts,
     acting_nets,
     base_net,
+    closed_gas_nets,
     closed_set_nets,
     gas_nets,
     plain_counterparts,
@@ -39,7 +40,7 @@ from mcng.pipeline.sensitivity import (
     variants,
 )
 from mcng.pipeline.sources import file_sources, module_sources
-from mcng.pipeline.stages import closed_gas_nets, reads_dimension, stage_params
+from mcng.pipeline.stages import reads_dimension, stage_params
 from mcng.report.sections import report_inputs, table_figures
 
 CONFIG_SCHEMA = os.path.join(workflow.basedir, "workflow/schemas/config.schema.yaml")

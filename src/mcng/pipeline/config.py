@@ -451,6 +451,12 @@ def closed_set_nets(config: Mapping[str, Any]) -> list[str]:
     return [net for net in sweep_nets(config) if net not in acting]
 
 
+def closed_gas_nets(config: Mapping[str, Any]) -> list[str]:
+    """The gases the gas stage trains: :func:`closed_set_nets` that are gases."""
+    nets = sweep_nets(config)
+    return [net for net in closed_set_nets(config) if has_gas(nets[net])]
+
+
 def lifetime(config: Mapping[str, Any]) -> int:
     """The environment steps a net has lived at its trials: the random walk's and the online
     steps (an acting net lives as many)."""

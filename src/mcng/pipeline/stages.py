@@ -24,6 +24,7 @@ from mcng.learning.nets import needs_dimension
 from mcng.pipeline.config import (
     acting_nets,
     acting_settings,
+    closed_gas_nets,
     closed_set_nets,
     curve_checkpoints,
     gas_nets,
@@ -61,12 +62,6 @@ def _maps(config: Config, nets: list[str] | None = None) -> dict[str, dict[str, 
     """Every net's map (or ``nets``') as the sensorimotor learning and the trials read it (a
     perfect map's settings are read there; a gas's come in its trained file)."""
     return {net: map_settings(config, net) for net in (nets or sweep_nets(config))}
-
-
-def closed_gas_nets(config: Config) -> list[str]:
-    """The gases the gas stage trains: every gas but those that learn while acting."""
-    acting = set(acting_nets(config))
-    return [net for net in gas_nets(config) if net not in acting]
 
 
 def _acting_params(config: Config) -> dict[str, Any]:
