@@ -334,11 +334,12 @@ def _learning_curve_problems(config: Mapping[str, Any]) -> list[str]:
             problems.append(f"nets.{name}.{where}: {calibration} must lie in "
                             f"{settings['n_units'] + 1} … {life}: more views than the code "
                             "book's, within the steps lived")
+    largest_code_book = max(settings["n_units"] for settings in config["nets"].values()
+                            if has_gas(settings))
     for i, steps in enumerate(curve["steps"]):
-        smallest = max(settings["n_units"] for settings in config["nets"].values()
-                       if has_gas(settings))
-        if not smallest <= steps <= life:
-            problems.append(f"learning_curve.steps[{i}]: {steps} must lie in {smallest} … "
+        if not largest_code_book <= steps <= life:
+            problems.append(f"learning_curve.steps[{i}]: {steps} must lie in "
+                            f"{largest_code_book} … "
                             f"{life} (the largest code book's views to the steps lived: "
                             "collect.transitions + sensorimotor.online_steps)")
     if config.get("sensitivity"):

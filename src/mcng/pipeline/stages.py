@@ -202,6 +202,17 @@ def reads_dimension(config: Config) -> bool:
     return any(needs_dimension(net_settings(config, net)) for net in gas_nets(config))
 
 
+def _curve_upstream(config: Config) -> list[tuple[str, Part]]:
+    """What the learning curve reads: the walk, the closed-set nets' gases and weights, the
+    acting nets' copies, and d_GP where a controlled closed-set net is retrained; nothing
+    without acting nets."""
+    if not acting_nets(config):
+        return []
+    stages = ["collect", "train_gas", "train_sensorimotor", "learn_while_acting"]
+    return [(stage, None) for stage in stages + (["dimension"] if reads_dimension(config)
+                                                 else [])]
+
+
 # The stages whose results a stage reads, for one part (of the same seed, or of every seed).
 UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
     "collect": lambda config, _: [],
@@ -214,10 +225,7 @@ UPSTREAM: dict[str, Callable[[Config, Part], list[tuple[str, Part]]]] = {
         [("learn_while_acting", None)] if acting_nets(config) else []),
     # The acting stages run only with acting nets (they read nothing otherwise).
     "learn_while_acting": lambda config, _: [("collect", None)] if acting_nets(config) else [],
-    "learning_curve": lambda config, _: [("collect", None), ("train_gas", None),
-                                         ("train_sensorimotor", None),
-                                         ("learn_while_acting", None)] + (
-        [("dimension", None)] if reads_dimension(config) else []) if acting_nets(config) else [],
+    "learning_curve": lambda config, _: _curve_upstream(config),
     "planner_criterion": lambda config, _: [],
     "entropy_table": lambda config, _: [("train_gas", None)],
     "behaviour_table": lambda config, _: [("trials", None), ("train_gas", None)],
