@@ -43,6 +43,7 @@ from mcng.common.progress import ProgressLike
 from mcng.learning.dimension import correlation_dimension
 from mcng.learning.entropy import winner_entropy
 from mcng.learning.gas import (
+    CONTROL_MODES,
     CONTROLS,
     ControlRule,
     ControlState,
@@ -56,7 +57,6 @@ from mcng.learning.sensorimotor import SensorimotorArchitecture, train_online
 
 # The rules a stream can learn under: the utility rule's weights come from a closed walk.
 STREAM_CONTROLS = tuple(control for control in CONTROLS if control != "utility")
-_MODE = {"none": 0, "smoothed": 1, "literal": 2}
 
 
 class GasStream:
@@ -119,7 +119,8 @@ class GasStream:
                                   float(lambda_final), float(eps_initial), float(eps_final))
         self._held = Schedule(self._decaying.t_last, float(lambda_final), float(lambda_final),
                               float(eps_final), float(eps_final))
-        self._rule = ControlRule(0, 0.0, 0.0, self.eps_max, self.smoothing, 0.0)
+        self._rule = ControlRule(CONTROL_MODES["none"], 0.0, 0.0, self.eps_max, self.smoothing,
+                                 0.0)
         self._state = ControlState.start(self.n_units)
         self._prototypes: list[np.ndarray] = []
         self.prototypes_ = np.empty((0, 0))
@@ -167,7 +168,7 @@ class GasStream:
         self.trained_steps_ += 1
 
     def _keep_for_calibration(self, view: np.ndarray) -> None:
-        if not self.controlled or self._rule.mode != 0:
+        if not self.controlled or self._rule.mode != CONTROL_MODES["none"]:
             return
         self._calibration.append(view.copy())
         if len(self._calibration) == self.calibration_steps:
@@ -187,7 +188,7 @@ class GasStream:
             self.eps0_scale_ = math.exp(log_eps0_scale)
             # A unit's first interval counts from N views back, as at a closed gas's start.
             self._state.last_win[:] = self.trained_steps_ - self.n_units
-        self._rule = ControlRule(_MODE[self.control], self.m_, self.d_gp_, self.eps_max,
+        self._rule = ControlRule(CONTROL_MODES[self.control], self.m_, self.d_gp_, self.eps_max,
                                  self.smoothing, log_eps0_scale)
 
     # -- what it has learned ----------------------------------------------------------------
@@ -195,7 +196,7 @@ class GasStream:
     @property
     def calibrated(self) -> bool:
         """Whether the control is on (always False for a plain stream)."""
-        return self._rule.mode != 0
+        return self._rule.mode != CONTROL_MODES["none"]
 
     @property
     def capped_fraction_(self) -> float:

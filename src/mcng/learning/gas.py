@@ -121,8 +121,8 @@ _CALIBRATION_INPUTS = 5000
 
 Control = Literal["none", "literal", "smoothed", "utility"]
 CONTROLS: tuple[str, ...] = get_args(Control)
-# The kernel's integer codes of the rules.
-_MODE = {"none": 0, "smoothed": 1, "literal": 2, "utility": 3}
+# The kernel's integer codes of the rules (ControlRule.mode; train_segment's callers read them).
+CONTROL_MODES = {"none": 0, "smoothed": 1, "literal": 2, "utility": 3}
 # No weights: what the kernel reads for every rule but the utility's.
 _NO_WEIGHTS = np.empty(0)
 
@@ -725,7 +725,7 @@ class NeuralGas:
                             float(self.eps_initial), float(self.eps_final))
         # No cap is a bound no rate reaches: eq. 4.9 as written.
         eps_max = math.inf if self.eps_max is None else float(self.eps_max)
-        rule = ControlRule(_MODE[self.control], m, d_eff, eps_max,
+        rule = ControlRule(CONTROL_MODES[self.control], m, d_eff, eps_max,
                            float(self.smoothing),
                            0.0 if np.isnan(log_eps0_scale) else float(log_eps0_scale))
         trace = []
