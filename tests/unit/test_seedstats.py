@@ -89,14 +89,6 @@ def test_wilson_interval_edge_cases():
         wilson_interval(11, 10)
 
 
-def test_newcombe_interval_gives_newcombes_textbook_value():
-    from mcng.experiment.seedstats import newcombe_interval
-
-    # Newcombe (1998), Statistics in Medicine 17, 873, Table II example (a): 56/70 - 48/80.
-    low, high = newcombe_interval(56, 70, 48, 80)
-    assert (low, high) == pytest.approx((0.0524, 0.3339), abs=5e-4)
-
-
 def test_the_greater_verdict_rules_out_an_effect_of_the_margin_above_the_null():
     """Guards the "greater" branch's margin: not supported needs the interval's top below
     ``null + margin``; a top exactly at it leaves an effect of the margin possible."""

@@ -57,17 +57,6 @@ def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[f
     return (0.0 if successes == 0 else float(low), 1.0 if successes == n else float(high))
 
 
-
-def newcombe_interval(k1: int, n1: int, k2: int, n2: int,
-                      confidence: float = 0.95) -> tuple[float, float]:
-    """Newcombe's hybrid score interval (method 10) for ``k1/n1 - k2/n2`` (statsmodels)."""
-    from statsmodels.stats.proportion import confint_proportions_2indep
-
-    low, high = confint_proportions_2indep(k1, n1, k2, n2, method="newcomb",
-                                           compare="diff", alpha=1.0 - confidence)
-    return (float(low), float(high))
-
-
 def check_direction(direction: object, where: str) -> str:
     """``direction`` if it is 'less' or 'greater'; a ValueError naming ``where`` otherwise."""
     if direction not in DIRECTIONS:
