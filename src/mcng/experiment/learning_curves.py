@@ -219,9 +219,8 @@ def steps_verdicts(steps: pd.DataFrame, confidence: float = 0.95, n_bootstrap: i
             "observed": (f"median steps to reach {median_steps_text(group['steps_acting'], life)} "
                          f"({acting}; never in {never} of {len(group)} seeds) against "
                          f"{median_steps_text(group['steps_closed'], life)} ({reference}); "
-                         "fewer in "
-                         f"{int((values > 0).sum())}, more in {int((values < 0).sum())} of "
-                         f"{len(values)} seeds"),
+                         f"fewer in {int((values > 0).sum())}, more in "
+                         f"{int((values < 0).sum())} of {len(values)} seeds"),
             "effect": test.effect, "effect_low": test.low, "effect_high": test.high,
             "p_value": test.p_value, "family": BEYOND})
     adjusted = holm_adjusted([row["p_value"] for row in rows])
